@@ -1,0 +1,40 @@
+"""Evaluation of the entire root function and its derivative.
+
+``E(λ) = λ F_{2/3}(-aλ) - (16/5) h^{5/2} F_{8/3}(-aλ)`` with ``a = 4h^{3/2}/9`` is the
+branch-free form of the paper's K(λ) (3.25): ``λ^{1/6} K(λ) = c(h) λ E(λ)``, see
+:mod:`symbolic.bypass`.  The expressions come from :mod:`symbolic.generated`.
+"""
+
+from dataclasses import dataclass, field
+
+import mpmath
+
+from symbolic import generated as gen
+
+
+@dataclass
+class KFunction:
+    """E and dE/dλ for one thickness ``h``, counting evaluations.
+
+    ``evaluations`` counts calls of E (the machine-independent unit of cost used in
+    the benchmarks); ``derivative_evaluations`` counts calls of dE/dλ.
+    """
+
+    h: mpmath.mpf
+    evaluations: int = field(default=0)
+    derivative_evaluations: int = field(default=0)
+
+    def E(self, lam):
+        """E(λ) at the current mpmath precision."""
+        self.evaluations += 1
+        return gen.E(mpmath.mp, lam, self.h)
+
+    def dE(self, lam):
+        """dE/dλ at the current mpmath precision."""
+        self.derivative_evaluations += 1
+        return gen.dE(mpmath.mp, lam, self.h)
+
+    def scale(self, lam):
+        """Size of the two terms of E(λ): the yardstick of a relative residual."""
+        ctx = mpmath.mp
+        return abs(gen.E_inertia(ctx, lam, self.h)) + abs(gen.E_slope(ctx, lam, self.h))

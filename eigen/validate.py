@@ -1,0 +1,51 @@
+"""Checks of user-facing arguments, shared by the API and the CLI."""
+
+import math
+
+import mpmath
+
+from .errors import InputError
+
+#: accepted range of decimal digits of working precision.
+DPS_MIN, DPS_MAX = 5, 5000
+#: largest number of modes / roots a call may ask for (cost grows like N·dps²).
+N_MAX = 400
+
+
+def check_dps(dps):
+    """Return ``dps`` as an int in [DPS_MIN, DPS_MAX] or raise InputError."""
+    if isinstance(dps, bool) or not isinstance(dps, int):
+        raise InputError(f"dps must be an integer, got {dps!r}")
+    if not DPS_MIN <= dps <= DPS_MAX:
+        raise InputError(f"dps must be between {DPS_MIN} and {DPS_MAX}, got {dps}")
+    return dps
+
+
+def check_count(n, name="n"):
+    """Return ``n`` as an int in [1, N_MAX] or raise InputError."""
+    if isinstance(n, bool) or not isinstance(n, int):
+        raise InputError(f"{name} must be an integer, got {n!r}")
+    if not 1 <= n <= N_MAX:
+        raise InputError(f"{name} must be between 1 and {N_MAX}, got {n}")
+    return n
+
+
+def check_sf(sf, dps):
+    """Return S_f* as an mpmath number read at ``dps + 20`` digits (strings keep
+    their digits up to that precision), or raise InputError."""
+    if isinstance(sf, bool):
+        raise InputError(f"S_f* must be a real number, got {sf!r}")
+    if isinstance(sf, complex) or isinstance(sf, mpmath.mpc):
+        raise InputError(f"S_f* must be real, got complex {sf!r}")
+    if isinstance(sf, float) and not math.isfinite(sf):
+        raise InputError(f"S_f* must be finite, got {sf!r}")
+    try:
+        with mpmath.workdps(dps + 20):
+            value = mpmath.mpmathify(sf)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"S_f* must be a real number, got {sf!r}") from exc
+    if isinstance(value, mpmath.mpc):
+        raise InputError(f"S_f* must be real, got complex {sf!r}")
+    if not mpmath.isfinite(value):
+        raise InputError(f"S_f* must be finite, got {sf!r}")
+    return value

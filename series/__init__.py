@@ -1,0 +1,1 @@
+"""The avalanche from failure to arrest: entrainment, bypass series and detrainment."""

@@ -1,0 +1,266 @@
+"""One avalanche from failure to arrest, as a lazy solution object per S_f*.
+
+Nothing is computed at construction: each stage runs the first time one of its
+quantities is asked for, and :attr:`Avalanche.ran` lists what has run (the
+entrainment closed forms never trigger the root finder; t_d* never triggers the
+integrator).  ``mode="exact"`` (default) takes t_d* as the first zero of the
+full-series basal shear rate with as many modes as the requested precision
+needs; ``mode="paper"`` reproduces the shortcuts the paper's Table 2 used (see
+:mod:`series.paper`).
+"""
+
+from functools import cached_property
+
+import mpmath
+
+from eigen import find_roots
+from eigen.errors import CheckFailed, InputError
+from eigen.validate import check_dps, check_sf
+
+from . import onset as onset_search
+from .bypass import Series
+from .detrainment import DetrainmentStart, integrate
+from .detrainment import state_at as detrainment_state
+from .entrainment import Entrainment
+from .estimate import Estimate, exact
+from .projection import project
+from .shape import shape_factors
+from .state import State
+
+GUARD = 10
+MODES_START, MODES_STEP, MODES_MAX = 8, 8, 160
+SCAN_DPS = 20
+MODES = ("exact", "paper")
+
+
+class Avalanche:
+    """The semi-analytic solution of paper §3 for one failure slope S_f*."""
+
+    def __init__(self, sf, dps=20, mode="exact"):
+        self.dps = check_dps(dps)
+        if mode not in MODES:
+            raise InputError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        self.mode = mode
+        self.sf = check_sf(sf, self.dps)
+        self.ran = []
+        self._rootsets = {}
+
+    def _mark(self, stage):
+        if stage not in self.ran:
+            self.ran.append(stage)
+
+    def _wp(self):
+        return mpmath.workdps(self.dps + GUARD)
+
+    # --- regime and entrainment -------------------------------------------------
+    @cached_property
+    def regime(self):
+        """"none" (S_f* ≤ 1), "overdamped" (real λ_1, λ_2) or "underdamped"."""
+        if self.sf <= 1:
+            return "none"
+        return "overdamped" if mpmath.im(self.modes(2).lam[0]) == 0 else "underdamped"
+
+    @cached_property
+    def entrainment(self):
+        if self.sf <= 1:
+            return None
+        self._mark("entrainment")
+        return Entrainment(self.sf, self.dps)
+
+    def _closed(self, name):
+        return None if self.entrainment is None else getattr(self.entrainment, name)
+
+    he = property(lambda self: self._closed("he"), doc="h_e* (3.7)")
+    te = property(lambda self: self._closed("te"), doc="t_e* (3.16)")
+    qe = property(lambda self: self._closed("qe"), doc="q_e* (3.9)")
+
+    # --- bypass ------------------------------------------------------------------
+    def rootset(self, n, dps=None):
+        """The first ``n`` roots at ``dps`` digits (cached; a larger set serves smaller n)."""
+        dps = dps or self.dps + GUARD
+        for (m, d), rs in self._rootsets.items():
+            if m >= n and d >= dps:
+                return rs
+        self._mark("roots")
+        rs = find_roots(self.sf, n, dps=dps)
+        self._rootsets[(n, dps)] = rs
+        return rs
+
+    def modes(self, n, dps=None):
+        """Projected modes (C_n, C'_n) of the first ``n`` roots."""
+        rs = self.rootset(n, dps)
+        self._mark("projection")
+        modes = project(rs)
+        if modes.N > n:
+            modes = type(modes)(**{k: (v[:n] if isinstance(v, tuple) else v)
+                                   for k, v in modes.__dict__.items()})
+        return modes
+
+    def series(self, tau, tol, dps=None):
+        """A truncated bypass series whose tails at ``tau`` are below ``tol``."""
+        n = MODES_START
+        while n <= MODES_MAX:
+            s = Series(self.modes(n, dps))
+            if all(s.tail(kind, tau) <= tol for kind in ("S", "q", "gamma")):
+                return s
+            n += MODES_STEP
+        raise CheckFailed(f"the bypass series needs more than {MODES_MAX} modes at "
+                          f"τ = {mpmath.nstr(tau, 5)}; ask for a later time or fewer digits")
+
+    @cached_property
+    def onset(self):
+        """The certified first zero of γ* (None when γ* > 0 for all t > t_e*)."""
+        if self.regime == "none":
+            return None
+        self._mark("bypass")
+        if self.mode == "paper":
+            from .paper import paper_onset
+            return paper_onset(self)
+        with mpmath.workdps(SCAN_DPS):
+            h = self.he.value
+            tau0 = mpmath.mpf(10) ** -3
+            scan_series = self.series(tau0, mpmath.mpf(10) ** -3 * mpmath.sqrt(h), SCAN_DPS)
+            lam1 = scan_series.modes.lam[0]
+            tau_max = 4 * (mpmath.pi / abs(mpmath.im(lam1)) if mpmath.im(lam1) else 50 / lam1)
+            bracket, points = onset_search.scan(scan_series, tau0, tau_max)
+        if bracket is None:
+            return onset_search.Onset(None, points, scan_series.modes.N)
+        with self._wp():
+            tol = mpmath.mpf(10) ** (-(self.dps + GUARD))
+            s = self.series(bracket[0], tol)
+            tau = onset_search.refine(s, tuple(mpmath.mpf(b) for b in bracket), self.dps)
+        return onset_search.Onset(tau, points, s.modes.N)
+
+    def _onset_series(self):
+        with self._wp():
+            return self.series(self.onset.tau.value, mpmath.mpf(10) ** (-(self.dps + GUARD)))
+
+    def _at_onset(self, kind):
+        if self.onset is None or self.onset.tau is None:
+            return None
+        s, tau = self._onset_series(), self.onset.tau
+        with self._wp():
+            est = s.estimate(kind, tau.value)
+            rate = abs(s.value(kind, tau.value, derivative=1))
+            return Estimate(est.value, est.error + rate * tau.error)
+
+    @property
+    def td(self):
+        """t_d* = t_e* + τ_d (None without detrainment)."""
+        if self.onset is None or self.onset.tau is None:
+            return None
+        with self._wp():
+            return Estimate(self.te.value + self.onset.tau.value,
+                            self.te.error + self.onset.tau.error)
+
+    Sd = property(lambda self: self._at_onset("S"), doc="S_d* = S*(t_d*)")
+    qd = property(lambda self: self._at_onset("q"), doc="q_d* = q*(t_d*)")
+
+    @cached_property
+    def shape(self):
+        """φ, ψ (3.35) of u_d*, with errors from a shifted onset and N + 4 modes."""
+        if self.td is None:
+            return None
+        s, tau = self._onset_series(), self.onset.tau
+        with self._wp():
+            base = shape_factors(s.modes, s.amplitudes(tau.value))
+            more = shape_factors(*self._more_modes(s, tau.value))
+            step = max(tau.error, mpmath.mpf(10) ** (-self.dps))
+            shifted = shape_factors(s.modes, s.amplitudes(tau.value + step))
+            errs = [abs(getattr(more, k) - getattr(base, k))
+                    + abs(getattr(shifted, k) - getattr(base, k)) * tau.error / step
+                    + abs(getattr(base, k)) * mpmath.mpf(10) ** (-self.dps - GUARD)
+                    for k in ("phi", "psi")]
+        return Estimate(base.phi, errs[0]), Estimate(base.psi, errs[1])
+
+    def _more_modes(self, s, tau):
+        bigger = Series(self.modes(s.modes.N + 4))
+        return bigger.modes, bigger.amplitudes(tau)
+
+    phi = property(lambda self: self.shape and self.shape[0], doc="φ (3.35a) of u_d*")
+    psi = property(lambda self: self.shape and self.shape[1], doc="ψ (3.35b) of u_d*")
+
+    # --- detrainment -------------------------------------------------------------
+    @cached_property
+    def detrainment(self):
+        """(trajectory, t_a*, S_a*) or None when the avalanche never detrains."""
+        if self.td is None:
+            return None
+        self._mark("detrainment")
+        with self._wp():
+            start = DetrainmentStart(td=self.td.value, Sd=self.Sd.value, he=self.he.value,
+                                     ubd=self.qd.value / self.he.value, phi=self.phi.value,
+                                     psi=self.psi.value)
+            traj, ta, Sa = integrate(start, self.dps)
+            inputs = sum(v.error for v in (self.td, self.Sd, self.qd, self.phi, self.psi))
+            return (traj, Estimate(ta.value, ta.error + 10 * inputs),
+                    Estimate(Sa.value, Sa.error + 10 * inputs))
+
+    @property
+    def ta(self):
+        """t_a*: finite when underdamped, ∞ when overdamped, None with no avalanche."""
+        if self.regime == "none":
+            return None
+        if self.detrainment is None:
+            return Estimate(mpmath.inf, mpmath.mpf(0))
+        return self.detrainment[1]
+
+    @property
+    def Sa(self):
+        """S_a*: the arrest slope (0 in the overdamped limit t → ∞)."""
+        if self.regime == "none":
+            return None
+        if self.detrainment is None:
+            return Estimate(mpmath.mpf(0), mpmath.mpf(0))
+        return self.detrainment[2]
+
+    # --- states ------------------------------------------------------------------
+    def stage_at(self, t):
+        """Which stage holds at time t*."""
+        t = mpmath.mpf(t)
+        if self.regime == "none" or t < 0:
+            return "rest"
+        if t <= self.te.value:
+            return "entrainment"
+        if self.td is None or t <= self.td.value:
+            return "bypass"
+        return "detrainment" if t < self.ta.value else "rest"
+
+    def state_at(self, t):
+        """The :class:`~series.state.State` at time t*."""
+        stage = self.stage_at(t)
+        with self._wp():
+            t = mpmath.mpf(t)
+            if stage == "entrainment":
+                return self.entrainment.state_at(t)
+            if stage == "bypass":
+                return self._bypass_state(t)
+            if stage == "detrainment":
+                return self._detrainment_state(t)
+            return self._rest_state(t)
+
+    def _bypass_state(self, t):
+        tau = t - self.te.value
+        tol = mpmath.mpf(10) ** (-(self.dps + GUARD))
+        s = self.series(tau, tol)
+        h = self.he
+        values = {k: s.estimate(k, tau) for k in ("S", "q", "gamma")}
+        us = s.profile(0, tau)
+        return State(t=t, stage="bypass", S=values["S"], q=values["q"], h=h,
+                     gamma=values["gamma"],
+                     u_surface=Estimate(us, values["q"].error * 10 + tol))
+
+    def _detrainment_state(self, t):
+        traj = self.detrainment[0]
+        S, h, ub = detrainment_state(traj, t)
+        err = self.ta.error
+        s = self._onset_series()
+        u_top = s.profile(0, self.onset.tau.value) / (self.qd.value / self.he.value)
+        return State(t=t, stage="detrainment", S=Estimate(S, err), q=Estimate(h * ub, err),
+                     h=Estimate(h, err), gamma=exact(mpmath.mpf(0), self.dps),
+                     u_surface=Estimate(u_top * ub, err))
+
+    def _rest_state(self, t):
+        zero = Estimate(mpmath.mpf(0), mpmath.mpf(0))
+        S = self.Sa if self.regime == "underdamped" else Estimate(self.sf, mpmath.mpf(0))
+        return State(t=t, stage="rest", S=S, q=zero, h=zero, gamma=zero, u_surface=zero)

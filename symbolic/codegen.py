@@ -1,0 +1,116 @@
+"""Print the derived expressions into :mod:`symbolic.generated`.
+
+Run ``python -m symbolic.codegen`` after changing a derivation; the test
+``tests/test_codegen.py`` regenerates the text and compares it with the file.
+Every generated function takes a numeric context ``ctx`` first (``mpmath.mp``
+or a context with the same names), and rationals are printed as
+``ctx.mpf(p)/ctx.mpf(q)`` so that no float literal caps the precision.
+"""
+
+from pathlib import Path
+
+import sympy as sp
+from sympy.printing.pycode import MpmathPrinter
+
+from . import bypass, detrainment, entrainment
+from .symbols import S, Sf, eta, h, lam, phi, psi, ub, w, x
+
+TARGET = Path(__file__).with_name("generated.py")
+
+#: (name, arguments, expression, paper reference) for every generated function.
+FUNCTIONS = [
+    ("he", (Sf,), entrainment.he, "(3.7) thickness at the end of entrainment"),
+    ("qe", (Sf,), entrainment.qe, "(3.9) peak discharge"),
+    ("te", (Sf,), entrainment.te, "(3.16) end of entrainment"),
+    ("ue", (Sf,), entrainment.ue, "§4 surface velocity at t_e"),
+    ("h_of_S", (S, Sf), entrainment.h_of_S, "(3.6) thickness on the orbit"),
+    ("q_of_S", (S, Sf), entrainment.q_of_S, "(3.8) discharge on the orbit"),
+    ("dS_dt_of_S", (S, Sf), entrainment.dS_dt_of_S, "(3.11) slope rate on the orbit"),
+    ("G54", (x,), entrainment.G54, "(3.14) generalised arcsine G_{5/4}"),
+    ("dG54", (x,), entrainment.dG54, "(3.14) derivative of G_{5/4}"),
+    ("that_e", (), entrainment.that_e, "(3.15) t̂_e = G_{5/4}(1)"),
+    ("t_of_x", (x, Sf), entrainment.t_of_x, "(3.13) time at Ŝ' = x"),
+    ("bagnold_u", (eta, h), entrainment.u_bagnold.subs(entrainment.y, eta * h),
+     "(3.2) Bagnold velocity at η = y/h"),
+    ("bypass_a", (h,), bypass.a, "scale a = 4h^{3/2}/9 of the 0F1 argument"),
+    ("E", (lam, h), bypass.E, "entire root function λ^{1/6}K(λ)/(cλ), from (3.25)"),
+    ("dE", (lam, h), bypass.dE, "dE/dλ"),
+    ("E_inertia", (lam, h), bypass.E_inertia, "first term λF_{2/3}(-aλ) of E"),
+    ("E_slope", (lam, h), bypass.E_slope, "second term (16/5)h^{5/2}F_{8/3}(-aλ) of E"),
+    ("K_bessel", (lam, h), bypass.K_bessel, "(3.25) as printed"),
+    ("K_factor", (h,), bypass.K_factor, "c(h) in λ^{1/6}K = cλE"),
+    ("f_mode", (eta, lam, h), bypass.f_mode, "(3.24) eigenfunction, entire form"),
+    ("df_mode", (eta, lam, h), bypass.df_mode, "df/dη of (3.24)"),
+    ("f_mode_bessel", (eta, lam, h), bypass.f_mode_bessel, "(3.24) as printed"),
+    ("u0", (eta, h), bypass.u0, "(3.21b) initial bypass profile"),
+    ("root_residual", (lam, h), bypass.root_residual, "∫f dη - λ/(8h) = -E/(8hF_{2/3})"),
+    ("norm", (lam, h), bypass.norm, "B(φ_n, φ_n) at a root"),
+    ("projection_numerator", (lam, h), bypass.projection_numerator, "B((1,u_0), φ_n)"),
+    ("C_coef", (lam, h), bypass.C_coef, "projected coefficient C_n"),
+    ("Cprime_ratio", (lam, h), bypass.Cprime_ratio, "(3.28) C'_n/C_n at a root"),
+    ("Cprime_ratio_general", (lam, h), bypass.Cprime_ratio_general, "-f'(1;λ)/h, any λ"),
+    ("Cprime_ratio_bessel", (lam, h), bypass.Cprime_ratio_bessel, "(3.28) as printed"),
+    ("q_weight", (lam,), bypass.q_weight, "(3.26) discharge weight"),
+    ("shape_phi", (bypass.S_sum, bypass.ub_sum, h, bypass.D1), bypass.shape_phi,
+     "(3.35a) Boussinesq coefficient of a modal sum"),
+    ("shape_psi", (bypass.S_sum, bypass.ub_sum, h, bypass.D2), bypass.shape_psi,
+     "(3.35b) dissipation factor of a modal sum"),
+    ("detr_dS_dt", (h, ub), detrainment.dS_dt, "(3.32)"),
+    ("detr_dh_dt", (S, h, ub, phi, psi), detrainment.dh_dt, "(3.36)"),
+    ("detr_dub_dt", (S, h, ub, phi, psi), detrainment.dub_dt, "(3.37)"),
+    ("detr_energy", (S, h, ub, phi), detrainment.energy, "kinetic + potential energy"),
+    ("arrest_dub_dt", (S, w, phi, psi), detrainment.dub_dt_w, "(3.37) in arrest variables"),
+    ("arrest_dt_dxi", (S, w, ub, phi, psi), detrainment.dt_dxi, "dt/dξ, ξ = ln ub"),
+    ("arrest_dS_dxi", (S, w, ub, phi, psi), detrainment.dS_dxi, "dS/dξ"),
+    ("arrest_dw_dxi", (S, w, phi, psi), detrainment.dw_dxi, "dw/dξ, w = h^{3/2}/ub"),
+    ("arrest_w_star", (S, phi, psi), detrainment.w_star, "fixed point of w at arrest"),
+    ("arrest_rate", (phi,), detrainment.arrest_rate, "rate of approach to w*"),
+]
+FUNCTIONS += [(f"E_sf_{i}{j}", (lam, Sf), expr, f"∂^{i}/∂λ^{i} ∂^{j}/∂S_f^{j} of E(λ; h_e*(S_f*))")
+              for (i, j), expr in bypass.E_sf_derivatives.items()]
+
+
+class _CtxPrinter(MpmathPrinter):
+    """mpmath printer whose hypergeometric functions map onto ``ctx`` names."""
+
+    def _print_hyper(self, expr):
+        ap, bq, arg = expr.ap, expr.bq, expr.argument
+        if len(ap) == 0 and len(bq) == 1:
+            return f"mpmath.hyp0f1({self._print(bq[0])}, {self._print(arg)})"
+        if len(ap) == 2 and len(bq) == 1:
+            a1, a2 = (self._print(v) for v in ap)
+            return f"mpmath.hyp2f1({a1}, {a2}, {self._print(bq[0])}, {self._print(arg)})"
+        raise NotImplementedError(f"no printer for {expr}")
+
+
+def _body(expr):
+    text = _CtxPrinter({"fully_qualified_modules": True}).doprint(expr)
+    return text.replace("mpmath.", "ctx.")
+
+
+def render():
+    """The full text of ``generated.py``."""
+    lines = [
+        '"""Closed forms of the avalanche model.',
+        "",
+        "Generated by ``python -m symbolic.codegen`` from the SymPy derivations in",
+        "``symbolic/``; do not edit.  Each function takes a numeric context ``ctx``",
+        "(``mpmath.mp`` or one with the same names) as its first argument.",
+        '"""',
+        "",
+        "# ruff: noqa: E501",
+    ]
+    for name, args, expr, ref in FUNCTIONS:
+        params = ", ".join(["ctx"] + [str(a) for a in args])
+        lines += ["", "", f"def {name}({params}):", f'    """{ref}."""',
+                  f"    return {_body(sp.sympify(expr))}"]
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    TARGET.write_text(render(), encoding="utf-8")
+    print(f"wrote {TARGET.name}: {len(FUNCTIONS)} functions")
+
+
+if __name__ == "__main__":
+    main()
