@@ -79,7 +79,7 @@ class RootSet:
 
 def kappa_to_lambda(kappa, h):
     """λ for a given κ = (4/3) λ^{1/2} h^{3/4}."""
-    return (3 * kappa / 4) ** 2 / h ** mpmath.mpf(1.5)
+    return (3 * kappa / 4) ** 2 / h ** (mpmath.mpf(3) / 2)
 
 
 def _real_brackets(kf, needed, kappa_from=0):
@@ -194,7 +194,6 @@ def find_roots(sf, n, dps=30):
         while True:
             with mpmath.workdps(20):
                 brackets, kappa_end = _real_brackets(kf, needed + 1)
-            x_right = (brackets[-1][0] + brackets[-1][1]) / 2
             x_right = (brackets[-2][1] + brackets[-1][0]) / 2
             centre, radius = 3 * x_right / 8, 5 * x_right / 8
             with mpmath.workdps(20):

@@ -132,6 +132,10 @@ class Avalanche:
         return onset_search.Onset(tau, points, s.modes.N)
 
     def _onset_series(self):
+        """The series sampled at t_d*: converged (exact mode) or two-term (paper mode)."""
+        if self.mode == "paper":
+            from .paper import PAPER_MODES
+            return Series(self.modes(PAPER_MODES), truncated=True)
         with self._wp():
             return self.series(self.onset.tau.value, mpmath.mpf(10) ** (-(self.dps + GUARD)))
 
@@ -174,6 +178,8 @@ class Avalanche:
         return Estimate(base.phi, errs[0]), Estimate(base.psi, errs[1])
 
     def _more_modes(self, s, tau):
+        if s.truncated:
+            return s.modes, s.amplitudes(tau)
         bigger = Series(self.modes(s.modes.N + 4))
         return bigger.modes, bigger.amplitudes(tau)
 

@@ -20,9 +20,14 @@ DECAY = {"S": 4, "q": 3, "gamma": 2}
 
 @dataclass(frozen=True)
 class Series:
-    """Modal sums of one bypass stage: h = h_e*, τ = t* - t_e*."""
+    """Modal sums of one bypass stage: h = h_e*, τ = t* - t_e*.
+
+    With ``truncated=True`` the N-term sum *is* the quantity (the paper's
+    shortcut): the tail is not part of its error.
+    """
 
     modes: object
+    truncated: bool = False
 
     def weights(self, kind):
         """Coefficients of S (C_n), q (λ_n C_n/8) or γ (C'_n) in (3.22), (3.26), (3.27)."""
@@ -44,17 +49,19 @@ class Series:
 
     def tail(self, kind, tau, derivative=0):
         """Bound on the modes n > N of ``value(kind, tau, derivative)``."""
+        if self.truncated:
+            return mpmath.mpf(0)
         m, w = self.modes, self.weights(kind)
         lam_n, w_n = mpmath.re(m.lam[-1]), abs(w[-1])
         p = DECAY[kind] - derivative
         if m.N >= 2 and mpmath.im(m.lam[-2]) == 0:
             measured = mpmath.log(abs(w[-2]) / w_n) / mpmath.log(lam_n / mpmath.re(m.lam[-2]))
             p = min(p, measured - derivative)
-        h34 = m.h ** mpmath.mpf(0.75)
+        h34 = m.h ** (mpmath.mpf(3) / 4)
         kappa = 4 * mpmath.sqrt(lam_n) * h34 / 3
         total, j = mpmath.mpf(0), 1
         while True:
-            lam_j = (3 * (kappa + j * mpmath.pi) / 4) ** 2 / m.h ** mpmath.mpf(1.5)
+            lam_j = (3 * (kappa + j * mpmath.pi) / 4) ** 2 / m.h ** (mpmath.mpf(3) / 2)
             term = w_n * (lam_n / lam_j) ** p * mpmath.exp(-lam_j * tau)
             total += term
             if term < total * mpmath.eps or j > 10**6:

@@ -12,7 +12,7 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.pycode import MpmathPrinter
 
-from . import bypass, detrainment, entrainment
+from . import bypass, detrainment, entrainment, scaling
 from .symbols import S, Sf, eta, h, lam, phi, psi, ub, w, x
 
 TARGET = Path(__file__).with_name("generated.py")
@@ -68,6 +68,31 @@ FUNCTIONS = [
 ]
 FUNCTIONS += [(f"E_sf_{i}{j}", (lam, Sf), expr, f"∂^{i}/∂λ^{i} ∂^{j}/∂S_f^{j} of E(λ; h_e*(S_f*))")
               for (i, j), expr in bypass.E_sf_derivatives.items()]
+_sc = scaling
+_SCALE_ARGS = (_sc.L, _sc.D, _sc.chi, _sc.g, _sc.theta_c)
+FUNCTIONS += [
+    ("slope_length", (_sc.R_drum, _sc.l_fill), _sc.slope_length, "§2.2 L = 2√(R² - l²)"),
+    ("scale_H", _SCALE_ARGS, _sc.H, "(2.29) depth scale H"),
+    ("scale_T", _SCALE_ARGS, _sc.T, "(2.30) time scale T"),
+    ("scale_U", _SCALE_ARGS + (_sc.Se,), _sc.U, "(2.31) velocity scale U"),
+    ("scale_Q", _SCALE_ARGS + (_sc.Se,), _sc.Q, "(2.32) discharge scale U·H"),
+    ("scale_rate", _SCALE_ARGS + (_sc.Se,), _sc.rate_scale, "§2.2 dθ/dt per unit dS*/dt*"),
+    ("sf_of_angles", (_sc.theta_f, _sc.theta_c, _sc.theta_e), _sc.sf_of_angles,
+     "(2.37) S_f* from θ_f, θ_c, θ_e"),
+    ("Se_of_failure", (_sc.theta_f, _sc.theta_c, Sf), _sc.Se_of_failure,
+     "(2.37) inverted: S_e = tan θ_e - tan θ_c"),
+    ("theta_e_of_Se", (_sc.theta_c, _sc.Se), _sc.theta_e_of_Se, "§2.3 θ_e from S_e"),
+    ("theta_of_S", (S, _sc.theta_c, _sc.Se), _sc.theta_of_S, "(2.22), (2.32d) θ at S*"),
+    ("rest_duration", (_sc.theta_f, _sc.theta_a, _sc.Omega), _sc.rest_duration,
+     "(2.18) with q = 0: re-steepening time"),
+    ("neutral_angle", (_sc.theta_a_bar, _sc.theta_f_bar, _sc.Theta_a), _sc.neutral_angle,
+     "(5.4) neutral angle"),
+    ("Theta_e_of_master", (_sc.theta_e_bar, _sc.theta_f_bar, _sc.theta_c),
+     _sc.Theta_e_of_master, "(5.6) erosion correlation from master-curve angles"),
+    ("rate_group_e", (Sf,), _sc.rate_group_e, "(5.7) normalised by θ_e - θ_c"),
+    ("rate_group_f", (Sf,), _sc.rate_group_f, "(5.7) normalised by θ_f - θ_c (corrected)"),
+    ("rate_group_printed", (Sf,), _sc.rate_group_printed, "(5.7) as printed"),
+]
 
 
 class _CtxPrinter(MpmathPrinter):

@@ -266,3 +266,83 @@ def E_sf_21(ctx, lam, Sf):
 def E_sf_02(ctx, lam, Sf):
     """∂^0/∂λ^0 ∂^2/∂S_f^2 of E(λ; h_e*(S_f*))."""
     return (ctx.mpf(1)/ctx.mpf(1760))*(22*10**(ctx.mpf(3)/ctx.mpf(4))*lam**3*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/ctx.sqrt(Sf - 1) - 10*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam**2*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))*ctx.hyp0f1(ctx.mpf(14)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))) + 55*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam**2*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/(Sf - 1)**(ctx.mpf(5)/ctx.mpf(4)) + 990*lam*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))) - 440*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))
+
+
+def slope_length(ctx, R_drum, l_fill):
+    """§2.2 L = 2√(R² - l²)."""
+    return 2*ctx.sqrt(R_drum**2 - l_fill**2)
+
+
+def scale_H(ctx, L, D, chi, g, theta_c):
+    """(2.29) depth scale H."""
+    return ctx.sqrt(D)*ctx.sqrt(L)*ctx.sqrt(chi)*ctx.sqrt(ctx.cos(theta_c))
+
+
+def scale_T(ctx, L, D, chi, g, theta_c):
+    """(2.30) time scale T."""
+    return L**(ctx.mpf(3)/ctx.mpf(4))*ctx.cos(theta_c)**(ctx.mpf(1)/ctx.mpf(4))/(D**(ctx.mpf(1)/ctx.mpf(4))*chi**(ctx.mpf(1)/ctx.mpf(4))*ctx.sqrt(g))
+
+
+def scale_U(ctx, L, D, chi, g, theta_c, Se):
+    """(2.31) velocity scale U."""
+    return L**(ctx.mpf(3)/ctx.mpf(4))*Se*ctx.sqrt(g)*ctx.cos(theta_c)**(ctx.mpf(5)/ctx.mpf(4))/(D**(ctx.mpf(1)/ctx.mpf(4))*chi**(ctx.mpf(1)/ctx.mpf(4)))
+
+
+def scale_Q(ctx, L, D, chi, g, theta_c, Se):
+    """(2.32) discharge scale U·H."""
+    return D**(ctx.mpf(1)/ctx.mpf(4))*L**(ctx.mpf(5)/ctx.mpf(4))*Se*chi**(ctx.mpf(1)/ctx.mpf(4))*ctx.sqrt(g)*ctx.cos(theta_c)**(ctx.mpf(7)/ctx.mpf(4))
+
+
+def scale_rate(ctx, L, D, chi, g, theta_c, Se):
+    """§2.2 dθ/dt per unit dS*/dt*."""
+    return D**(ctx.mpf(1)/ctx.mpf(4))*Se*chi**(ctx.mpf(1)/ctx.mpf(4))*ctx.sqrt(g)*ctx.cos(theta_c)**(ctx.mpf(7)/ctx.mpf(4))/L**(ctx.mpf(3)/ctx.mpf(4))
+
+
+def sf_of_angles(ctx, theta_f, theta_c, theta_e):
+    """(2.37) S_f* from θ_f, θ_c, θ_e."""
+    return (-ctx.tan(theta_c) + ctx.tan(theta_f))/(-ctx.tan(theta_c) + ctx.tan(theta_e))
+
+
+def Se_of_failure(ctx, theta_f, theta_c, Sf):
+    """(2.37) inverted: S_e = tan θ_e - tan θ_c."""
+    return (-ctx.tan(theta_c) + ctx.tan(theta_f))/Sf
+
+
+def theta_e_of_Se(ctx, theta_c, Se):
+    """§2.3 θ_e from S_e."""
+    return ctx.atan(Se + ctx.tan(theta_c))
+
+
+def theta_of_S(ctx, S, theta_c, Se):
+    """(2.22), (2.32d) θ at S*."""
+    return ctx.atan(S*Se + ctx.tan(theta_c))
+
+
+def rest_duration(ctx, theta_f, theta_a, Omega):
+    """(2.18) with q = 0: re-steepening time."""
+    return (-theta_a + theta_f)/Omega
+
+
+def neutral_angle(ctx, theta_a_bar, theta_f_bar, Theta_a):
+    """(5.4) neutral angle."""
+    return (Theta_a*theta_f_bar - theta_a_bar)/(Theta_a - 1)
+
+
+def Theta_e_of_master(ctx, theta_e_bar, theta_f_bar, theta_c):
+    """(5.6) erosion correlation from master-curve angles."""
+    return (-theta_c + theta_e_bar)/(-theta_c + theta_f_bar)
+
+
+def rate_group_e(ctx, Sf):
+    """(5.7) normalised by θ_e - θ_c."""
+    return -ctx.mpf(1)/ctx.mpf(2)*ctx.sqrt(ctx.pi)*(Sf - 1)*ctx.gamma(ctx.mpf(3)/ctx.mpf(8))/ctx.gamma(ctx.mpf(7)/ctx.mpf(8))
+
+
+def rate_group_f(ctx, Sf):
+    """(5.7) normalised by θ_f - θ_c (corrected)."""
+    return -ctx.mpf(1)/ctx.mpf(2)*ctx.sqrt(ctx.pi)*(Sf - 1)*ctx.gamma(ctx.mpf(3)/ctx.mpf(8))/(Sf*ctx.gamma(ctx.mpf(7)/ctx.mpf(8)))
+
+
+def rate_group_printed(ctx, Sf):
+    """(5.7) as printed."""
+    return -ctx.mpf(1)/ctx.mpf(2)*ctx.sqrt(ctx.pi)*(Sf - 1)*ctx.gamma(ctx.mpf(3)/ctx.mpf(8))/ctx.gamma(ctx.mpf(7)/ctx.mpf(8))

@@ -1,0 +1,58 @@
+"""Table 1 of the paper: the first roots λ_n and coefficients C_n of the bypass series.
+
+Command: ``python -m papers.table1 [--out DIR] [--dps D]`` (default ``out/``, 20 digits);
+runtime about 5 s.  Writes ``table1.csv`` and ``table1.md`` with our value, our value
+rounded as printed, the printed value and the difference.  Roots and coefficients have
+no shortcut to reproduce, so there is a single (exact) mode.
+"""
+
+import argparse
+
+import mpmath
+
+from eigen import find_roots
+from series.projection import project
+
+from .compare import entry, write
+from .printed import SF, TABLE1
+
+
+def computed(sf, dps):
+    """λ_1..λ_3 and C_1..C_3 for one S_f* (λ_1 = α + iβ first when complex)."""
+    modes = project(find_roots(sf, 3, dps=dps))
+    values = {}
+    for i in range(3):
+        values[f"lambda{i + 1}"] = modes.lam[i]
+        values[f"C{i + 1}"] = modes.C[i]
+    return values
+
+
+def entries(dps=20):
+    out = []
+    for sf in SF:
+        values = computed(sf, dps)
+        for quantity, printed in TABLE1[sf].items():
+            z = values[quantity]
+            if isinstance(printed, tuple):
+                out.append(entry("1", sf, f"Re {quantity}", "exact", mpmath.re(z), printed[0]))
+                out.append(entry("1", sf, f"|Im {quantity}|", "exact", abs(mpmath.im(z)),
+                                 printed[1]))
+            else:
+                out.append(entry("1", sf, quantity, "exact", mpmath.re(z), printed))
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="out")
+    parser.add_argument("--dps", type=int, default=20)
+    args = parser.parse_args(argv)
+    rows = entries(args.dps)
+    path = write(rows, args.out, "table1", "Table 1: roots and coefficients")
+    bad = [e for e in rows if not e.agrees]
+    print(f"wrote {path}: {len(rows) - len(bad)}/{len(rows)} entries agree to the printed digits")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

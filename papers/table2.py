@@ -1,0 +1,44 @@
+"""Table 2 of the paper: solution properties t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a*.
+
+Command: ``python -m papers.table2 [--out DIR] [--dps D]`` (default ``out/``, 15 digits);
+runtime about 2 minutes.  Each row is computed in both modes: ``exact`` (first zero of
+the full series, converged modes) and ``paper`` (the shortcuts of :mod:`series.paper`).
+"""
+
+import argparse
+
+from series.avalanche import Avalanche
+
+from .compare import entry, write
+from .printed import SF, TABLE2, TABLE2_COLUMNS
+
+
+def entries(dps=15, modes=("exact", "paper")):
+    out = []
+    for mode in modes:
+        for sf in SF:
+            av = Avalanche(sf, dps=dps, mode=mode)
+            for quantity in TABLE2_COLUMNS:
+                est = getattr(av, quantity)
+                out.append(entry("2", sf, quantity, mode, None if est is None else est.value,
+                                 TABLE2[sf][quantity]))
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="out")
+    parser.add_argument("--dps", type=int, default=15)
+    args = parser.parse_args(argv)
+    rows = entries(args.dps)
+    path = write(rows, args.out, "table2", "Table 2: solution properties")
+    for mode in ("exact", "paper"):
+        sub = [e for e in rows if e.mode == mode]
+        ok = sum(e.agrees for e in sub)
+        print(f"{mode}: {ok}/{len(sub)} entries agree to the printed digits")
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,63 @@
+"""Argument types and number formatting shared by the commands."""
+
+import json
+
+import mpmath
+
+from eigen.errors import InputError
+from eigen.validate import DPS_MAX, DPS_MIN
+
+
+def add_sf(parser):
+    parser.add_argument("--sf", required=True, help="failure slope S_f* (decimal string)")
+
+
+def add_dps(parser, default):
+    parser.add_argument("--dps", type=int, default=default,
+                        help=f"significant digits, {DPS_MIN}..{DPS_MAX} (default {default})")
+
+
+def parse_times(text):
+    """``"0.3,1,2"`` -> list of decimal strings; an InputError for anything else."""
+    items = [item.strip() for item in text.split(",") if item.strip()]
+    for item in items:
+        try:
+            value = mpmath.mpf(item)
+        except (ValueError, TypeError) as exc:
+            raise InputError(f"--at: {item!r} is not a number") from exc
+        if not mpmath.isfinite(value):
+            raise InputError(f"--at: {item!r} is not finite")
+    if not items:
+        raise InputError("--at needs at least one time")
+    return items
+
+
+def num(value, dps):
+    """A real number as a decimal string with ``dps`` significant digits."""
+    if value is None:
+        return None
+    if value == mpmath.inf:
+        return "inf"
+    return mpmath.nstr(mpmath.re(value), dps)
+
+
+def cnum(value, dps):
+    return {"re": num(mpmath.re(value), dps), "im": num(mpmath.im(value), dps)}
+
+
+def err(estimate):
+    return None if estimate is None else mpmath.nstr(estimate.error, 3)
+
+
+def emit(obj):
+    print(json.dumps(obj, indent=1))
+
+
+def table(rows, header):
+    """A plain aligned text table."""
+    rows = [[("" if c is None else str(c)) for c in r] for r in rows]
+    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h)
+              for i, h in enumerate(header)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths))]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
+    print("\n".join(lines))

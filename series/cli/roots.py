@@ -1,0 +1,42 @@
+"""``slump roots``: the first N roots λ_n with C_n and C'_n."""
+
+import mpmath
+
+from eigen import find_roots
+from series.projection import project
+
+from .common import add_dps, add_sf, cnum, emit, num, table
+
+NAME = "roots"
+HELP = "first N roots of K(λ) = 0 (3.25) with the coefficients C_n, C'_n"
+
+
+def add_arguments(parser):
+    add_sf(parser)
+    parser.add_argument("--n", type=int, default=3, help="number of roots (default 3)")
+    add_dps(parser, 20)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def run(args):
+    rs = find_roots(args.sf, args.n, dps=args.dps)
+    modes = project(rs)
+    d = args.dps
+    rows = []
+    for root, C, Cp, Ce in zip(rs.roots, modes.C, modes.Cprime, modes.C_error):
+        rows.append({"n": root.n, "lambda": cnum(root.value, d), "C": cnum(C, d),
+                     "Cprime": cnum(Cp, d),
+                     "error": mpmath.nstr(max(root.error, Ce), 3)})
+    if args.json:
+        emit({"sf": num(rs.sf, d), "dps": d, "he": num(rs.h, d), "roots": rows})
+    else:
+        print(f"S_f* = {num(rs.sf, d)}   h_e* = {num(rs.h, d)}   "
+              f"({rs.count} roots counted inside |λ - {mpmath.nstr(rs.centre, 4)}| < "
+              f"{mpmath.nstr(rs.radius, 4)})")
+        table([[r["n"], _c(r["lambda"]), _c(r["C"]), _c(r["Cprime"]), r["error"]] for r in rows],
+              ["n", "lambda", "C", "C'", "error"])
+    return 0
+
+
+def _c(z):
+    return z["re"] if z["im"] in ("0.0", None) else f"{z['re']} {'' if z['im'][0] == '-' else '+'}{z['im']}i"

@@ -1,0 +1,49 @@
+"""The shortcuts behind the paper's Table 2 (``mode="paper"``).
+
+Evidence (see the README's reproduction section): with the exact first zero of
+γ* the Table 2 entries t_d*, S_d*, q_d*, φ, ψ for S_f* = 3.8 and 4.6 are off in the
+second or third digit.  The two-term estimate (3.30),
+``t_d* ≈ t_e* + atan(-A/B)/β`` with C'_1 = A + iB the coefficient of λ_1 = α + iβ,
+reproduces every printed t_d*; sampling S_d*, q_d* and u_d* (hence φ, ψ) with the
+same two terms (3.29) — not the N = 8 of (3.23) — reproduces the printed S_d*, q_d*,
+φ and ψ, whereas N = 3 or 8 does not (S_f* = 4.6: ψ = 3.43 with N ≥ 3, 3.29 printed,
+3.291 with N = 2).
+"""
+
+import mpmath
+
+from eigen.errors import CheckFailed
+
+from . import onset as onset_search
+from .bypass import Series
+from .estimate import Estimate
+
+#: modes used for the onset estimate and for sampling S_d*, q_d*, u_d*.
+PAPER_MODES = 2
+
+
+def two_term_onset(modes):
+    """τ_d from (3.30): the first positive zero of the λ_1, λ_2 pair of (3.29)."""
+    lam1, P1 = modes.lam[0], modes.Cprime[0]
+    alpha, beta = mpmath.re(lam1), mpmath.im(lam1)
+    if beta == 0:
+        return None
+    A, B = mpmath.re(P1), mpmath.im(P1)
+    tau = mpmath.atan(-A / B) / beta
+    if tau <= 0:
+        tau += mpmath.pi / beta
+    del alpha
+    return tau
+
+
+def paper_onset(av):
+    """The onset the paper used: (3.30) on the λ_1, λ_2 pair; no zero when λ_1 is real."""
+    with mpmath.workdps(av.dps + 10):
+        s = Series(av.modes(PAPER_MODES), truncated=True)
+        tau = two_term_onset(s.modes)
+        if tau is None:
+            return onset_search.Onset(None, 0, PAPER_MODES)
+        if tau <= 0:
+            raise CheckFailed("(3.30) gives no positive onset time")
+        return onset_search.Onset(Estimate(tau, abs(tau) * mpmath.mpf(10) ** (-av.dps)), 0,
+                                  PAPER_MODES)
