@@ -1,40 +1,45 @@
-"""The first N roots of the bypass root condition, counted and certified numerically.
+"""The first N roots of the bypass root condition, counted and checked.
 
-Algorithm (``find_roots``):
+Layout.  The zeros of the inertia term λF_{2/3}(-aλ) of E are λ = 0 and
+λ(j_k) = (3 j_k/4)² h^{-3/2}, j_k the zeros of J_{-1/3}.  Circles |λ| = λ(m_k) through
+the midpoints m_k = (j_k + j_{k+1})/2 are where the slope term is smallest relative
+to the inertia term; there the ratio decays like (10/9)μ/z², z = aλ, μ = (8/9)(S_f*-1)².
 
-1. *Real roots.*  E is real on the real axis, negative for λ ≤ 0 (every term of
-   the 0F1 series is positive there and E(0) = -(16/5)h^{5/2}), so real roots are
-   positive.  They are bracketed by sign changes on a grid uniform in
-   κ = (4/3) λ^{1/2} h^{3/4}, eight points per π (the asymptotic root spacing).
-2. *Count.*  The argument principle on a circle through -X/4 and X, X midway
-   between the last two brackets, gives the number of roots inside from the
-   trapezoidal rule for (1/2πi)∮ E'/E dλ, which must come out as an integer
-   (M doubled until it does).  The moments ∮ λ^k E'/E dλ minus the real roots'
-   contribution give the remaining (complex or unresolved) roots as the zeros
-   of a small polynomial; these seeds are refined by Newton.
-3. *Nothing outside.*  On the circle the slope term of E is checked to be
-   smaller than the inertia term; by Rouché's theorem the count inside then
-   equals that of λF_{2/3}(-aλ), whose zeros are real, and since the ratio of the
-   two terms decays like 1/λ² the roots beyond the circle are real and lie to
-   the right of X.
-4. *Checks.*  Every root is polished by Newton at ``dps + 10`` digits; its error
-   estimate is |E/E'| evaluated at ``dps + 20`` digits (a second precision); no
-   two roots may coincide.  A root whose estimate exceeds 10^-dps |λ| raises
-   :class:`~eigen.errors.CheckFailed`.
+1. *Core.*  On the first midpoint circle with k ≥ max(n, 3) where the ratio of the
+   two terms of E is below 1/2 (checked by sampling), Rouché's theorem fixes the
+   number of roots inside to 1 + k; the argument principle (trapezoidal rule in
+   float64, doubled until the count is an integer) must give the same number.
+   Real roots inside are bracketed by sign changes of E (real on the real axis,
+   negative for λ ≤ 0); the moments ∮ λ^p E'/E dλ minus the real roots' share give
+   the remaining (complex or unresolved) roots as the zeros of a small polynomial.
+2. *Annuli.*  Beyond the core, the same ratio check on each further midpoint circle
+   puts exactly one root in each annulus; by conjugate symmetry it is real, and it
+   is bracketed by the two midpoints on the positive axis.
+3. *Polish and check.*  Float64 seeds are refined by Newton at ``dps + 10`` digits;
+   the error estimate is |E/E'| at ``dps + 20`` digits (a second precision); a root
+   whose estimate exceeds 10^-dps |λ| raises :class:`~eigen.errors.CheckFailed`, as do
+   coincident roots or a count that does not close.
 """
 
 from dataclasses import dataclass
 
 import mpmath
+import numpy as np
+import scipy.optimize as so
+import scipy.special as sc
 
 from symbolic import generated as gen
 
 from .errors import CheckFailed
+from .float64 import FLOAT64
 from .kfunc import KFunction
 from .validate import check_count, check_dps, check_sf
 
 GUARD = 10
 _MAX_NEWTON = 60
+_ROUCHE_LIMIT = 0.5
+_CIRCLE_POINTS = 512
+_CORE_MIN = 3
 
 
 @dataclass(frozen=True)
@@ -56,10 +61,11 @@ class Root:
 class RootSet:
     """The first N roots for one S_f*, with the evidence that none is missing.
 
-    ``count`` is the argument-principle count inside the circle of centre
-    ``centre`` and radius ``radius``; ``rouche_ratio`` is the largest ratio of
-    slope to inertia term of E on that circle (< 1 proves the count is complete
-    beyond it, see the module docstring).  ``evaluations`` counts E evaluations.
+    ``count`` roots lie inside the core circle |λ - centre| < radius (argument
+    principle, equal to the Rouché count); ``rouche_ratio`` is the largest ratio of
+    slope to inertia term of E on the core and annulus circles used (< 1/2).
+    ``evaluations`` counts E evaluations at working precision (float64 samples are
+    counted separately in ``float_evaluations``).
     """
 
     sf: mpmath.mpf
@@ -69,9 +75,10 @@ class RootSet:
     count: int
     centre: mpmath.mpf
     radius: mpmath.mpf
-    rouche_ratio: mpmath.mpf
+    rouche_ratio: float
     evaluations: int
     derivative_evaluations: int
+    float_evaluations: int = 0
 
     def values(self):
         return [r.value for r in self.roots]
@@ -82,25 +89,101 @@ def kappa_to_lambda(kappa, h):
     return (3 * kappa / 4) ** 2 / h ** (mpmath.mpf(3) / 2)
 
 
-def _real_brackets(kf, needed, kappa_from=0):
-    """Sign-change brackets of E on the positive real axis, at least ``needed`` of them."""
-    step = mpmath.pi / 8
-    brackets, kappa = [], mpmath.mpf(kappa_from) + step / 2
-    lam_prev = kappa_to_lambda(kappa - step / 2, kf.h) if kappa_from else mpmath.mpf(0)
-    val_prev = kf.E(lam_prev) if kappa_from else -gen.E_slope(mpmath.mp, 0, kf.h)
-    while len(brackets) < needed:
-        lam = kappa_to_lambda(kappa, kf.h)
-        val = kf.E(lam)
-        if mpmath.sign(val) != mpmath.sign(val_prev):
-            brackets.append((lam_prev, lam))
-        lam_prev, val_prev = lam, val
-        kappa += step
-    return brackets, kappa
+def bessel_zeros(count):
+    """The first ``count`` zeros of J_{-1/3} (McMahon start, Newton in float64)."""
+    k = np.arange(1, count + 1)
+    beta = (k - 5 / 12) * np.pi
+    x = beta + 5 / (72 * beta)
+    nu = -1 / 3
+    for _ in range(8):
+        x = x - sc.jv(nu, x) / (0.5 * (sc.jv(nu - 1, x) - sc.jv(nu + 1, x)))
+    return x
+
+
+class _Layout:
+    """Float64 geometry of the search: Bessel zeros, midpoints and ratio checks."""
+
+    def __init__(self, h):
+        self.h = float(h)
+        self.samples = 0
+        self.zeros = bessel_zeros(64)
+
+    def lam(self, kappa):
+        return (0.75 * kappa) ** 2 / self.h**1.5
+
+    def midpoint(self, k):
+        """λ on the positive axis between the k-th and (k+1)-th zeros of J_{-1/3}."""
+        while k + 1 >= len(self.zeros):
+            self.zeros = bessel_zeros(2 * len(self.zeros))
+        return self.lam(0.5 * (self.zeros[k - 1] + self.zeros[k]))
+
+    def circle(self, radius, points=_CIRCLE_POINTS):
+        return radius * np.exp(2j * np.pi * (np.arange(points) + 0.5) / points)
+
+    def ratio(self, radius):
+        """max |slope term| / |inertia term| of E on |λ| = radius (float64 samples)."""
+        lam = self.circle(radius)
+        self.samples += lam.size
+        with np.errstate(all="ignore"):
+            r = np.abs(gen.E_slope(FLOAT64, lam, self.h)) / np.abs(gen.E_inertia(FLOAT64, lam,
+                                                                                 self.h))
+        return float(np.max(r)) if np.all(np.isfinite(r)) else np.inf
+
+
+def _core_size(layout, n):
+    """Smallest k ≥ max(n, 3) (capped at 12 + the Rouché onset) with a safe ratio."""
+    k = max(min(n, 12), _CORE_MIN)
+    while layout.ratio(layout.midpoint(k)) >= _ROUCHE_LIMIT:
+        k += 1
+        if k > 4000:
+            raise CheckFailed("no Rouché circle below the 4000th Bessel zero: S_f* too large")
+    return k
+
+
+def _moments(layout, radius, pmax):
+    """(1/2πi)∮ λ^p E'/E dλ on |λ| = radius, p = 0..pmax, M doubled until stable."""
+    points, previous = 256, None
+    while points <= 2**16:
+        lam = layout.circle(radius, points)
+        layout.samples += 2 * lam.size
+        g = gen.dE(FLOAT64, lam, layout.h) / gen.E(FLOAT64, lam, layout.h) * lam / points
+        current = np.array([np.sum(g * lam**p) for p in range(pmax + 1)])
+        if previous is not None:
+            scale = np.maximum(1, np.abs(current))
+            if np.all(np.abs(current - previous) / scale < 1e-9) and np.all(np.isfinite(current)):
+                return current
+        previous, points = current, 2 * points
+    raise CheckFailed("argument-principle moments did not converge in float64")
+
+
+def _real_brackets(layout, lam_max):
+    """Sign-change brackets of E on (0, lam_max) on a grid of π/16 in κ."""
+    kappa_max = 4 * np.sqrt(lam_max) * layout.h**0.75 / 3
+    kappa = np.linspace(0, kappa_max, max(64, int(16 * kappa_max / np.pi) + 2))
+    lam = layout.lam(kappa)
+    layout.samples += lam.size
+    val = gen.E(FLOAT64, lam, layout.h)
+    idx = np.nonzero(np.sign(val[1:]) != np.sign(val[:-1]))[0]
+    return [(lam[i], lam[i + 1]) for i in idx]
+
+
+def _polynomial_seeds(moments, known, m):
+    """Zeros of the monic degree-m polynomial with the deflated power sums."""
+    power = [moments[p] - sum(r**p for r in known) for p in range(m + 1)]
+    e = [1.0 + 0j]
+    for k in range(1, m + 1):
+        e.append(sum((-1) ** (i - 1) * e[k - i] * power[i] for i in range(1, k + 1)) / k)
+    return list(np.roots([(-1) ** k * e[k] for k in range(m + 1)]))
+
+
+def _float_newton(h, z, steps=6):
+    for _ in range(steps):
+        z = z - gen.E(FLOAT64, z, h) / gen.dE(FLOAT64, z, h)
+    return z
 
 
 def _newton(kf, z, tol):
-    """Newton's method on E from ``z``; returns (root, last step, steps)."""
-    step = mpmath.inf
+    """Newton's method on E at the current precision; returns (root, last step, steps)."""
     for i in range(1, _MAX_NEWTON + 1):
         step = kf.E(z) / kf.dE(z)
         z -= step
@@ -110,69 +193,77 @@ def _newton(kf, z, tol):
                       "raise dps or report the case")
 
 
-def _refine_real(kf, lo, hi, tol):
-    """A real root in the bracket [lo, hi]: Illinois steps, then Newton polish."""
-    z = mpmath.findroot(kf.E, (lo, hi), solver="illinois", tol=tol**2 * max(1, hi) ** 2,
-                        maxsteps=200)
-    return _newton(kf, mpmath.re(z), tol)
+def _core_seeds(layout, k_core):
+    """Float64 approximations of the 1 + k_core roots inside the core circle."""
+    radius = layout.midpoint(k_core)
+    expected = 1 + k_core
+    brackets = _real_brackets(layout, radius)
+    real = [so.brentq(lambda x: gen.E(FLOAT64, x, layout.h), a, b, xtol=1e-300, rtol=1e-15)
+            for a, b in brackets]
+    m = expected - len(real)
+    if m < 0 or m % 2:
+        raise CheckFailed(f"{len(real)} real brackets inside a circle holding {expected} roots")
+    moments = _moments(layout, radius, max(m, 1))
+    count = moments[0].real
+    if abs(count - expected) > 1e-6:
+        raise CheckFailed(f"argument principle counts {count:.6f} roots where Rouché "
+                          f"gives {expected}")
+    seeds = [complex(x) for x in real]
+    if m:
+        if m > 8:
+            raise CheckFailed(f"{m} non-real roots in the core: beyond this solver's design")
+        for z in _polynomial_seeds(moments, real, m):
+            seeds.append(complex(_float_newton(layout.h, z)))
+    return seeds, radius, expected
 
 
-def _moments(kf, centre, radius, m_points, kmax):
-    """Trapezoidal sums of (1/2πi)∮ λ^k E'/E dλ, k = 0..kmax, at m_points nodes."""
-    sums = [mpmath.mpc(0)] * (kmax + 1)
-    for j in range(m_points):
-        lam = centre + radius * mpmath.expjpi(mpmath.mpf(2 * j) / m_points)
-        g = kf.dE(lam) / kf.E(lam) * (lam - centre) / m_points
-        for k in range(kmax + 1):
-            sums[k] += g * lam**k
-    return sums
+def _annulus_seeds(layout, k_core, n_more):
+    """One real root per annulus between consecutive midpoint circles."""
+    seeds, worst = [], 0.0
+    for k in range(k_core + 1, k_core + 1 + n_more):
+        worst = max(worst, layout.ratio(layout.midpoint(k)))
+        if worst >= _ROUCHE_LIMIT:
+            raise CheckFailed(f"Rouché check failed on annulus {k}")
+        lo, hi = layout.midpoint(k - 1), layout.midpoint(k)
+        seeds.append(complex(so.brentq(lambda x: gen.E(FLOAT64, x, layout.h), lo, hi,
+                                       xtol=1e-300, rtol=1e-15)))
+    return seeds, worst
 
 
-def _count_and_moments(kf, centre, radius, kmax=4):
-    """Integer root count and moments inside the circle, M doubled until converged."""
-    m_points = 128
-    previous = _moments(kf, centre, radius, m_points, kmax)
-    while m_points <= 8192:
-        m_points *= 2
-        current = _moments(kf, centre, radius, m_points, kmax)
-        count = mpmath.re(current[0])
-        drift = max(abs(c - p) / max(1, abs(c)) for c, p in zip(current, previous))
-        if abs(count - mpmath.nint(count)) < mpmath.mpf("1e-8") and drift < mpmath.mpf("1e-8"):
-            return int(mpmath.nint(count)), current
-        previous = current
-    raise CheckFailed("argument-principle count did not converge to an integer")
+def _deflated_newton(kf, z, known, tol):
+    """Newton on E(λ)/(λ - r) for a second real root near a known one ``r``."""
+    for i in range(1, _MAX_NEWTON + 1):
+        ratio = kf.dE(z) / kf.E(z) - 1 / (z - known)
+        step = 1 / ratio
+        z -= step
+        if abs(step) <= tol * max(1, abs(z)):
+            return z, abs(step), i
+    raise CheckFailed("deflated Newton for a near-double real root did not converge")
 
 
-def _rouche_ratio(kf, centre, radius, m_points=256):
-    ctx = mpmath.mp
-    worst = mpmath.mpf(0)
-    for j in range(m_points):
-        lam = centre + radius * mpmath.expjpi(mpmath.mpf(2 * j) / m_points)
-        worst = max(worst, abs(gen.E_slope(ctx, lam, kf.h)) / abs(gen.E_inertia(ctx, lam, kf.h)))
-    return worst
+def _polish(kf, seeds, tol):
+    """Newton at working precision; real seeds stay real, complex ones come in pairs.
 
-
-def _seeds_from_moments(moments, known, count):
-    """Zeros of the monic polynomial whose power sums are the deflated moments."""
-    m = count - len(known)
-    if m == 0:
-        return []
-    if m < 0 or m > len(moments) - 1:
-        raise CheckFailed(f"root bookkeeping failed: {count} roots counted, "
-                          f"{len(known)} real roots bracketed")
-    power = [moments[k] - sum(r**k for r in known) for k in range(m + 1)]
-    # Newton's identities: e_k from the power sums p_1..p_m.
-    e = [mpmath.mpc(1)]
-    for k in range(1, m + 1):
-        e.append(sum((-1) ** (i - 1) * e[k - i] * power[i] for i in range(1, k + 1)) / k)
-    coeffs = [(-1) ** k * e[k] for k in range(m + 1)]
-    return list(mpmath.polyroots(coeffs, maxsteps=200, extraprec=60))
-
-
-def _error_estimate(kf, z, dps):
-    """|E/E'| at a second, higher precision: the distance to the true root."""
-    with mpmath.workdps(dps + 2 * GUARD):
-        return abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
+    A complex seed whose Newton limit is real marks a pair that has already met
+    the real axis (just below critical damping): its partner is the second real
+    root, found by Newton deflated by the first.
+    """
+    out = []
+    for s in seeds:
+        if s.imag < 0:
+            continue
+        if s.imag == 0:
+            out.append(_newton(kf, mpmath.mpf(s.real), tol))
+            continue
+        z, step, steps = _newton(kf, mpmath.mpc(s), tol)
+        if abs(mpmath.im(z)) > tol * abs(z) * 100:
+            out += [(z, step, steps), (mpmath.conj(z), step, steps)]
+            continue
+        first = _newton(kf, mpmath.re(z), tol)
+        offset = max(abs(s.imag), abs(s.real - float(first[0])), 1e-8 * abs(s.real))
+        start = first[0] + (offset if s.real >= float(first[0]) else -offset)
+        out += [first, _deflated_newton(kf, mpmath.mpf(start), first[0], tol)]
+    return out
 
 
 def find_roots(sf, n, dps=30):
@@ -189,49 +280,40 @@ def find_roots(sf, n, dps=30):
         if sf <= 1:
             raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
         kf = KFunction(gen.he(mpmath.mp, sf))
+        layout = _Layout(kf.h)
+        k_core = _core_size(layout, n)
+        seeds, radius, count = _core_seeds(layout, k_core)
+        core_seeds = len(seeds)
+        ratio = layout.ratio(radius)
+        if n > count:
+            more, worst = _annulus_seeds(layout, k_core, n - count)
+            seeds += more
+            ratio = max(ratio, worst)
         tol = mpmath.mpf(10) ** (-(dps + GUARD - 3))
-        needed = n + 1
-        while True:
-            with mpmath.workdps(20):
-                brackets, kappa_end = _real_brackets(kf, needed + 1)
-            x_right = (brackets[-2][1] + brackets[-1][0]) / 2
-            centre, radius = 3 * x_right / 8, 5 * x_right / 8
-            with mpmath.workdps(20):
-                ratio = _rouche_ratio(kf, centre, radius)
-                if ratio >= mpmath.mpf("0.5"):
-                    needed += 4
-                    continue
-                count, moments = _count_and_moments(kf, centre, radius)
-            inside = brackets[:-1]
-            found = [_refine_real(kf, lo, hi, tol) for lo, hi in inside]
-            with mpmath.workdps(30):
-                seeds = _seeds_from_moments(moments, [z for z, _, _ in found], count)
-            for seed in seeds:
-                if mpmath.im(seed) < 0:
-                    continue
-                z, step, steps = _newton(kf, mpmath.mpc(seed), tol)
-                if abs(mpmath.im(z)) <= tol * abs(z):
-                    found.append((mpmath.re(z), step, steps))
-                else:
-                    conj_z = mpmath.conj(z)
-                    found += [(z, step, steps), (conj_z, step, steps)]
-            if len(found) != count:
-                raise CheckFailed(f"found {len(found)} roots where the argument principle "
-                                  f"counts {count}")
-            if len(found) > n and mpmath.re(sorted(found, key=_order)[n - 1][0]) < x_right:
-                break
-            needed += 4
-        found.sort(key=_order)
+        found = sorted(_polish(kf, seeds[:core_seeds], tol) + _polish(kf, seeds[core_seeds:], tol),
+                       key=_order)
+        inside = sum(1 for z, _, _ in found if abs(z) < radius)
+        if inside != count:
+            raise CheckFailed(f"{inside} roots polished inside the core circle, {count} counted")
+        if len(found) < n:
+            raise CheckFailed(f"found {len(found)} roots, {n} requested")
         roots = _checked_roots(kf, found[:n], dps)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
-                       centre=centre, radius=radius, rouche_ratio=ratio,
+                       centre=mpmath.mpf(0), radius=mpmath.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
-                       derivative_evaluations=kf.derivative_evaluations)
+                       derivative_evaluations=kf.derivative_evaluations,
+                       float_evaluations=layout.samples)
 
 
 def _order(item):
     z = item[0]
     return (mpmath.re(z), -mpmath.im(z))
+
+
+def _error_estimate(kf, z, dps):
+    """|E/E'| at a second, higher precision: the distance to the true root."""
+    with mpmath.workdps(dps + 2 * GUARD):
+        return abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
 
 
 def _checked_roots(kf, found, dps):
@@ -246,5 +328,5 @@ def _checked_roots(kf, found, dps):
     for a, b in zip(roots, roots[1:]):
         if abs(a.value - b.value) <= 100 * (a.error + b.error):
             raise CheckFailed(f"roots {a.n} and {b.n} coincide to their error: "
-                              "near a double root; see the critical-damping API")
+                              "near a double root; see eigen.critical")
     return roots

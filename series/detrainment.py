@@ -9,9 +9,9 @@ The integration runs over s = ξ_d - ξ ∈ [0, L] with L chosen so that the
 neglected tail is below the target; the tail of t* is added from the local
 expansion ū*' → (3/5)S_a*, dt*/dξ ≈ ū*/ū*'.
 
-Integrators: mpmath's Taylor-series ``odefun`` at the working precision (dps > 15)
-or SciPy's DOP853 (dps ≤ 15); either way the result is computed twice (two
-precisions or two tolerances) and the difference is the error estimate.
+Integrators: Gragg–Bulirsch–Stoer extrapolation in mpmath (:mod:`series.ode`) at
+dps > 15, or SciPy's DOP853 at dps ≤ 15; either way the result is computed twice
+(two tolerances) and the difference is the error estimate.
 """
 
 from dataclasses import dataclass
@@ -24,6 +24,7 @@ from eigen.errors import CheckFailed
 from symbolic import generated as gen
 
 from .estimate import Estimate
+from .ode import integrate as integrate_ode
 
 _FLOAT_DPS = 15
 
@@ -81,8 +82,9 @@ def _solve_mpmath(start, digits):
     ctx = mpmath.mp
     length = _length(start, digits)
     w0 = start.he ** (ctx.mpf(3) / 2) / start.ubd
-    sol = ctx.odefun(_rhs(start, ctx), 0, [ctx.mpf(0), start.Sd, w0])
-    ta, Sa = _finish(start, length, sol(length))
+    sol = integrate_ode(_rhs(start, ctx), 0, [ctx.mpf(0), start.Sd, w0], length,
+                        ctx.mpf(10) ** (-digits))
+    ta, Sa = _finish(start, length, sol.ys[-1])
     return Trajectory(start, length, sol, ta, Sa)
 
 
@@ -126,10 +128,9 @@ def integrate(start, dps):
         coarse, fine = _solve_float(start, 1e-11), _solve_float(start, 1e-13)
         floor = mpmath.mpf(10) ** -13
     else:
-        with mpmath.workdps(dps + 3):
-            coarse = _solve_mpmath(start, dps + 3)
-        with mpmath.workdps(dps + 8):
-            fine = _solve_mpmath(start, dps + 8)
+        with mpmath.workdps(dps + 10):
+            coarse = _solve_mpmath(start, dps + 2)
+            fine = _solve_mpmath(start, dps + 5)
         floor = mpmath.mpf(10) ** (-dps - 3)
     ta = Estimate(fine.ta, abs(fine.ta - coarse.ta) + floor * abs(fine.ta))
     Sa = Estimate(fine.Sa, abs(fine.Sa - coarse.Sa) + floor * abs(fine.Sa))

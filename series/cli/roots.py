@@ -3,6 +3,7 @@
 import mpmath
 
 from eigen import find_roots
+from eigen.certify import certify_roots
 from series.projection import project
 
 from .common import add_dps, add_sf, cnum, emit, num, table
@@ -15,28 +16,37 @@ def add_arguments(parser):
     add_sf(parser)
     parser.add_argument("--n", type=int, default=3, help="number of roots (default 3)")
     add_dps(parser, 20)
+    parser.add_argument("--certify", action="store_true",
+                        help="add a certified radius per root (Arb ball arithmetic)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def run(args):
     rs = find_roots(args.sf, args.n, dps=args.dps)
     modes = project(rs)
+    radii = certify_roots(rs) if args.certify else None
     d = args.dps
     rows = []
-    for root, C, Cp, Ce in zip(rs.roots, modes.C, modes.Cprime, modes.C_error):
-        rows.append({"n": root.n, "lambda": cnum(root.value, d), "C": cnum(C, d),
-                     "Cprime": cnum(Cp, d),
-                     "error": mpmath.nstr(max(root.error, Ce), 3)})
+    for k, (root, C, Cp, Ce) in enumerate(zip(rs.roots, modes.C, modes.Cprime, modes.C_error)):
+        row = {"n": root.n, "lambda": cnum(root.value, d), "C": cnum(C, d),
+               "Cprime": cnum(Cp, d), "error": mpmath.nstr(max(root.error, Ce), 3)}
+        if radii is not None:
+            row["radius"] = mpmath.nstr(radii[k], 3)
+        rows.append(row)
     if args.json:
         emit({"sf": num(rs.sf, d), "dps": d, "he": num(rs.h, d), "roots": rows})
     else:
         print(f"S_f* = {num(rs.sf, d)}   h_e* = {num(rs.h, d)}   "
               f"({rs.count} roots counted inside |λ - {mpmath.nstr(rs.centre, 4)}| < "
               f"{mpmath.nstr(rs.radius, 4)})")
-        table([[r["n"], _c(r["lambda"]), _c(r["C"]), _c(r["Cprime"]), r["error"]] for r in rows],
-              ["n", "lambda", "C", "C'", "error"])
+        extra = ["radius"] if radii is not None else []
+        table([[r["n"], _c(r["lambda"]), _c(r["C"]), _c(r["Cprime"]), r["error"],
+                *(r[k] for k in extra)] for r in rows], ["n", "lambda", "C", "C'", "error", *extra])
     return 0
 
 
 def _c(z):
-    return z["re"] if z["im"] in ("0.0", None) else f"{z['re']} {'' if z['im'][0] == '-' else '+'}{z['im']}i"
+    if z["im"] in ("0.0", None):
+        return z["re"]
+    sign = "" if z["im"].startswith("-") else "+"
+    return f"{z['re']} {sign}{z['im']}i"

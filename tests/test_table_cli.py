@@ -1,0 +1,101 @@
+"""Root tables (eigen.table) and the ``slump table`` / ``slump critical`` commands.
+
+Expected values: the same table computed in one piece (one continuation run, in
+process) for the chunked/pooled and resumed runs; S_c to 20 digits from
+``find_critical(100)`` (see tests/test_critical.py) for ``slump critical``;
+Σ C_n ≈ 1 (paper §3.2, the initial condition S*(t_e*) = 1) as a sanity check.
+"""
+
+import concurrent.futures
+import json
+
+import mpmath
+import pytest
+
+from eigen.table import COLUMNS, TableSpec, build_table, compute_chunk, read_rows
+from series.cli import main
+
+VALUE_COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "C_re", "C_im", "Cprime_re", "Cprime_im")
+#: crosses S_c ≈ 1.4976 between the 2nd and 3rd point.
+SPEC = TableSpec("1.45", "1.57", 5, 2, 20)
+
+
+def _values(rows):
+    return [tuple(r[c] for c in VALUE_COLUMNS) for r in rows]
+
+
+@pytest.fixture(scope="module")
+def one_piece():
+    rows, _ = compute_chunk(SPEC.grid(), SPEC.n, SPEC.dps)
+    return rows
+
+
+def test_chunked_process_pool_equals_one_piece(tmp_path, one_piece):
+    """Chunks of 2 points on a 2-process pool give the same digits as one run."""
+    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
+        rows, _ = build_table(SPEC, tmp_path / "t.csv", executor=pool, chunk_size=2,
+                              progress=None)
+    assert _values(rows) == _values(one_piece)
+    assert len(rows) == SPEC.points * SPEC.n
+
+
+def test_resume_computes_only_missing_points(tmp_path, one_piece):
+    """A file holding the first two points is completed, not recomputed."""
+    out = tmp_path / "t.csv"
+    with out.open("w", encoding="utf-8") as f:
+        f.write(",".join(COLUMNS) + "\n")
+        for row in one_piece[:4]:
+            f.write(",".join(row[c] for c in COLUMNS) + "\n")
+    with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
+        rows, evaluations = build_table(SPEC, out, executor=pool, chunk_size=5, progress=None)
+    assert _values(rows) == _values(one_piece)
+    assert len(read_rows(out)) == len(one_piece)
+    _, full = compute_chunk(SPEC.grid()[2:], SPEC.n, SPEC.dps)
+    assert evaluations == full
+
+
+def test_coefficients_sum_to_one(one_piece):
+    """Σ_n C_n ≈ 1 (paper §3.2); two modes leave a remainder below 10^-3."""
+    for sf in SPEC.grid():
+        total = sum(mpmath.mpf(r["C_re"]) for r in one_piece if r["sf"] == sf)
+        assert abs(total - 1) < mpmath.mpf("1e-3")
+
+
+def test_cli_table_json_with_certify(tmp_path, capsys):
+    out = tmp_path / "t.json"
+    code = main(["table", "--sf-from", "1.6", "--sf-to", "1.7", "--points", "2", "--n", "2",
+                 "--dps", "15", "--certify", "--format", "json", "--out", str(out), "--quiet"])
+    assert code == 0
+    data = json.loads(out.read_text(encoding="utf-8"))
+    assert [r["n"] for r in data["rows"]] == ["1", "2", "1", "2"]
+    assert all(float(r["radius"]) < 1e-14 for r in data["rows"])
+    assert not (tmp_path / "t.json.partial.csv").exists()
+
+
+def test_cli_critical_json(capsys):
+    assert main(["critical", "--dps", "20", "--certify", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data) == {"dps", "sf_crit", "lambda_crit", "he_crit", "puiseux", "radius"}
+    assert data["sf_crit"] == "1.4976005746149367145"
+    assert len(data["puiseux"]) == 3 and float(data["radius"]) < 1e-20
+
+
+def test_cli_critical_without_certify_has_null_radius(capsys):
+    assert main(["critical", "--dps", "10", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["radius"] is None
+
+
+@pytest.mark.parametrize("argv", [
+    ["table", "--sf-from", "1.2", "--sf-to", "1.4", "--points", "0", "--out", "x.csv"],
+    ["table", "--sf-from", "0.5", "--sf-to", "1.4", "--points", "3", "--out", "x.csv"],
+    ["table", "--sf-from", "1.2", "--sf-to", "1.2", "--points", "3", "--out", "x.csv"],
+    ["table", "--sf-from", "1.2", "--sf-to", "1.4", "--points", "3", "--dps", "2",
+     "--out", "x.csv"],
+    ["critical", "--dps", "3"],
+])
+def test_cli_bad_input_exits_2_with_one_line(argv, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("slump: error:") and "\n" not in err
+    assert not (tmp_path / "x.csv").exists()
