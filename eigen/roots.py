@@ -183,12 +183,27 @@ def _float_newton(h, z, steps=6):
 
 
 def _newton(kf, z, tol):
-    """Newton's method on E at the current precision; returns (root, last step, steps)."""
-    for i in range(1, _MAX_NEWTON + 1):
-        step = kf.E(z) / kf.dE(z)
-        z -= step
-        if abs(step) <= tol * max(1, abs(z)):
-            return z, abs(step), i
+    """Newton's method on E with precision doubling from a float64-accurate seed.
+
+    Steps run at about 24, 48, 96, ... digits up to the working precision, so
+    only the last costs a full-precision evaluation.  A full-precision step of
+    relative size below sqrt(tol) leaves an error of order step² (quadratic
+    convergence); the caller confirms it with a second-precision evaluation.
+    Returns (root, last step, steps).
+    """
+    target = mpmath.mp.dps
+    digits, steps = 12, 0
+    while steps < _MAX_NEWTON:
+        digits = min(2 * digits, target)
+        with mpmath.workdps(digits):
+            step = kf.E(z) / kf.dE(z)
+            z = z - step
+        steps += 1
+        size = abs(step) / max(1, abs(z))
+        if digits == target and size**2 <= tol:
+            return +z, abs(step) ** 2 / max(1, abs(z)), steps
+        if digits < target and size > mpmath.mpf(10) ** (-digits // 2 + 2):
+            digits //= 2  # not yet in the quadratic regime: stay at this precision
     raise CheckFailed(f"Newton's method on K(λ) did not converge from {mpmath.nstr(z, 8)}: "
                       "raise dps or report the case")
 
@@ -233,7 +248,10 @@ def _annulus_seeds(layout, k_core, n_more):
 def _deflated_newton(kf, z, known, tol):
     """Newton on E(λ)/(λ - r) for a second real root near a known one ``r``."""
     for i in range(1, _MAX_NEWTON + 1):
-        ratio = kf.dE(z) / kf.E(z) - 1 / (z - known)
+        value = kf.E(z)
+        if value == 0:
+            return z, mpmath.mpf(0), i
+        ratio = kf.dE(z) / value - 1 / (z - known)
         step = 1 / ratio
         z -= step
         if abs(step) <= tol * max(1, abs(z)):
@@ -244,26 +262,33 @@ def _deflated_newton(kf, z, known, tol):
 def _polish(kf, seeds, tol):
     """Newton at working precision; real seeds stay real, complex ones come in pairs.
 
-    A complex seed whose Newton limit is real marks a pair that has already met
-    the real axis (just below critical damping): its partner is the second real
-    root, found by Newton deflated by the first.
+    Float64 seeds within 1e-7 of the real axis are real (the moments of a pair that
+    has met the axis, just below critical damping, give two nearly real seeds).
+    A seed whose Newton limit repeats an earlier root is re-polished by Newton
+    deflated by that root, which finds its close neighbour.
     """
     out = []
     for s in seeds:
-        if s.imag < 0:
-            continue
-        if s.imag == 0:
-            out.append(_newton(kf, mpmath.mpf(s.real), tol))
-            continue
-        z, step, steps = _newton(kf, mpmath.mpc(s), tol)
-        if abs(mpmath.im(z)) > tol * abs(z) * 100:
-            out += [(z, step, steps), (mpmath.conj(z), step, steps)]
-            continue
-        first = _newton(kf, mpmath.re(z), tol)
-        offset = max(abs(s.imag), abs(s.real - float(first[0])), 1e-8 * abs(s.real))
-        start = first[0] + (offset if s.real >= float(first[0]) else -offset)
-        out += [first, _deflated_newton(kf, mpmath.mpf(start), first[0], tol)]
+        if abs(s.imag) <= 1e-7 * max(1.0, abs(s)):
+            out.append(_distinct(kf, mpmath.mpf(s.real), out, tol))
+        elif s.imag > 0:
+            z, step, steps = _newton(kf, mpmath.mpc(s), tol)
+            if abs(mpmath.im(z)) > tol * abs(z) * 100:
+                out += [(z, step, steps), (mpmath.conj(z), step, steps)]
+            else:
+                out.append(_distinct(kf, mpmath.re(z), out, tol))
+                out.append(_distinct(kf, mpmath.re(z), out, tol))
     return out
+
+
+def _distinct(kf, start, found, tol):
+    """A real root from ``start`` that is not already in ``found``."""
+    root = _newton(kf, start, tol)
+    for known, _, _ in found:
+        if abs(root[0] - known) <= mpmath.sqrt(tol) * max(1, abs(known)):
+            offset = max(abs(start - known), abs(known) * mpmath.mpf(10) ** -8)
+            return _deflated_newton(kf, known + offset, known, tol)
+    return root
 
 
 def find_roots(sf, n, dps=30):
@@ -279,7 +304,8 @@ def find_roots(sf, n, dps=30):
         sf = check_sf(sf, dps)
         if sf <= 1:
             raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
-        kf = KFunction(gen.he(mpmath.mp, sf))
+        with mpmath.workdps(dps + 2 * GUARD):  # h exact to the check's precision
+            kf = KFunction(gen.he(mpmath.mp, sf))
         layout = _Layout(kf.h)
         k_core = _core_size(layout, n)
         seeds, radius, count = _core_seeds(layout, k_core)
