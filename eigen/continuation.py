@@ -33,11 +33,11 @@ Algorithm (:func:`track`), on a grid of S_f* values that the steps land on exact
   ``dps + 2·GUARD`` digits (a second precision) and must be accurate to 10^{-dps}.
 """
 
-import cmath
 import math
 from dataclasses import dataclass
 
 import mpmath
+import numpy as np
 
 from symbolic import generated as gen
 
@@ -52,10 +52,11 @@ GUARD = 10
 #: highest order of the polynomial predictor.
 MAX_ORDER = 5
 _MAX_CORRECTOR = 8
-#: the step control aims at a relative predictor error 10^{-(dps+GUARD)/TARGET_SHARE}
-#: (about three Newton iterations), but not below TARGET_FLOOR.
-TARGET_SHARE = 6
-TARGET_FLOOR = mpmath.mpf("1e-7")
+#: relative predictor error aimed at by the step control, at every dps (the corrector
+#: of order TAYLOR_DEGREE + 1 turns 10 digits into 50, 250, 1250 in three iterations).
+PREDICTOR_TARGET = mpmath.mpf("1e-10")
+#: digits of the double root used for the predictor (more only next to S_c).
+CRITICAL_DPS = 40
 #: grid points closer than this to S_c are not used for a cold start.
 _COLD_MARGIN = mpmath.mpf("0.01")
 _MIN_STEP = mpmath.mpf("1e-12")
@@ -174,19 +175,90 @@ def _predict(cp, history, sf):
     return lams, len(recent) - 1
 
 
-def _newton_constant(lams, k):
-    """q ≈ |E''/(2E')| at λ_k from the Hadamard product over the known roots."""
-    return sum(1 / abs(lams[k] - lam) for j, lam in enumerate(lams) if j != k)
+#: degree K of the local Taylor polynomial solved by the corrector (order K + 1).
+TAYLOR_DEGREE = 4
+#: digits carried by the roots that only serve the guard (labels n+1 … m).
+GUARD_ROOT_DPS = 30
+_POLY_NEWTON = 60
 
 
-def _correct(kf, z, q, tol):
-    """Newton on E from ``z``; returns (root, iterations) or (None, iterations)."""
+def taylor_coefficients(z, h, degree):
+    """E^{(k)}(z)/k!, k = 0 … ``degree``, at the current precision, from two 0F1 values.
+
+    With F_j = 0F1(; 2/3 + j; −a z), a = 4h^{3/2}/9, E = z F_0 − (16/5)h^{5/2} F_2
+    (:mod:`eigen.kfunc`) and d/dλ F(b; −aλ) = −a F(b + 1)/b, so that
+    E^{(k)}/k! = z g_k + g_{k−1} − (16/5)h^{5/2} γ_k with g_k = (−a)^k F_k/((2/3)_k k!),
+    γ_k = (−a)^k F_{k+2}/((8/3)_k k!).  Only F_{J−1}, F_J (J = degree + 2) come from
+    mpmath.hyp0f1; the rest follow from the contiguous relation
+    F_j = F_{j+1} + x F_{j+2}/(b_j b_{j+1}), x = −a z, run downwards (the direction
+    in which 0F1(; b; x) ∝ J_{b−1} is the minimal solution, hence stable).
+    """
+    a = 4 * h ** (mpmath.mpf(3) / 2) / 9
+    x, c = -a * z, 16 * h ** (mpmath.mpf(5) / 2) / 5
+    top = degree + 2
+    b = [mpmath.mpf(2) / 3 + j for j in range(top + 1)]
+    F = [None] * (top + 1)
+    F[top], F[top - 1] = mpmath.hyp0f1(b[top], x), mpmath.hyp0f1(b[top - 1], x)
+    for j in range(top - 2, -1, -1):
+        F[j] = F[j + 1] + x * F[j + 2] / (b[j] * b[j + 1])
+    g, gamma, f, phi = [F[0]], [F[2]], mpmath.mpf(1), mpmath.mpf(1)
+    for k in range(1, degree + 1):
+        f, phi = f * (-a) / (b[k - 1] * k), phi * (-a) / (b[k + 1] * k)
+        g.append(f * F[k])
+        gamma.append(phi * F[k + 2])
+    return [z * g[k] + (g[k - 1] if k else 0) - c * gamma[k] for k in range(degree + 1)]
+
+
+def _poly_root(coeffs, tol):
+    """The zero of Σ c_k s^k nearest s = 0, by Newton on the polynomial from 0."""
+    s = mpmath.mpf(0) * coeffs[0]
+    for _ in range(_POLY_NEWTON):
+        p, dp = coeffs[-1], 0
+        for ck in reversed(coeffs[:-1]):
+            dp = dp * s + p
+            p = p * s + ck
+        if dp == 0:
+            return None
+        ds = p / dp
+        s -= ds
+        if abs(ds) <= tol * max(1, abs(s)):
+            return s
+    return None
+
+
+def _correct(h, z, digits, accuracy, cost):
+    """Taylor–Newton corrector on E from ``z``, precision raised along the way.
+
+    Each iteration expands E to degree K = :data:`TAYLOR_DEGREE` at z (two 0F1
+    values, :func:`taylor_coefficients`) and moves z to the zero of that polynomial
+    nearest z: convergence of order K + 1.  The remaining error after a step s is
+    |c_{K+1}/c_1|·|s|^{K+1} (the first neglected Taylor term over the slope; for K = 1
+    this is the usual Newton bound |E''/2E'|·|s|²), so the precision of the next
+    iteration is (K + 1) times the digits already correct, capped at ``digits``; only
+    an iteration carried out at ``digits`` may end the iteration, when that bound is
+    below 10^{3−digits}·max(1, |z|).  ``accuracy`` is the estimated number of correct
+    digits of ``z``.  Returns (root, iterations, bound) or (None, iterations, inf).
+    """
+    tol = mpmath.mpf(10) ** (3 - digits)
+    good = max(1, accuracy)
     for it in range(1, _MAX_CORRECTOR + 1):
-        step = kf.E(z) / kf.dE(z)
-        z -= step
-        if q * abs(step) ** 2 <= tol * max(1, abs(z)):
-            return z, it
-    return None, _MAX_CORRECTOR
+        prec = min(digits, (TAYLOR_DEGREE + 1) * good + 4)
+        with mpmath.workdps(prec + 5):
+            coeffs = taylor_coefficients(z, h, TAYLOR_DEGREE + 1)
+            cost.evaluations += 1
+            cost.derivative_evaluations += 1
+            step = _poly_root(coeffs[:-1], mpmath.mpf(10) ** (-prec - 2))
+            if step is None or coeffs[1] == 0:
+                return None, it, mpmath.inf
+            bound = abs(coeffs[-1] / coeffs[1]) * abs(step) ** (TAYLOR_DEGREE + 1)
+        z = z + step
+        scale = max(1, abs(z))
+        if prec == digits and bound <= tol * scale:
+            return z, it, bound
+        bound = max(bound, mpmath.mpf(10) ** (-prec))
+        good = int(-mpmath.log10(bound / scale)) - 1 if bound else prec
+        good = max(1, min(good, prec - 2))
+    return None, _MAX_CORRECTOR, mpmath.inf
 
 
 def _extra_digits(cp, sf):
@@ -195,58 +267,71 @@ def _extra_digits(cp, sf):
     return 0 if eps >= 1 else int(-mpmath.log10(eps) / 2) + 2
 
 
-def _correct_all(cp, sf, predicted, dps, cost):
-    """Corrected roots (None where Newton failed) and iterations per root."""
-    with mpmath.workdps(dps + GUARD + _extra_digits(cp, sf)):
-        kf = KFunction(gen.he(mpmath.mp, sf))
-        tol = mpmath.mpf(10) ** (-(dps + GUARD - 3))
-        out, its = [], []
-        for k, z in enumerate(predicted):
-            if k == 1 and isinstance(z, mpmath.mpc):
-                out.append(None if out[0] is None else mpmath.conj(out[0]))
-                its.append(0)
-                continue
-            root, it = _correct(kf, z, 2 * _newton_constant(predicted, k), tol)
-            out.append(root)
-            its.append(it)
-        cost.add(kf)
-    return out, tuple(its)
+def _correct_all(cp, sf, predicted, dps, n, accuracy, cost):
+    """Corrected roots (None where the corrector failed), iterations and error bounds.
+
+    Labels 1 … n are corrected to ``dps + GUARD`` (+ the near-S_c digits); labels
+    beyond n, which only place the guard circle, to :data:`GUARD_ROOT_DPS` digits.
+    """
+    full = dps + GUARD + _extra_digits(cp, sf)
+    with mpmath.workdps(full):
+        h = gen.he(mpmath.mp, sf)
+    out, its, bounds = [], [], []
+    for k, z in enumerate(predicted):
+        if k == 1 and isinstance(z, mpmath.mpc):
+            out.append(None if out[0] is None else mpmath.conj(out[0]))
+            its.append(its[0])
+            bounds.append(bounds[0])
+            continue
+        digits = full if k < n else min(full, GUARD_ROOT_DPS + _extra_digits(cp, sf))
+        root, it, bound = _correct(h, z, digits, accuracy[k], cost)
+        out.append(root)
+        its.append(it)
+        bounds.append(bound)
+    return out, tuple(its), bounds
 
 
 def _order_key(z):
     return (mpmath.re(z), -mpmath.im(z))
 
 
-def _winding_number(h, centre, radius, cost, max_depth=12):
-    """Winding number of E around the circle, in float64 (:data:`eigen.float64.FLOAT64`):
-    the sum of principal phase increments, each bisected until below π/4 (cheap
-    argument principle; |E| on the circle is checked to stay above 10^-8 of its terms)."""
-    def value(theta):
-        cost.float_evaluations += 1
-        lam = complex(centre + radius * cmath.exp(1j * theta))
-        e = gen.E(FLOAT64, lam, h)
-        scale = abs(gen.E_inertia(FLOAT64, lam, h)) + abs(gen.E_slope(FLOAT64, lam, h))
-        if abs(e) < 1e-8 * scale:
+def _winding_number(h, centre, radius, nodes, cost, max_nodes=1 << 14):
+    """Winding number of E around the circle, in float64 (:data:`eigen.float64.FLOAT64`).
+
+    The sum of the principal phase increments of E between consecutive nodes; an
+    arc is bisected until its increment is below π/4 *and* agrees to π/4 with the
+    trapezoidal estimate Im ∫ E'/E dλ from the end points (so that a whole turn of
+    the phase between two nodes, invisible to the principal value, is caught).
+    Starts from max(16, 8·count) nodes; |E| on the circle is checked to stay above
+    10^-8 of its terms.  Vectorised: one NumPy call per refinement sweep.
+    """
+    def values(theta):
+        lam = centre + radius * np.exp(1j * theta)
+        cost.float_evaluations += lam.size
+        e, de = gen.E(FLOAT64, lam, h), gen.dE(FLOAT64, lam, h)
+        scale = np.abs(gen.E_inertia(FLOAT64, lam, h)) + np.abs(gen.E_slope(FLOAT64, lam, h))
+        if not np.all(np.isfinite(e)) or np.any(np.abs(e) < 1e-8 * scale):
             raise _GuardFailure("a root lies close to the guard circle")
-        return e
+        return e, de * 1j * (lam - centre) / e  # d(log E)/dθ
 
-    def phase_sum(t0, e0, t1, e1, depth):
-        delta = cmath.phase(e1 / e0)
-        if abs(delta) <= math.pi / 4:
-            return delta
-        if depth == 0:
+    theta = np.linspace(0, 2 * np.pi, nodes + 1)[:-1]
+    e, g = values(theta)
+    while True:
+        e1, g1 = np.roll(e, -1), np.roll(g, -1)
+        dtheta = np.diff(np.append(theta, 2 * np.pi))
+        delta = np.angle(e1 / e)
+        estimate = 0.5 * (g + g1).imag * dtheta
+        bad = (np.abs(delta) > math.pi / 4) | (np.abs(delta - estimate) > math.pi / 4)
+        if not bad.any():
+            break
+        if theta.size + bad.sum() > max_nodes:
             raise _GuardFailure("winding number of E did not resolve on the guard circle")
-        tm = (t0 + t1) / 2
-        em = value(tm)
-        return phase_sum(t0, e0, tm, em, depth - 1) + phase_sum(tm, em, t1, e1, depth - 1)
-
-    nodes = 16
-    thetas = [2 * math.pi * j / nodes for j in range(nodes + 1)]
-    values = [value(t) for t in thetas[:-1]]
-    values.append(values[0])
-    total = sum(phase_sum(thetas[j], values[j], thetas[j + 1], values[j + 1], max_depth)
-                for j in range(nodes))
-    return round(total / (2 * math.pi))
+        mid = theta[bad] + dtheta[bad] / 2
+        em, gm = values(mid)
+        order = np.argsort(np.concatenate([theta, mid]))
+        theta = np.concatenate([theta, mid])[order]
+        e, g = np.concatenate([e, em])[order], np.concatenate([g, gm])[order]
+    return round(float(np.sum(delta)) / (2 * math.pi))
 
 
 class _GuardFailure(Exception):
@@ -269,7 +354,8 @@ def _guard(sf, predicted, corrected, cost):
     if any(abs(z - centre) >= radius * mpmath.mpf("0.98") for z in corrected[:-1]):
         return "a tracked root lies outside the guard circle"
     try:
-        count = _winding_number(float(gen.he(mpmath.mp, sf)), float(centre), float(radius), cost)
+        count = _winding_number(float(gen.he(mpmath.mp, sf)), float(centre), float(radius),
+                                max(16, 8 * m), cost)
     except _GuardFailure as exc:
         return str(exc)
     if count != m - 1:
@@ -277,12 +363,15 @@ def _guard(sf, predicted, corrected, cost):
     return ""
 
 
-def _checked_root(cp, sf, n, z, dps, its, cost):
-    """Root ``n`` with its second-precision error estimate (``dps + 2·GUARD`` digits)."""
+def _checked_root(cp, sf, n, z, dps, its, bound, cost):
+    """Root ``n`` with its second-precision error estimate: |E/E'| with the generated
+    E and dE/dλ (not the corrector's Taylor recurrence) at ``dps + 2·GUARD`` digits,
+    and at least the corrector's own bound."""
     with mpmath.workdps(dps + 2 * GUARD + _extra_digits(cp, sf)):
         kf = KFunction(gen.he(mpmath.mp, sf))
-        err = abs(kf.E(z) / kf.dE(z))
-        residual = abs(kf.E(z)) / kf.scale(z)
+        e = kf.E(z)
+        err = max(abs(e / kf.dE(z)), bound)
+        residual = abs(e) / kf.scale(z)
         cost.add(kf)
     if err > mpmath.mpf(10) ** (-dps) * abs(z):
         raise CheckFailed(f"root {n} at S_f* = {mpmath.nstr(sf, 12)} failed its "
@@ -290,8 +379,9 @@ def _checked_root(cp, sf, n, z, dps, its, cost):
     return Root(n=n, value=z, error=err, residual=residual, newton_steps=its)
 
 
-def _grid_point(cp, sf, lams, its, n, dps, cost):
-    roots = tuple(_checked_root(cp, sf, k + 1, lams[k], dps, its[k], cost) for k in range(n))
+def _grid_point(cp, sf, lams, its, bounds, n, dps, cost):
+    roots = tuple(_checked_root(cp, sf, k + 1, lams[k], dps, its[k], bounds[k], cost)
+                  for k in range(n))
     return PathPoint(sf=sf, h=gen.he(mpmath.mp, sf), dps=dps, roots=roots)
 
 
@@ -308,12 +398,27 @@ def _cold_start(cp, sf, m, dps, cost):
     return start, [(rs.sf, rs.values())], rs.evaluations
 
 
+def _accuracy(cp, history, new, predicted):
+    """Estimated correct digits of each prediction: −log10 of its difference from the
+    prediction of one order lower (the usual extrapolation error estimate, which
+    errs on the safe side: it is the error of the lower order)."""
+    if len(history) < 2:
+        return [1] * len(predicted)
+    lower, _ = _predict(cp, history[1:], new)
+    out = []
+    for p, q in zip(predicted, lower, strict=True):
+        d = abs(p - q) / max(1, abs(p))
+        out.append(1 if d == 0 else max(1, int(-mpmath.log10(d))))
+    return out
+
+
 class _Stepper:
     """Accepted history, step size and step log of one continuation run."""
 
-    def __init__(self, cp, history, dps, step, guard, cost):
-        self.cp, self.history, self.dps, self.step = cp, history, dps, step
+    def __init__(self, cp, history, dps, n, step, guard, cost):
+        self.cp, self.history, self.dps, self.n, self.step = cp, history, dps, n, step
         self.guard, self.cost, self.log = guard, cost, []
+        self.bounds = [mpmath.mpf(0)] * len(history[-1][1])
 
     @property
     def sf(self):
@@ -324,7 +429,9 @@ class _Stepper:
         sign = 1 if target > self.sf else -1
         new = target if abs(target - self.sf) <= self.step else self.sf + sign * self.step
         predicted, order = _predict(self.cp, self.history, new)
-        corrected, its = _correct_all(self.cp, new, predicted, self.dps, self.cost)
+        accuracy = _accuracy(self.cp, self.history, new, predicted)
+        corrected, its, bounds = _correct_all(self.cp, new, predicted, self.dps, self.n,
+                                              accuracy, self.cost)
         reason = _guard(new, predicted, corrected, self.cost) if self.guard else ""
         error = (max(abs(z - p) / max(1, abs(z)) for z, p in zip(corrected, predicted, strict=True))
                  if all(z is not None for z in corrected) else mpmath.inf)
@@ -338,9 +445,9 @@ class _Stepper:
         if not self.guard and any(z is None for z in corrected):
             corrected = [p if z is None else z for z, p in zip(corrected, predicted, strict=True)]
         self.history = (self.history + [(new, corrected)])[-(MAX_ORDER + 2):]
-        target = max(TARGET_FLOOR, mpmath.mpf(10) ** (-mpmath.mpf(self.dps + GUARD) / TARGET_SHARE))
-        factor = (target / max(error, mpmath.mpf(10) ** (-self.dps))) ** (
-            mpmath.mpf(1) / (order + 1))
+        self.bounds = bounds
+        floor = mpmath.mpf(10) ** (-min(self.dps, GUARD_ROOT_DPS))
+        factor = (PREDICTOR_TARGET / max(error, floor)) ** (mpmath.mpf(1) / (order + 1))
         self.step *= min(2, max(mpmath.mpf("0.5"), factor))
         return its
 
@@ -364,6 +471,17 @@ def _parse_grid(sf_values, dps):
     return grid
 
 
+def _critical(grid, dps):
+    """The double root, to :data:`CRITICAL_DPS` digits unless a grid point is so close
+    to S_c that more are needed (S_c only enters τ, the predictor and the labels)."""
+    cp = find_critical(min(dps, CRITICAL_DPS))
+    with mpmath.workdps(dps + GUARD):
+        if dps > CRITICAL_DPS and any(abs(s - cp.sf_crit) < mpmath.mpf(10) ** (20 - CRITICAL_DPS)
+                                      for s in grid):
+            cp = find_critical(dps)
+    return cp
+
+
 def track(sf_values, n, dps=30, *, first_step=None, guard=True):
     """λ_1 … λ_n at every S_f* of the monotone grid ``sf_values``, by continuation.
 
@@ -374,7 +492,7 @@ def track(sf_values, n, dps=30, *, first_step=None, guard=True):
     dps, n = check_dps(dps), check_count(n)
     with mpmath.workdps(dps + GUARD):
         grid = _parse_grid(sf_values, dps)
-        cp = find_critical(dps)
+        cp = _critical(grid, dps)
         cost = _Cost(evaluations=cp.evaluations)
         m = max(n, 3) + 1
         start, history, cold = _cold_start(cp, grid[0], m, dps, cost)
@@ -382,11 +500,12 @@ def track(sf_values, n, dps=30, *, first_step=None, guard=True):
         step = mpmath.mpf(first_step) if first_step is not None else spacing
         if step <= 0:
             raise InputError(f"first_step must be positive, got {first_step}")
-        stepper = _Stepper(cp, history, dps, step, guard, cost)
+        stepper = _Stepper(cp, history, dps, n, step, guard, cost)
         points = []
         for sf in grid:
             its = stepper.advance(sf) if sf != start else (0,) * m
-            points.append(_grid_point(cp, sf, stepper.history[-1][1], its, n, dps, cost))
+            points.append(_grid_point(cp, sf, stepper.history[-1][1], its, stepper.bounds,
+                                      n, dps, cost))
         return Path(dps=dps, n=n, points=tuple(points), steps=tuple(stepper.log),
                     evaluations=cost.evaluations,
                     derivative_evaluations=cost.derivative_evaluations,

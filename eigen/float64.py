@@ -1,30 +1,60 @@
-"""A float64 numeric context for the generated closed forms (NumPy / SciPy).
+"""A float64 numeric context with the names of ``mpmath.mp`` that the code uses.
 
-``FLOAT64`` exposes the names the generated functions use (``hyp0f1``, ``hyp2f1``,
-``besselj``, ``gamma``, ``sqrt``, ``pi``, ``mpf``, ...), so the same expressions from
-:mod:`symbolic.generated` evaluate vectorised in double precision.  It serves the
-cheap stages of the root search (counting, seeding) and the float64 fast path.
+``FLOAT64`` lets the same code — the generated closed forms of
+:mod:`symbolic.generated` and the series, onset and shape routines — run in double
+precision with NumPy / SciPy (the fast path), or in arbitrary precision with
+``mpmath.mp``.  Only the names used in this project are provided.
 """
 
+from contextlib import nullcontext
 from types import SimpleNamespace
 
 import numpy as np
+import scipy.optimize as so
 import scipy.special as sc
 
 
 def _sqrt(x):
-    return np.sqrt(x) if np.isrealobj(x) and np.all(np.asarray(x) >= 0) else np.sqrt(
-        np.asarray(x, dtype=complex))
+    arr = np.asarray(x)
+    if np.isrealobj(arr) and np.all(arr >= 0):
+        return np.sqrt(x)
+    return np.sqrt(arr.astype(complex)) if arr.ndim else np.sqrt(complex(x))
+
+
+def _findroot(f, bracket, solver=None, **_):
+    """Bracketed root (Brent) for a ``(a, b)`` bracket; mirrors mpmath.findroot's call."""
+    a, b = (float(v) for v in bracket)
+    return so.brentq(lambda x: float(np.real(f(x))), a, b, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+
+
+def _nstr(x, n=6, **_):
+    if isinstance(x, complex):
+        return f"({x.real:.{n}g}{x.imag:+.{n}g}j)"
+    return f"{float(x):.{n}g}"
 
 
 FLOAT64 = SimpleNamespace(
+    name="float64",
     mpf=float,
+    mpc=complex,
     pi=np.pi,
+    inf=np.inf,
+    eps=np.finfo(float).eps,
+    dps=15,
     sqrt=_sqrt,
     exp=np.exp,
     log=np.log,
+    atan=np.arctan,
+    re=np.real,
+    im=np.imag,
+    conj=np.conj,
+    sign=np.sign,
+    isfinite=np.isfinite,
     gamma=sc.gamma,
     hyp0f1=sc.hyp0f1,
     hyp2f1=sc.hyp2f1,
     besselj=sc.jv,
+    findroot=_findroot,
+    nstr=_nstr,
+    workdps=lambda dps: nullcontext(),
 )

@@ -14,7 +14,7 @@ from symbolic import generated as gen
 
 @dataclass
 class KFunction:
-    """E and dE/dλ for one thickness ``h``, counting evaluations.
+    """E and dE/dλ for one thickness ``h`` in context ``ctx``, counting evaluations.
 
     ``evaluations`` counts calls of E (the machine-independent unit of cost used in
     the benchmarks); ``derivative_evaluations`` counts calls of dE/dλ.
@@ -23,18 +23,18 @@ class KFunction:
     h: mpmath.mpf
     evaluations: int = field(default=0)
     derivative_evaluations: int = field(default=0)
+    ctx: object = field(default=mpmath.mp)
 
     def E(self, lam):
-        """E(λ) at the current mpmath precision."""
+        """E(λ) at the current precision of ``ctx``."""
         self.evaluations += 1
-        return gen.E(mpmath.mp, lam, self.h)
+        return gen.E(self.ctx, lam, self.h)
 
     def dE(self, lam):
-        """dE/dλ at the current mpmath precision."""
+        """dE/dλ at the current precision of ``ctx``."""
         self.derivative_evaluations += 1
-        return gen.dE(mpmath.mp, lam, self.h)
+        return gen.dE(self.ctx, lam, self.h)
 
     def scale(self, lam):
         """Size of the two terms of E(λ): the yardstick of a relative residual."""
-        ctx = mpmath.mp
-        return abs(gen.E_inertia(ctx, lam, self.h)) + abs(gen.E_slope(ctx, lam, self.h))
+        return abs(gen.E_inertia(self.ctx, lam, self.h)) + abs(gen.E_slope(self.ctx, lam, self.h))

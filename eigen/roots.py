@@ -30,7 +30,7 @@ import scipy.special as sc
 
 from symbolic import generated as gen
 
-from .errors import CheckFailed
+from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
 from .validate import check_count, check_dps, check_sf
@@ -40,6 +40,8 @@ _MAX_NEWTON = 60
 _ROUCHE_LIMIT = 0.5
 _CIRCLE_POINTS = 512
 _CORE_MIN = 3
+#: digits of the mpmath evaluation that checks each float64 root.
+CHECK_DPS = 20
 
 
 @dataclass(frozen=True)
@@ -65,7 +67,8 @@ class RootSet:
     principle, equal to the Rouché count); ``rouche_ratio`` is the largest ratio of
     slope to inertia term of E on the core and annulus circles used (< 1/2).
     ``evaluations`` counts E evaluations at working precision (float64 samples are
-    counted separately in ``float_evaluations``).
+    counted separately in ``float_evaluations``).  ``ctx`` is the numeric context
+    of the values: ``mpmath.mp``, or :data:`eigen.float64.FLOAT64` for the fast path.
     """
 
     sf: mpmath.mpf
@@ -79,6 +82,7 @@ class RootSet:
     evaluations: int
     derivative_evaluations: int
     float_evaluations: int = 0
+    ctx: object = mpmath.mp
 
     def values(self):
         return [r.value for r in self.roots]
@@ -183,6 +187,26 @@ def _float_newton(h, z, steps=6):
 
 
 def _newton(kf, z, tol):
+    """Newton at the precision of ``kf.ctx`` (precision doubling, or float64)."""
+    if kf.ctx is FLOAT64:
+        return _newton_float(kf, complex(z) if isinstance(z, (complex, mpmath.mpc)) else float(z))
+    return _newton_mp(kf, z, tol)
+
+
+def _newton_float(kf, z, max_steps=12):
+    """Float64 Newton until the step stops shrinking or reaches rounding level."""
+    best, last = z, np.inf
+    for i in range(1, max_steps + 1):
+        step = kf.E(z) / kf.dE(z)
+        if not np.isfinite(step) or abs(step) >= last:
+            return best, last, i
+        z, last, best = z - step, abs(step), z - step
+        if last <= 4 * FLOAT64.eps * max(1.0, abs(z)):
+            return z, last, i
+    return best, last, max_steps
+
+
+def _newton_mp(kf, z, tol):
     """Newton's method on E with precision doubling from a float64-accurate seed.
 
     Steps run at about 24, 48, 96, ... digits up to the working precision, so
@@ -267,17 +291,17 @@ def _polish(kf, seeds, tol):
     A seed whose Newton limit repeats an earlier root is re-polished by Newton
     deflated by that root, which finds its close neighbour.
     """
-    out = []
+    ctx, out = kf.ctx, []
     for s in seeds:
         if abs(s.imag) <= 1e-7 * max(1.0, abs(s)):
-            out.append(_distinct(kf, mpmath.mpf(s.real), out, tol))
+            out.append(_distinct(kf, ctx.mpf(s.real), out, tol))
         elif s.imag > 0:
-            z, step, steps = _newton(kf, mpmath.mpc(s), tol)
-            if abs(mpmath.im(z)) > tol * abs(z) * 100:
-                out += [(z, step, steps), (mpmath.conj(z), step, steps)]
+            z, step, steps = _newton(kf, ctx.mpc(s), tol)
+            if abs(ctx.im(z)) > tol * abs(z) * 100:
+                out += [(z, step, steps), (ctx.conj(z), step, steps)]
             else:
-                out.append(_distinct(kf, mpmath.re(z), out, tol))
-                out.append(_distinct(kf, mpmath.re(z), out, tol))
+                out.append(_distinct(kf, ctx.re(z), out, tol))
+                out.append(_distinct(kf, ctx.re(z), out, tol))
     return out
 
 
@@ -285,28 +309,32 @@ def _distinct(kf, start, found, tol):
     """A real root from ``start`` that is not already in ``found``."""
     root = _newton(kf, start, tol)
     for known, _, _ in found:
-        if abs(root[0] - known) <= mpmath.sqrt(tol) * max(1, abs(known)):
-            offset = max(abs(start - known), abs(known) * mpmath.mpf(10) ** -8)
+        if abs(root[0] - known) <= kf.ctx.sqrt(tol) * max(1, abs(known)):
+            offset = max(abs(start - known), abs(known) * 1e-8)
             return _deflated_newton(kf, known + offset, known, tol)
     return root
 
 
-def find_roots(sf, n, dps=30):
+def find_roots(sf, n, dps=30, path="mpmath"):
     """The first ``n`` roots λ_n of K(λ) = 0 for failure slope ``sf`` > 1.
 
     Roots are ordered by real part, a conjugate pair as (α + iβ, α - iβ).  Each
     carries an absolute error estimate from a second-precision Newton
-    correction; the returned :class:`RootSet` records the argument-principle
-    count and the Rouché margin that show no root was skipped.
+    correction (``path="mpmath"``, ``dps`` digits) or from the float64 residual and
+    rounding level (``path="float64"``, the fast path); the returned
+    :class:`RootSet` records the argument-principle count and the Rouché margin
+    that show no root was skipped.
     """
     dps, n = check_dps(dps), check_count(n)
+    if path not in ("mpmath", "float64"):
+        raise InputError(f"path must be 'mpmath' or 'float64', got {path!r}")
     with mpmath.workdps(dps + GUARD):
         sf = check_sf(sf, dps)
         if sf <= 1:
             raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
         with mpmath.workdps(dps + 2 * GUARD):  # h exact to the check's precision
-            kf = KFunction(gen.he(mpmath.mp, sf))
-        layout = _Layout(kf.h)
+            h = gen.he(mpmath.mp, sf)
+        layout = _Layout(h)
         k_core = _core_size(layout, n)
         seeds, radius, count = _core_seeds(layout, k_core)
         core_seeds = len(seeds)
@@ -315,7 +343,11 @@ def find_roots(sf, n, dps=30):
             more, worst = _annulus_seeds(layout, k_core, n - count)
             seeds += more
             ratio = max(ratio, worst)
-        tol = mpmath.mpf(10) ** (-(dps + GUARD - 3))
+        if path == "float64":
+            kf, tol, checked = KFunction(float(h), ctx=FLOAT64), FLOAT64.eps**2, _checked_float
+            dps = FLOAT64.dps
+        else:
+            kf, tol, checked = KFunction(h), mpmath.mpf(10) ** (-(dps + GUARD - 3)), _checked_roots
         found = sorted(_polish(kf, seeds[:core_seeds], tol) + _polish(kf, seeds[core_seeds:], tol),
                        key=_order)
         inside = sum(1 for z, _, _ in found if abs(z) < radius)
@@ -323,23 +355,28 @@ def find_roots(sf, n, dps=30):
             raise CheckFailed(f"{inside} roots polished inside the core circle, {count} counted")
         if len(found) < n:
             raise CheckFailed(f"found {len(found)} roots, {n} requested")
-        roots = _checked_roots(kf, found[:n], dps)
+        roots = checked(kf, found[:n], dps)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
-                       centre=mpmath.mpf(0), radius=mpmath.mpf(radius), rouche_ratio=ratio,
+                       centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
                        derivative_evaluations=kf.derivative_evaluations,
-                       float_evaluations=layout.samples)
+                       float_evaluations=layout.samples, ctx=kf.ctx)
 
 
 def _order(item):
-    z = item[0]
-    return (mpmath.re(z), -mpmath.im(z))
+    z = complex(item[0])
+    return (z.real, -z.imag)
 
 
 def _error_estimate(kf, z, dps):
-    """|E/E'| at a second, higher precision: the distance to the true root."""
+    """2|E/E'| at a second, higher precision: a bound on the distance to the root.
+
+    The Newton correction E/E' is the distance to a simple root to first order;
+    the factor 2 covers a root next to another one (at a double root the distance
+    is twice the correction).
+    """
     with mpmath.workdps(dps + 2 * GUARD):
-        return abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
+        return 2 * abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
 
 
 def _checked_roots(kf, found, dps):
@@ -351,6 +388,36 @@ def _checked_roots(kf, found, dps):
             raise CheckFailed(f"root {i} failed its second-precision check: error {err} "
                               f"exceeds 1e-{dps}·|λ|; raise dps")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
+    return _distinct_roots(roots)
+
+
+def _checked_float(kf, found, dps, limit=1e-9):
+    """Float64 roots, each checked by one Newton correction at CHECK_DPS digits.
+
+    SciPy's 0F1 loses relative accuracy near its zeros, which is where the roots
+    lie, so a float64 residual cannot bound the error; 2|E/E'| evaluated in mpmath
+    at the float64 root can (see :func:`_error_estimate`; plus the float64 rounding
+    of λ itself).  A root whose
+    estimate exceeds ``limit``·|λ| raises CheckFailed.
+    """
+    check = KFunction(mpmath.mpf(kf.h))
+    roots = []
+    for i, (z, step, steps) in enumerate(found, start=1):
+        with mpmath.workdps(CHECK_DPS):
+            zm = mpmath.mpmathify(z)
+            correction = check.E(zm) / check.dE(zm)
+            residual = float(abs(check.E(zm)) / check.scale(zm))
+        err = 2 * float(abs(correction)) + FLOAT64.eps * abs(z)
+        if err > limit * abs(z):
+            raise CheckFailed(f"root {i} is ill-conditioned in float64 (error {err:.2e}); "
+                              "use the mpmath path")
+        roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
+    kf.evaluations += check.evaluations
+    kf.derivative_evaluations += check.derivative_evaluations
+    return _distinct_roots(roots)
+
+
+def _distinct_roots(roots):
     for a, b in zip(roots, roots[1:]):
         if abs(a.value - b.value) <= 100 * (a.error + b.error):
             raise CheckFailed(f"roots {a.n} and {b.n} coincide to their error: "
