@@ -4,33 +4,60 @@ Algorithm (:func:`track`), on a grid of S_f* values that the steps land on exact
 
 * *Start.*  A cold start (:func:`eigen.roots.find_roots`) at the first grid point
   gives m = max(N, 3) + 1 roots: labels 1…m−1 are tracked, root m is a sentinel
-  that keeps the counting circle of the guard away from the next root.
-* *Predictor.*  Roots 3…m are real, simple and analytic in S_f*; they are
-  extrapolated by the polynomial through the last accepted points (order up to
-  :data:`MAX_ORDER`).  The pair λ_1, λ_2 has a square-root branch point at the
-  double root (λ_c, S_c) (:mod:`eigen.critical`), but with ε = S_c − S_f* both
-  members are values of one function λ_c + μ(τ), μ analytic in τ, at τ = ∓√ε
-  (ε > 0) or τ = ±i√(−ε) (ε < 0).  The pair is therefore predicted in τ: the
-  Puiseux terms a τ + b τ² + c τ³ plus the polynomial through the remainder of the
-  accepted points (both members, and τ = 0) — one smooth rule on both sides of S_c
-  and across it.
-* *Corrector.*  Newton's method on E (real arithmetic for real roots; above S_c
-  only λ_1 is corrected and λ_2 = conj λ_1, E being real on the real axis), stopped
-  when the quadratic-convergence bound q·|step|² is below the tolerance, with
-  q = Σ_{j≠k} 1/|λ_k − λ_j| (= |E''/2E'| at λ_k by the Hadamard product of E,
-  an entire function of order 1/2).  Near S_c the precision is raised by
-  log10(1/|ε|)/2 digits (the conditioning of the nearly double root).
+  that keeps the counting circle of the guard away from the next root.  The double
+  root (λ_c, S_c) comes from :func:`eigen.critical.find_critical` at
+  :data:`CRITICAL_DPS` digits (it only enters the predictor), at ``dps`` when a
+  grid point lies within 10^{20−CRITICAL_DPS} of S_c.
+* *Predictor.*  The extrapolated quantity is ℓ = λ·h^{3/2} (h = h_e*(S_f*)), which
+  solves an equation in ℓ and h^4 ∝ (S_f* − 1)² only and is therefore analytic at
+  S_f* = 1, where λ blows up (:func:`_weight`).  Roots 3…m are real, simple and
+  analytic in S_f*; ℓ is extrapolated by the polynomial through the last accepted
+  points (order up to :data:`MAX_ORDER`).  The pair λ_1, λ_2 has a square-root
+  branch point at the double root (λ_c, S_c) (:mod:`eigen.critical`), but with
+  ε = S_c − S_f* both members are values of one function λ_c + μ(τ), μ analytic in
+  τ, at τ = ∓√ε (ε > 0) or τ = ±i√(−ε) (ε < 0).  The pair is therefore predicted
+  in τ: the Puiseux terms a τ + b τ² + c τ³ plus the polynomial through the
+  (scaled) remainder at the accepted points (both members, and τ = 0) — one
+  smooth rule on both sides of S_c and across it.  Predictor arithmetic runs at
+  :data:`PREDICT_DPS` digits at most.
+* *Corrector* (:func:`_correct`).  Taylor–Newton of order K + 1, K =
+  :data:`TAYLOR_DEGREE`: E is expanded to degree K + 1 at the current point from
+  two 0F1 values and the contiguous relation (:func:`taylor_coefficients`, about
+  the cost of one E), and the point moves to the zero of the degree-K polynomial
+  nearest to it.  Real arithmetic for real roots; above S_c only λ_1 is corrected
+  and λ_2 = conj λ_1 (E is real on the real axis).  The remaining error after a
+  step s is estimated by the first neglected term, |c_{K+1}/c_1|·|s|^{K+1} (for
+  K = 1 the familiar q·|s|², q = |E''/2E'|); each iteration runs at (K + 1) times
+  the digits already correct (precision doubling generalised), capped at
+  ``dps + GUARD`` + log10(1/|ε|)/2 near S_c (the conditioning of the nearly double
+  root), and only an iteration at that full precision whose bound is below
+  10^{3−digits}·max(1, |λ|) ends it.  The digits of the prediction are estimated
+  from the predictor error of the previous step; they only choose the first
+  precision, never the stopping rule.  Labels above max(N, 2), which only place
+  the guard circle, are corrected by Newton in float64 (:func:`_correct_float`).
 * *Guard* (every step, unless ``guard=False``): each corrector converged; each
   root moved from its prediction by less than a quarter of its distance to the
   nearest other prediction; the roots are in label order (real roots cannot pass
-  each other without colliding); and the winding number of E on the circle through
-  −X/4 and X, X midway between λ_{m−1} and λ_m, equals m − 1 (argument principle,
-  cheap version: phases of E only, in float64, bisected until each increment is
-  below π/4).  A failed guard halves the step; too small a step raises CheckFailed.
+  each other without colliding; a conjugate pair must keep Im λ_1 > 0); and the
+  winding number of E on the circle through −X/4 and X, X midway between λ_{m−1}
+  and λ_m, equals m − 1 (argument principle in float64, from max(16, 8m) nodes,
+  each arc bisected until its phase increment is below π/4 and agrees with the
+  trapezoidal estimate of Im ∫E'/E, so a full turn between two nodes cannot hide).
+  A failed guard halves the step; too small a step raises CheckFailed.
 * *Step control.*  The step is scaled by (target/δ)^{1/(p+1)} (between 1/2 and 2),
-  δ the observed relative predictor error, p the order of the extrapolation.
-* *Checks.*  At each grid point every root gets an error estimate |E/E'| at
-  ``dps + 2·GUARD`` digits (a second precision) and must be accurate to 10^{-dps}.
+  δ the observed relative predictor error, p the order of the extrapolation,
+  target :data:`PREDICTOR_TARGET` at every dps (the corrector turns 4 correct
+  digits into 40, 400, 4000 in three iterations); a grid point within
+  :data:`STRETCH` steps is reached in one step.
+* *Checks.*  At each grid point every root 1…N gets an error estimate |E/E'| at
+  ``dps + 2·GUARD`` digits with the generated E and dE/dλ (a second precision and
+  a second evaluation path, independent of the Taylor recurrence), at least the
+  corrector's own bound, and must be accurate to 10^{-dps}.
+
+Cost accounting (:class:`Path`): ``evaluations`` counts E evaluations at working
+precision — calls of E, Taylor expansions of E (two 0F1 values each, counted as one
+E and one derivative evaluation) and the E_sf_ij calls of the critical point;
+float64 samples of the guard and of the float64 corrector are counted apart.
 """
 
 import math
@@ -54,9 +81,13 @@ MAX_ORDER = 5
 _MAX_CORRECTOR = 8
 #: relative predictor error aimed at by the step control, at every dps (the corrector
 #: of order TAYLOR_DEGREE + 1 turns 10 digits into 50, 250, 1250 in three iterations).
-PREDICTOR_TARGET = mpmath.mpf("1e-10")
+PREDICTOR_TARGET = mpmath.mpf("1e-4")
+#: a grid point within STRETCH steps is reached in one step.
+STRETCH = mpmath.mpf("1.5")
 #: digits of the double root used for the predictor (more only next to S_c).
 CRITICAL_DPS = 40
+#: digits of the predictor arithmetic.
+PREDICT_DPS = 40
 #: grid points closer than this to S_c are not used for a cold start.
 _COLD_MARGIN = mpmath.mpf("0.01")
 _MIN_STEP = mpmath.mpf("1e-12")
@@ -65,12 +96,13 @@ _MIN_STEP = mpmath.mpf("1e-12")
 @dataclass(frozen=True)
 class PathPoint:
     """The first N roots at one grid value (duck-compatible with RootSet for
-    :func:`series.projection.project`: ``sf``, ``h``, ``dps``, ``roots``)."""
+    :func:`series.projection.project`: ``sf``, ``h``, ``dps``, ``roots``, ``ctx``)."""
 
     sf: mpmath.mpf
     h: mpmath.mpf
     dps: int
     roots: tuple
+    ctx: object = mpmath.mp
 
     def values(self):
         return [r.value for r in self.roots]
@@ -127,15 +159,20 @@ class _Cost:
         self.derivative_evaluations += kf.derivative_evaluations
 
 
-def _lagrange(nodes, values, x):
-    total = 0
-    for i, (xi, yi) in enumerate(zip(nodes, values, strict=True)):
+def _basis(nodes, x):
+    """The Lagrange basis polynomials of ``nodes`` at ``x``."""
+    out = []
+    for i, xi in enumerate(nodes):
         weight = 1
         for j, xj in enumerate(nodes):
             if j != i:
                 weight *= (x - xj) / (xi - xj)
-        total += weight * yi
-    return total
+        out.append(weight)
+    return out
+
+
+def _lagrange(nodes, values, x):
+    return sum(w * y for w, y in zip(_basis(nodes, x), values, strict=True))
 
 
 def tau_of(cp, sf):
@@ -148,37 +185,52 @@ def _puiseux_mu(cp, tau):
     return sum(c * tau ** (k + 1) for k, c in enumerate(cp.puiseux))
 
 
+def _weight(sf):
+    """w = h_e*(S_f*)^{3/2}: ℓ = λ·w solves ℓ F_{2/3}(−4ℓ/9) = (16/5) h^4 F_{8/3}(−4ℓ/9)
+    with h^4 = (5/8)(S_f* − 1)², so ℓ is analytic at S_f* = 1 where λ itself blows
+    up like (S_f* − 1)^{-3/4}; the predictor extrapolates ℓ."""
+    return gen.he(mpmath.mp, sf) ** (mpmath.mpf(3) / 2)
+
+
 def _pair_interpolant(cp, history):
-    """τ ↦ λ_c + μ(τ): Puiseux terms plus the polynomial through the remainder at
-    the nodes ±τ_i of the recent accepted points and at τ = 0."""
+    """τ ↦ λ_c + μ(τ): Puiseux terms plus, divided by w, the polynomial through the
+    scaled remainder w·(λ − λ_c − μ_3(τ)) at the nodes ±τ_i of the recent accepted
+    points and at τ = 0 (w(S_c − τ²)·(λ_c + μ(τ)) is analytic in τ as well)."""
     nodes, rests = [mpmath.mpf(0)], [mpmath.mpf(0)]
     for s_i, lams in history[-(MAX_ORDER + 1):]:
-        tau = tau_of(cp, s_i)
+        tau, w = tau_of(cp, s_i), _weight(s_i)
         for node, lam in ((tau, lams[0]), (-tau, lams[1])):
             nodes.append(node)
-            rests.append(lam - cp.lambda_crit - _puiseux_mu(cp, node))
-    return lambda tau: cp.lambda_crit + _puiseux_mu(cp, tau) + _lagrange(nodes, rests, tau)
+            rests.append(w * (lam - cp.lambda_crit - _puiseux_mu(cp, node)))
+    return lambda tau, w: (cp.lambda_crit + _puiseux_mu(cp, tau)
+                           + _lagrange(nodes, rests, tau) / w)
 
 
 def _predict(cp, history, sf):
-    """Predicted values of all tracked roots at ``sf``, and the predictor order."""
-    pair, tau = _pair_interpolant(cp, history), tau_of(cp, sf)
-    if cp.sf_crit - sf >= 0:
-        lams = [mpmath.re(pair(tau)), mpmath.re(pair(-tau))]
-    else:
-        lam1 = pair(tau)
-        lams = [lam1, mpmath.conj(lam1)]
-    recent = history[-(MAX_ORDER + 1):]
-    nodes = [s for s, _ in recent]
-    lams += [_lagrange(nodes, [values[k] for _, values in recent], sf)
-             for k in range(2, len(history[-1][1]))]
+    """Predicted values of all tracked roots at ``sf``, and the predictor order.
+
+    Evaluated at :data:`PREDICT_DPS` digits at most: the prediction is only the
+    starting point of the corrector, accurate to ~10^-10."""
+    with mpmath.workdps(min(mpmath.mp.dps, PREDICT_DPS)):
+        recent = history[-(MAX_ORDER + 1):]
+        nodes = [s for s, _ in recent]
+        weights = [_weight(s) for s in nodes]
+        w = _weight(sf)
+        pair, tau = _pair_interpolant(cp, history), tau_of(cp, sf)
+        if cp.sf_crit - sf >= 0:
+            lams = [mpmath.re(pair(tau, w)), mpmath.re(pair(-tau, w))]
+        else:
+            lam1 = pair(tau, w)
+            lams = [lam1, mpmath.conj(lam1)]
+        basis = _basis(nodes, sf)
+        lams += [sum(b * wi * values[k] for b, wi, (_, values) in
+                     zip(basis, weights, recent, strict=True)) / w
+                 for k in range(2, len(history[-1][1]))]
     return lams, len(recent) - 1
 
 
 #: degree K of the local Taylor polynomial solved by the corrector (order K + 1).
-TAYLOR_DEGREE = 4
-#: digits carried by the roots that only serve the guard (labels n+1 … m).
-GUARD_ROOT_DPS = 30
+TAYLOR_DEGREE = 8
 _POLY_NEWTON = 60
 
 
@@ -261,6 +313,20 @@ def _correct(h, z, digits, accuracy, cost):
     return None, _MAX_CORRECTOR, mpmath.inf
 
 
+def _correct_float(h, z, cost, steps=_MAX_CORRECTOR):
+    """Newton on E in float64 for a root that only places the guard circle (real
+    roots stay real); returns (root, iterations, bound) like :func:`_correct`."""
+    x = complex(z) if isinstance(z, mpmath.mpc) else float(z)
+    for it in range(1, steps + 1):
+        cost.float_evaluations += 2
+        step = gen.E(FLOAT64, x, h) / gen.dE(FLOAT64, x, h)
+        x -= step
+        if abs(step) <= 1e-13 * max(1.0, abs(x)):
+            value = mpmath.mpc(x) if isinstance(x, complex) else mpmath.mpf(x)
+            return value, it, mpmath.mpf(1e-13) * max(1, abs(value))
+    return None, steps, mpmath.inf
+
+
 def _extra_digits(cp, sf):
     """Digits lost to the nearly double root: log10(1/|ε|)/2."""
     eps = abs(cp.sf_crit - sf)
@@ -270,8 +336,9 @@ def _extra_digits(cp, sf):
 def _correct_all(cp, sf, predicted, dps, n, accuracy, cost):
     """Corrected roots (None where the corrector failed), iterations and error bounds.
 
-    Labels 1 … n are corrected to ``dps + GUARD`` (+ the near-S_c digits); labels
-    beyond n, which only place the guard circle, to :data:`GUARD_ROOT_DPS` digits.
+    Labels 1 … max(n, 2) are corrected to ``dps + GUARD`` (+ the near-S_c digits);
+    labels beyond, which only place the guard circle, in float64
+    (:func:`_correct_float`).
     """
     full = dps + GUARD + _extra_digits(cp, sf)
     with mpmath.workdps(full):
@@ -283,8 +350,10 @@ def _correct_all(cp, sf, predicted, dps, n, accuracy, cost):
             its.append(its[0])
             bounds.append(bounds[0])
             continue
-        digits = full if k < n else min(full, GUARD_ROOT_DPS + _extra_digits(cp, sf))
-        root, it, bound = _correct(h, z, digits, accuracy[k], cost)
+        if k >= max(n, 2):
+            root, it, bound = _correct_float(float(h), z, cost)
+        else:
+            root, it, bound = _correct(h, z, full, accuracy[k], cost)
         out.append(root)
         its.append(it)
         bounds.append(bound)
@@ -398,17 +467,14 @@ def _cold_start(cp, sf, m, dps, cost):
     return start, [(rs.sf, rs.values())], rs.evaluations
 
 
-def _accuracy(cp, history, new, predicted):
-    """Estimated correct digits of each prediction: −log10 of its difference from the
-    prediction of one order lower (the usual extrapolation error estimate, which
-    errs on the safe side: it is the error of the lower order)."""
-    if len(history) < 2:
-        return [1] * len(predicted)
-    lower, _ = _predict(cp, history[1:], new)
+def _accuracy(errors, ratio, order):
+    """Estimated correct digits of each prediction: the relative predictor errors
+    observed on the last accepted step, scaled by (step ratio)^{order+1}.  Only the
+    first corrector precision depends on it (the stopping rule does not)."""
     out = []
-    for p, q in zip(predicted, lower, strict=True):
-        d = abs(p - q) / max(1, abs(p))
-        out.append(1 if d == 0 else max(1, int(-mpmath.log10(d))))
+    for d in errors:
+        d = d * ratio ** (order + 1)
+        out.append(1 if d == 0 or d >= mpmath.mpf("0.1") else int(-mpmath.log10(d)))
     return out
 
 
@@ -419,6 +485,7 @@ class _Stepper:
         self.cp, self.history, self.dps, self.n, self.step = cp, history, dps, n, step
         self.guard, self.cost, self.log = guard, cost, []
         self.bounds = [mpmath.mpf(0)] * len(history[-1][1])
+        self.errors, self.last_step = [mpmath.mpf(1)] * len(history[-1][1]), None
 
     @property
     def sf(self):
@@ -427,14 +494,19 @@ class _Stepper:
     def attempt(self, target):
         """One step towards ``target`` (not beyond); returns iterations or None."""
         sign = 1 if target > self.sf else -1
-        new = target if abs(target - self.sf) <= self.step else self.sf + sign * self.step
+        rest = abs(target - self.sf)
+        # land on the grid point rather than leave a sliver before it
+        size = rest if rest <= STRETCH * self.step else min(self.step, rest / 2)
+        new = target if size == rest else self.sf + sign * size
         predicted, order = _predict(self.cp, self.history, new)
-        accuracy = _accuracy(self.cp, self.history, new, predicted)
+        ratio = abs(new - self.sf) / self.last_step if self.last_step else 1
+        accuracy = _accuracy(self.errors, ratio, order)
         corrected, its, bounds = _correct_all(self.cp, new, predicted, self.dps, self.n,
                                               accuracy, self.cost)
         reason = _guard(new, predicted, corrected, self.cost) if self.guard else ""
-        error = (max(abs(z - p) / max(1, abs(z)) for z, p in zip(corrected, predicted, strict=True))
-                 if all(z is not None for z in corrected) else mpmath.inf)
+        errors = ([abs(z - p) / max(1, abs(z)) for z, p in zip(corrected, predicted, strict=True)]
+                  if all(z is not None for z in corrected) else None)
+        error = max(errors) if errors else mpmath.inf
         self.log.append(StepRecord(self.sf, new, not reason, reason, its, error))
         if reason:
             self.step /= 2
@@ -444,9 +516,10 @@ class _Stepper:
             return None
         if not self.guard and any(z is None for z in corrected):
             corrected = [p if z is None else z for z, p in zip(corrected, predicted, strict=True)]
+        self.last_step = abs(new - self.sf)
         self.history = (self.history + [(new, corrected)])[-(MAX_ORDER + 2):]
-        self.bounds = bounds
-        floor = mpmath.mpf(10) ** (-min(self.dps, GUARD_ROOT_DPS))
+        self.bounds, self.errors = bounds, errors or self.errors
+        floor = mpmath.mpf(10) ** -self.dps
         factor = (PREDICTOR_TARGET / max(error, floor)) ** (mpmath.mpf(1) / (order + 1))
         self.step *= min(2, max(mpmath.mpf("0.5"), factor))
         return its

@@ -24,7 +24,8 @@ def _sqrt(x):
 def _findroot(f, bracket, solver=None, **_):
     """Bracketed root (Brent) for a ``(a, b)`` bracket; mirrors mpmath.findroot's call."""
     a, b = (float(v) for v in bracket)
-    return so.brentq(lambda x: float(np.real(f(x))), a, b, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+    return so.brentq(lambda x: float(np.real(f(x))), a, b, xtol=1e-300,
+                     rtol=4 * np.finfo(float).eps)
 
 
 def _nstr(x, n=6, **_):

@@ -33,7 +33,7 @@ from symbolic import generated as gen
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
-from .validate import check_count, check_dps, check_sf
+from .validate import DPS_MIN, check_count, check_dps, check_sf
 
 GUARD = 10
 _MAX_NEWTON = 60
@@ -355,7 +355,7 @@ def find_roots(sf, n, dps=30, path="mpmath"):
             raise CheckFailed(f"{inside} roots polished inside the core circle, {count} counted")
         if len(found) < n:
             raise CheckFailed(f"found {len(found)} roots, {n} requested")
-        roots = checked(kf, found[:n], dps)
+        roots = checked(kf, found[:n], dps, h)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
@@ -379,7 +379,7 @@ def _error_estimate(kf, z, dps):
         return 2 * abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
 
 
-def _checked_roots(kf, found, dps):
+def _checked_roots(kf, found, dps, h=None):
     roots = []
     for i, (z, step, steps) in enumerate(found, start=1):
         err, residual = _error_estimate(kf, z, dps)
@@ -391,18 +391,19 @@ def _checked_roots(kf, found, dps):
     return _distinct_roots(roots)
 
 
-def _checked_float(kf, found, dps, limit=1e-9):
+def _checked_float(kf, found, dps, h, limit=1e-9):
     """Float64 roots, each checked by one Newton correction at CHECK_DPS digits.
 
     SciPy's 0F1 loses relative accuracy near its zeros, which is where the roots
     lie, so a float64 residual cannot bound the error; 2|E/E'| evaluated in mpmath
     at the float64 root can (see :func:`_error_estimate`; plus the float64 rounding
     of λ itself).  A root whose
-    estimate exceeds ``limit``·|λ| raises CheckFailed.
+    estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h,
+    so the float64 rounding of h (which moves near-double roots a lot) is counted.
     """
-    check = KFunction(mpmath.mpf(kf.h))
+    check = KFunction(h)
     roots = []
-    for i, (z, step, steps) in enumerate(found, start=1):
+    for i, (z, _, steps) in enumerate(found, start=1):
         with mpmath.workdps(CHECK_DPS):
             zm = mpmath.mpmathify(z)
             correction = check.E(zm) / check.dE(zm)
@@ -423,3 +424,22 @@ def _distinct_roots(roots):
             raise CheckFailed(f"roots {a.n} and {b.n} coincide to their error: "
                               "near a double root; see eigen.critical")
     return roots
+
+
+def roots_to_tolerance(sf, n, rtol):
+    """The first ``n`` roots with relative error estimates at or below ``rtol``.
+
+    The float64 path is tried for ``rtol ≥ 1e-12``, otherwise (or when its achieved
+    error misses ``rtol``) the mpmath path with ``ceil(-log10 rtol) + 2`` digits.
+    """
+    try:
+        rtol = float(rtol)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
+    if not 0 < rtol <= 1e-2:
+        raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
+    if rtol >= 1e-12:
+        rs = find_roots(sf, n, path="float64")
+        if all(r.error <= rtol * abs(r.value) for r in rs.roots):
+            return rs
+    return find_roots(sf, n, dps=max(DPS_MIN, int(np.ceil(-np.log10(rtol))) + 2))

@@ -2,18 +2,22 @@
 
 Writes ``DIR/bench_continuation.csv`` with one row per measurement:
 
-* ``sweep`` (E evaluations at working precision and float64 samples counted apart):
-  a grid of M points on S_f* ∈ [1.2, 2.0] (through S_c ≈ 1.4976), N = 3
-  roots, at dps D ∈ {30, 100}: seconds and E evaluations of the continuation
-  (:func:`eigen.continuation.track`, including its cold start and guard) and of a
-  cold start at every point (:func:`eigen.roots.find_roots`), their ratios, and
-  the mean corrector iterations per tracked root per accepted step;
+* ``sweep``: a grid of M points on S_f* ∈ [1.2, 2.0] (through S_c ≈ 1.4976),
+  N ∈ {3, 8} roots, dps D ∈ {30, 100, 1000}, side by side in the same run:
+  the continuation (:func:`eigen.continuation.track`, including its critical
+  point, cold start, guard and second-precision checks) and a cold start at every
+  point (:func:`eigen.roots.find_roots`, same checks).  Columns: seconds, mpmath E
+  evaluations (each method's own counter: E calls, Taylor expansions of E, and the
+  E_sf_ij calls of the critical point), derivative evaluations, mpmath ``hyp0f1``
+  calls (the common unit of work: every E-family value is a sum of 0F1 values),
+  float64 samples, corrector iterations per root per accepted step, and the
+  ratios cold/continuation;
 * ``critical``: S_c and λ_c at D and 2D digits for D = 50, 200, 1000, the number
   of agreeing digits and the seconds of each solve.
 
 Command:  ``python -m papers.bench_continuation --out DIR [--quick]``
-Runtime: about 2 min (``--quick``: D ≤ 200, M = 9, about 20 s) on one core.
-Timings are wall-clock and machine dependent; evaluation counts are not.
+Runtime: about 1 min (``--quick``: M = 9, D ≤ 200 for ``critical``, about 25 s) on one
+core.  Timings are wall-clock and machine dependent; evaluation counts are not.
 """
 
 import argparse
@@ -27,11 +31,34 @@ from eigen import critical
 from eigen.continuation import track
 from eigen.roots import find_roots
 
-FIELDS = ("kind", "dps", "points", "seconds_continuation", "seconds_cold",
+FIELDS = ("kind", "dps", "n", "points", "seconds_continuation", "seconds_cold",
           "evaluations_continuation", "evaluations_cold",
+          "derivative_evaluations_continuation", "derivative_evaluations_cold",
+          "hyp0f1_continuation", "hyp0f1_cold",
           "float_evaluations_continuation", "float_evaluations_cold", "ratio_seconds",
-          "ratio_evaluations", "mean_iterations", "accepted", "rejected",
+          "ratio_evaluations", "ratio_hyp0f1", "mean_iterations", "accepted", "rejected",
           "sf_crit", "digits_agree_sf", "digits_agree_lambda", "seconds_D", "seconds_2D")
+
+
+class _Counter:
+    """Counts mpmath.mp.hyp0f1 calls (the generated E family evaluates through it)."""
+
+    def __init__(self):
+        self.calls, self._orig = 0, None
+
+    def __enter__(self):
+        self._orig = mpmath.mp.hyp0f1
+
+        def counted(*args, **kwargs):
+            self.calls += 1
+            return self._orig(*args, **kwargs)
+
+        mpmath.mp.hyp0f1 = counted
+        return self
+
+    def __exit__(self, *exc):
+        del mpmath.mp.hyp0f1
+        return False
 
 
 def _grid(points):
@@ -40,22 +67,32 @@ def _grid(points):
                 for k in range(points)]
 
 
-def sweep(dps, points):
+def sweep(dps, n, points):
+    """One side-by-side row; the critical point is computed inside the timing."""
     grid = _grid(points)
-    t0 = time.perf_counter()
-    path = track(grid, 3, dps)
-    t1 = time.perf_counter()
-    sets = [find_roots(sf, 3, dps) for sf in grid]
+    critical.find_critical.cache_clear()
+    with _Counter() as hc:
+        t0 = time.perf_counter()
+        path = track(grid, n, dps)
+        t1 = time.perf_counter()
+    with _Counter() as hk:
+        t2 = time.perf_counter()
+        sets = [find_roots(sf, n, dps) for sf in grid]
+        t3 = time.perf_counter()
+    cont, cold_s = t1 - t0, t3 - t2
     cold = sum(rs.evaluations for rs in sets)
-    t2 = time.perf_counter()
-    cont, cold_s = t1 - t0, t2 - t1
-    return {"kind": "sweep", "dps": dps, "points": points, "seconds_continuation": f"{cont:.3f}",
-            "seconds_cold": f"{cold_s:.3f}", "evaluations_continuation": path.evaluations,
-            "evaluations_cold": cold, "float_evaluations_continuation": path.float_evaluations,
+    return {"kind": "sweep", "dps": dps, "n": n, "points": points,
+            "seconds_continuation": f"{cont:.3f}", "seconds_cold": f"{cold_s:.3f}",
+            "evaluations_continuation": path.evaluations, "evaluations_cold": cold,
+            "derivative_evaluations_continuation": path.derivative_evaluations,
+            "derivative_evaluations_cold": sum(rs.derivative_evaluations for rs in sets),
+            "hyp0f1_continuation": hc.calls, "hyp0f1_cold": hk.calls,
+            "float_evaluations_continuation": path.float_evaluations,
             "float_evaluations_cold": sum(rs.float_evaluations for rs in sets),
             "ratio_seconds": f"{cold_s / cont:.2f}",
             "ratio_evaluations": f"{cold / path.evaluations:.2f}",
-            "mean_iterations": mpmath.nstr(path.mean_iterations(), 4),
+            "ratio_hyp0f1": f"{hk.calls / hc.calls:.2f}",
+            "mean_iterations": mpmath.nstr(path.mean_iterations(), 3),
             "accepted": path.accepted, "rejected": path.rejected}
 
 
@@ -85,7 +122,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = [sweep(dps, 9 if args.quick else 17) for dps in (30, 100)]
+    points = 9 if args.quick else 17
+    rows = [sweep(dps, n, points) for dps in (30, 100, 1000) for n in (3, 8)]
     rows += [precision_pair(d) for d in ((50, 200) if args.quick else (50, 200, 1000))]
     with open(out / "bench_continuation.csv", "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=FIELDS)

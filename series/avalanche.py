@@ -4,17 +4,25 @@ Nothing is computed at construction: each stage runs the first time one of its
 quantities is asked for, and :attr:`Avalanche.ran` lists what has run (the
 entrainment closed forms never trigger the root finder; t_d* never triggers the
 integrator).  ``mode="exact"`` (default) takes t_d* as the first zero of the
-full-series basal shear rate with as many modes as the requested precision
+full-series basal shear rate with as many modes as the requested accuracy
 needs; ``mode="paper"`` reproduces the shortcuts the paper's Table 2 used (see
 :mod:`series.paper`).
+
+Accuracy is asked for either as ``dps`` (decimal digits, mpmath path) or as a
+relative tolerance ``rtol``: for ``rtol ≥ 1e-12`` the float64 path (NumPy/SciPy on
+the same generated expressions) is used, below it the mpmath path with
+``dps = ceil(-log10 rtol) + 3``.  :func:`solve` checks the achieved errors
+against ``rtol`` and escalates to the next path when they miss it.
 """
 
+import math
 from functools import cached_property
 
 import mpmath
 
 from eigen import find_roots
 from eigen.errors import CheckFailed, InputError
+from eigen.float64 import FLOAT64
 from eigen.validate import check_dps, check_sf
 
 from . import onset as onset_search
@@ -28,18 +36,42 @@ from .shape import shape_factors
 from .state import State
 
 GUARD = 10
-MODES_START, MODES_STEP, MODES_MAX = 8, 8, 160
+MODES_START, MODES_MAX = 8, 256
 SCAN_DPS = 20
 MODES = ("exact", "paper")
+#: smallest rtol the float64 path is trusted with.
+FLOAT64_RTOL = 1e-12
+DEFAULT_DPS = 20
+
+QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
+
+
+def check_rtol(rtol):
+    try:
+        value = float(rtol)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
+    if not (math.isfinite(value) and 1e-1000 < value <= 1e-2) and not (0 < value <= 1e-2):
+        raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
+    return value
 
 
 class Avalanche:
     """The semi-analytic solution of paper §3 for one failure slope S_f*."""
 
-    def __init__(self, sf, dps=20, mode="exact"):
-        self.dps = check_dps(dps)
+    def __init__(self, sf, dps=None, mode="exact", rtol=None):
         if mode not in MODES:
             raise InputError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        if dps is not None and rtol is not None:
+            raise InputError("give either dps or rtol, not both")
+        self.rtol = None if rtol is None else check_rtol(rtol)
+        if self.rtol is not None and self.rtol >= FLOAT64_RTOL:
+            self.path, self.ctx, self.dps = "float64", FLOAT64, FLOAT64.dps
+        else:
+            digits = DEFAULT_DPS if dps is None else dps
+            if self.rtol is not None:
+                digits = math.ceil(-math.log10(self.rtol)) + 3
+            self.path, self.ctx, self.dps = "mpmath", mpmath.mp, check_dps(digits)
         self.mode = mode
         self.sf = check_sf(sf, self.dps)
         self.ran = []
@@ -50,7 +82,13 @@ class Avalanche:
             self.ran.append(stage)
 
     def _wp(self):
-        return mpmath.workdps(self.dps + GUARD)
+        return self.ctx.workdps(self.dps + GUARD)
+
+    def _tol(self):
+        """Absolute tolerance for series tails and the like on this path."""
+        if self.path == "float64":
+            return self.ctx.mpf(self.rtol) * 1e-3
+        return mpmath.mpf(10) ** (-(self.dps + GUARD))
 
     # --- regime and entrainment -------------------------------------------------
     @cached_property
@@ -58,14 +96,14 @@ class Avalanche:
         """"none" (S_f* ≤ 1), "overdamped" (real λ_1, λ_2) or "underdamped"."""
         if self.sf <= 1:
             return "none"
-        return "overdamped" if mpmath.im(self.modes(2).lam[0]) == 0 else "underdamped"
+        return "overdamped" if self.ctx.im(self.modes(2).lam[0]) == 0 else "underdamped"
 
     @cached_property
     def entrainment(self):
         if self.sf <= 1:
             return None
         self._mark("entrainment")
-        return Entrainment(self.sf, self.dps)
+        return Entrainment(self.sf, self.dps, self.ctx)
 
     def _closed(self, name):
         return None if self.entrainment is None else getattr(self.entrainment, name)
@@ -76,13 +114,16 @@ class Avalanche:
 
     # --- bypass ------------------------------------------------------------------
     def rootset(self, n, dps=None):
-        """The first ``n`` roots at ``dps`` digits (cached; a larger set serves smaller n)."""
+        """The first ``n`` roots (cached; a larger or more precise set serves)."""
         dps = dps or self.dps + GUARD
         for (m, d), rs in self._rootsets.items():
             if m >= n and d >= dps:
                 return rs
         self._mark("roots")
-        rs = find_roots(self.sf, n, dps=dps)
+        if self.path == "float64":
+            rs = find_roots(self.sf, n, path="float64")
+        else:
+            rs = find_roots(self.sf, n, dps=dps)
         self._rootsets[(n, dps)] = rs
         return rs
 
@@ -90,11 +131,7 @@ class Avalanche:
         """Projected modes (C_n, C'_n) of the first ``n`` roots."""
         rs = self.rootset(n, dps)
         self._mark("projection")
-        modes = project(rs)
-        if modes.N > n:
-            modes = type(modes)(**{k: (v[:n] if isinstance(v, tuple) else v)
-                                   for k, v in modes.__dict__.items()})
-        return modes
+        return project(rs).first(n)
 
     def series(self, tau, tol, dps=None):
         """A truncated bypass series whose tails at ``tau`` are below ``tol``."""
@@ -103,9 +140,9 @@ class Avalanche:
             s = Series(self.modes(n, dps))
             if all(s.tail(kind, tau) <= tol for kind in ("S", "q", "gamma")):
                 return s
-            n += MODES_STEP
+            n *= 2
         raise CheckFailed(f"the bypass series needs more than {MODES_MAX} modes at "
-                          f"τ = {mpmath.nstr(tau, 5)}; ask for a later time or fewer digits")
+                          f"τ = {self.ctx.nstr(tau, 5)}; ask for a later time or fewer digits")
 
     @cached_property
     def onset(self):
@@ -116,19 +153,20 @@ class Avalanche:
         if self.mode == "paper":
             from .paper import paper_onset
             return paper_onset(self)
-        with mpmath.workdps(SCAN_DPS):
+        ctx = self.ctx
+        scan_dps = SCAN_DPS if self.path == "mpmath" else None
+        with ctx.workdps(SCAN_DPS):
             h = self.he.value
-            tau0 = mpmath.mpf(10) ** -3
-            scan_series = self.series(tau0, mpmath.mpf(10) ** -3 * mpmath.sqrt(h), SCAN_DPS)
+            tau0 = ctx.mpf(10) ** -3
+            scan_series = self.series(tau0, tau0 * ctx.sqrt(h), scan_dps)
             lam1 = scan_series.modes.lam[0]
-            tau_max = 4 * (mpmath.pi / abs(mpmath.im(lam1)) if mpmath.im(lam1) else 50 / lam1)
+            tau_max = 4 * (ctx.pi / abs(ctx.im(lam1)) if ctx.im(lam1) else 50 / ctx.re(lam1))
             bracket, points = onset_search.scan(scan_series, tau0, tau_max)
         if bracket is None:
             return onset_search.Onset(None, points, scan_series.modes.N)
         with self._wp():
-            tol = mpmath.mpf(10) ** (-(self.dps + GUARD))
-            s = self.series(bracket[0], tol)
-            tau = onset_search.refine(s, tuple(mpmath.mpf(b) for b in bracket), self.dps)
+            s = self.series(bracket[0], self._tol())
+            tau = onset_search.refine(s, tuple(ctx.mpf(b) for b in bracket), self.dps)
         return onset_search.Onset(tau, points, s.modes.N)
 
     def _onset_series(self):
@@ -137,7 +175,7 @@ class Avalanche:
             from .paper import PAPER_MODES
             return Series(self.modes(PAPER_MODES), truncated=True)
         with self._wp():
-            return self.series(self.onset.tau.value, mpmath.mpf(10) ** (-(self.dps + GUARD)))
+            return self.series(self.onset.tau.value, self._tol())
 
     def _at_onset(self, kind):
         if self.onset is None or self.onset.tau is None:
@@ -162,18 +200,18 @@ class Avalanche:
 
     @cached_property
     def shape(self):
-        """φ, ψ (3.35) of u_d*, with errors from a shifted onset and N + 4 modes."""
+        """φ, ψ (3.35) of u_d*, with errors from a shifted onset and more modes."""
         if self.td is None:
             return None
         s, tau = self._onset_series(), self.onset.tau
         with self._wp():
             base = shape_factors(s.modes, s.amplitudes(tau.value))
             more = shape_factors(*self._more_modes(s, tau.value))
-            step = max(tau.error, mpmath.mpf(10) ** (-self.dps))
+            step = max(tau.error, abs(tau.value) * self.ctx.mpf(10) ** (-self.dps // 2))
             shifted = shape_factors(s.modes, s.amplitudes(tau.value + step))
             errs = [abs(getattr(more, k) - getattr(base, k))
                     + abs(getattr(shifted, k) - getattr(base, k)) * tau.error / step
-                    + abs(getattr(base, k)) * mpmath.mpf(10) ** (-self.dps - GUARD)
+                    + exact(getattr(base, k), self.ctx, self.dps + GUARD).error
                     for k in ("phi", "psi")]
         return Estimate(base.phi, errs[0]), Estimate(base.psi, errs[1])
 
@@ -197,7 +235,8 @@ class Avalanche:
             start = DetrainmentStart(td=self.td.value, Sd=self.Sd.value, he=self.he.value,
                                      ubd=self.qd.value / self.he.value, phi=self.phi.value,
                                      psi=self.psi.value)
-            traj, ta, Sa = integrate(start, self.dps)
+            rtol = None if self.path == "mpmath" else self.rtol / 100
+            traj, ta, Sa = integrate(start, self.dps, rtol)
             inputs = sum(v.error for v in (self.td, self.Sd, self.qd, self.phi, self.psi))
             return (traj, Estimate(ta.value, ta.error + 10 * inputs),
                     Estimate(Sa.value, Sa.error + 10 * inputs))
@@ -208,7 +247,7 @@ class Avalanche:
         if self.regime == "none":
             return None
         if self.detrainment is None:
-            return Estimate(mpmath.inf, mpmath.mpf(0))
+            return Estimate(mpmath.inf, 0)
         return self.detrainment[1]
 
     @property
@@ -217,13 +256,24 @@ class Avalanche:
         if self.regime == "none":
             return None
         if self.detrainment is None:
-            return Estimate(mpmath.mpf(0), mpmath.mpf(0))
+            return Estimate(self.ctx.mpf(0), self.ctx.mpf(0))
         return self.detrainment[2]
+
+    def errors(self):
+        """Relative error estimate of every computed scalar (None where not defined)."""
+        out = {}
+        for k in QUANTITIES:
+            est = getattr(self, k)
+            if est is None or est.value == mpmath.inf:
+                out[k] = None
+            else:
+                out[k] = float(est.error / max(abs(est.value), mpmath.mpf(10) ** -300))
+        return out
 
     # --- states ------------------------------------------------------------------
     def stage_at(self, t):
         """Which stage holds at time t*."""
-        t = mpmath.mpf(t)
+        t = self.ctx.mpf(t)
         if self.regime == "none" or t < 0:
             return "rest"
         if t <= self.te.value:
@@ -236,7 +286,7 @@ class Avalanche:
         """The :class:`~series.state.State` at time t*."""
         stage = self.stage_at(t)
         with self._wp():
-            t = mpmath.mpf(t)
+            t = self.ctx.mpf(t)
             if stage == "entrainment":
                 return self.entrainment.state_at(t)
             if stage == "bypass":
@@ -247,26 +297,44 @@ class Avalanche:
 
     def _bypass_state(self, t):
         tau = t - self.te.value
-        tol = mpmath.mpf(10) ** (-(self.dps + GUARD))
+        tol = self._tol()
         s = self.series(tau, tol)
-        h = self.he
         values = {k: s.estimate(k, tau) for k in ("S", "q", "gamma")}
         us = s.profile(0, tau)
-        return State(t=t, stage="bypass", S=values["S"], q=values["q"], h=h,
+        return State(t=t, stage="bypass", S=values["S"], q=values["q"], h=self.he,
                      gamma=values["gamma"],
                      u_surface=Estimate(us, values["q"].error * 10 + tol))
 
     def _detrainment_state(self, t):
         traj = self.detrainment[0]
-        S, h, ub = detrainment_state(traj, t)
+        S, h, ub = detrainment_state(traj, t, self.ctx)
         err = self.ta.error
         s = self._onset_series()
         u_top = s.profile(0, self.onset.tau.value) / (self.qd.value / self.he.value)
+        zero = exact(self.ctx.mpf(0), self.ctx, self.dps)
         return State(t=t, stage="detrainment", S=Estimate(S, err), q=Estimate(h * ub, err),
-                     h=Estimate(h, err), gamma=exact(mpmath.mpf(0), self.dps),
-                     u_surface=Estimate(u_top * ub, err))
+                     h=Estimate(h, err), gamma=zero, u_surface=Estimate(u_top * ub, err))
 
     def _rest_state(self, t):
-        zero = Estimate(mpmath.mpf(0), mpmath.mpf(0))
-        S = self.Sa if self.regime == "underdamped" else Estimate(self.sf, mpmath.mpf(0))
+        zero = Estimate(self.ctx.mpf(0), self.ctx.mpf(0))
+        S = self.Sa if self.regime == "underdamped" else Estimate(self.sf, 0)
         return State(t=t, stage="rest", S=S, q=zero, h=zero, gamma=zero, u_surface=zero)
+
+
+def solve(sf, rtol, mode="exact"):
+    """The cheapest :class:`Avalanche` whose achieved relative errors meet ``rtol``.
+
+    Tries the path ``rtol`` selects; if any reported quantity's relative error
+    estimate exceeds ``rtol`` it retries on the mpmath path with three more digits
+    than that needs (and raises CheckFailed if that misses too).
+    """
+    rtol = check_rtol(rtol)
+    attempts = [dict(rtol=rtol)]
+    digits = math.ceil(-math.log10(rtol))
+    attempts += [dict(dps=digits + 6), dict(dps=digits + 12)]
+    for kwargs in attempts:
+        av = Avalanche(sf, mode=mode, **kwargs)
+        achieved = [e for e in av.errors().values() if e is not None]
+        if all(e <= rtol for e in achieved):
+            return av
+    raise CheckFailed(f"could not meet rtol = {rtol:g}: best relative error {max(achieved):.2e}")

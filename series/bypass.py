@@ -8,8 +8,6 @@ also measured on the last two computed modes and the slower of the two is used.
 
 from dataclasses import dataclass
 
-import mpmath
-
 from symbolic import generated as gen
 
 from .estimate import Estimate
@@ -29,63 +27,83 @@ class Series:
     modes: object
     truncated: bool = False
 
+    @property
+    def ctx(self):
+        return self.modes.ctx
+
     def weights(self, kind):
         """Coefficients of S (C_n), q (λ_n C_n/8) or γ (C'_n) in (3.22), (3.26), (3.27)."""
         m = self.modes
         if kind == "S":
             return m.C
         if kind == "q":
-            return tuple(gen.q_weight(mpmath.mp, lam) * C for lam, C in zip(m.lam, m.C))
+            return tuple(gen.q_weight(self.ctx, lam) * C for lam, C in zip(m.lam, m.C))
         if kind == "gamma":
             return m.Cprime
         raise ValueError(kind)
 
     def value(self, kind, tau, derivative=0):
         """Σ w_n (-λ_n)^d e^{-λ_n τ} for the first N modes (real part)."""
-        total = mpmath.mpf(0)
+        ctx, total = self.ctx, 0
         for lam, wn in zip(self.modes.lam, self.weights(kind)):
-            total += wn * (-lam) ** derivative * mpmath.exp(-lam * tau)
-        return mpmath.re(total)
+            total += wn * (-lam) ** derivative * ctx.exp(-lam * tau)
+        return ctx.re(total)
 
     def tail(self, kind, tau, derivative=0):
         """Bound on the modes n > N of ``value(kind, tau, derivative)``."""
+        ctx = self.ctx
         if self.truncated:
-            return mpmath.mpf(0)
+            return ctx.mpf(0)
         m, w = self.modes, self.weights(kind)
-        lam_n, w_n = mpmath.re(m.lam[-1]), abs(w[-1])
+        lam_n, w_n = ctx.re(m.lam[-1]), abs(w[-1])
         p = DECAY[kind] - derivative
-        if m.N >= 2 and mpmath.im(m.lam[-2]) == 0:
-            measured = mpmath.log(abs(w[-2]) / w_n) / mpmath.log(lam_n / mpmath.re(m.lam[-2]))
+        if m.N >= 2 and ctx.im(m.lam[-2]) == 0:
+            measured = ctx.log(abs(w[-2]) / w_n) / ctx.log(lam_n / ctx.re(m.lam[-2]))
             p = min(p, measured - derivative)
-        h34 = m.h ** (mpmath.mpf(3) / 4)
-        kappa = 4 * mpmath.sqrt(lam_n) * h34 / 3
-        total, j = mpmath.mpf(0), 1
+        kappa = 4 * ctx.sqrt(lam_n) * m.h ** (ctx.mpf(3) / 4) / 3
+        total, j = ctx.mpf(0), 1
         while True:
-            lam_j = (3 * (kappa + j * mpmath.pi) / 4) ** 2 / m.h ** (mpmath.mpf(3) / 2)
-            term = w_n * (lam_n / lam_j) ** p * mpmath.exp(-lam_j * tau)
+            lam_j = (3 * (kappa + j * ctx.pi) / 4) ** 2 / m.h ** (ctx.mpf(3) / 2)
+            term = w_n * (lam_n / lam_j) ** p * ctx.exp(-lam_j * tau)
             total += term
-            if term < total * mpmath.eps or j > 10**6:
+            if term <= total * ctx.eps or j > 10**6:
                 return 2 * total
             j += 1
 
-    def estimate(self, kind, tau, derivative=0):
-        """Truncated sum with its error: tail bound plus the coefficients' errors."""
+    def weight_errors(self, kind):
+        """Absolute errors of the weights of ``kind`` from those of C_n, C'_n and λ_n."""
         m = self.modes
-        errs = m.C_error if kind != "gamma" else m.Cprime_error
-        coeff_err = sum(e * abs(mpmath.exp(-lam * tau)) * abs(lam) ** derivative
-                        for lam, e in zip(m.lam, errs))
+        if kind == "S":
+            return m.C_error
         if kind == "q":
-            coeff_err *= max(abs(lam) for lam in m.lam) / 8
+            return tuple((abs(lam) * eC + abs(C) * eL) / 8
+                         for lam, C, eC, eL in zip(m.lam, m.C, m.C_error, m.lam_error))
+        if kind == "gamma":
+            return m.Cprime_error
+        raise ValueError(kind)
+
+    def estimate(self, kind, tau, derivative=0):
+        """Truncated sum with its error: tail bound, weight errors and root errors."""
+        m, ctx = self.modes, self.ctx
+        coeff_err = 0
+        for lam, w, ew, el in zip(m.lam, self.weights(kind), self.weight_errors(kind),
+                                  m.lam_error):
+            decay = abs(ctx.exp(-lam * tau))
+            lam_d = abs(lam) ** derivative
+            # d/dλ of (-λ)^d e^{-λτ}: (d/|λ| + τ) |λ|^d e^{-Re λ τ}
+            sens = (derivative / abs(lam) + tau) * lam_d * decay * abs(w)
+            coeff_err += ew * lam_d * decay + sens * el
         return Estimate(self.value(kind, tau, derivative),
                         self.tail(kind, tau, derivative) + coeff_err)
 
     def profile(self, eta, tau):
         """u*(η, τ) from (3.23) (real part; the modes come in conjugate pairs)."""
-        total = mpmath.mpf(0)
+        ctx, total = self.ctx, 0
         for lam, C in zip(self.modes.lam, self.modes.C):
-            total += C * gen.f_mode(mpmath.mp, eta, lam, self.modes.h) * mpmath.exp(-lam * tau)
-        return mpmath.re(total)
+            total += C * gen.f_mode(ctx, eta, lam, self.modes.h) * ctx.exp(-lam * tau)
+        return ctx.re(total)
 
     def amplitudes(self, tau):
         """c_n = C_n e^{-λ_n τ}: the modal content of the profile at τ."""
-        return tuple(C * mpmath.exp(-lam * tau) for lam, C in zip(self.modes.lam, self.modes.C))
+        ctx = self.ctx
+        return tuple(C * ctx.exp(-lam * tau) for lam, C in zip(self.modes.lam, self.modes.C))

@@ -17,10 +17,10 @@ dps > 15, or SciPy's DOP853 at dps ≤ 15; either way the result is computed twi
 from dataclasses import dataclass
 
 import mpmath
-import numpy as np
 from scipy.integrate import solve_ivp
 
 from eigen.errors import CheckFailed
+from eigen.float64 import FLOAT64
 from symbolic import generated as gen
 
 from .estimate import Estimate
@@ -66,16 +66,17 @@ def _rhs(start, ctx):
 
 def _length(start, digits):
     """Range of s after which e^{-rate·s} and ū/ū_d are below 10^-digits."""
-    rate = gen.arrest_rate(mpmath.mp, start.phi)
+    rate = gen.arrest_rate(mpmath.mp, mpmath.mpmathify(start.phi))
     return mpmath.log(10) * (digits + 3) / min(1, rate)
 
 
 def _finish(start, length, y_end):
-    """Arrest time and slope from the end state plus the local tail of t*."""
-    t_end, S_end, w_end = y_end
-    ub_end = start.ubd * mpmath.exp(-length)
-    tail = ub_end / -gen.arrest_dub_dt(mpmath.mp, S_end, w_end, start.phi, start.psi)
-    return start.td + t_end + tail, S_end
+    """Arrest time and slope from the end state plus the local tail of t* (mpmath)."""
+    t_end, S_end, w_end = (mpmath.mpmathify(v) for v in y_end)
+    phi, psi = mpmath.mpmathify(start.phi), mpmath.mpmathify(start.psi)
+    ub_end = mpmath.mpmathify(start.ubd) * mpmath.exp(-length)
+    tail = ub_end / -gen.arrest_dub_dt(mpmath.mp, S_end, w_end, phi, psi)
+    return mpmath.mpmathify(start.td) + t_end + tail, S_end
 
 
 def _solve_mpmath(start, digits):
@@ -88,48 +89,49 @@ def _solve_mpmath(start, digits):
     return Trajectory(start, length, sol, ta, Sa)
 
 
-class _FloatCtx:
-    exp = staticmethod(np.exp)
-    log = staticmethod(np.log)
-
-    @staticmethod
-    def mpf(v):
-        return float(v)
-
-
 def _solve_float(start, rtol):
     fstart = DetrainmentStart(*(float(v) for v in (start.td, start.Sd, start.he, start.ubd,
                                                     start.phi, start.psi)))
     length = float(_length(start, 15))
     y0 = [0.0, fstart.Sd, fstart.he ** 1.5 / fstart.ubd]
-    sol = solve_ivp(_rhs(fstart, _FloatCtx), (0.0, length), y0, method="DOP853",
+    sol = solve_ivp(_rhs(fstart, FLOAT64), (0.0, length), y0, method="DOP853",
                     rtol=rtol, atol=rtol * 1e-2, dense_output=True)
     if not sol.success:
         raise CheckFailed(f"detrainment integration failed: {sol.message}")
     with mpmath.workdps(20):
-        ta, Sa = _finish(start, mpmath.mpf(length), [mpmath.mpf(v) for v in sol.y[:, -1]])
-    return Trajectory(start, length, lambda s: [mpmath.mpf(v) for v in sol.sol(float(s))],
-                      ta, Sa)
+        ta, Sa = _finish(start, mpmath.mpf(length), sol.y[:, -1])
+    return Trajectory(start, length, lambda s: list(sol.sol(float(s))), ta, Sa)
 
 
 def check_start(start):
     """The arrest analysis needs S_d* < 0, ū_d* > 0 and 5/4 < φ < 2."""
     if not (start.Sd < 0 and start.ubd > 0):
         raise CheckFailed("detrainment starts with S_d* >= 0 or q_d* <= 0: no finite arrest")
-    if not mpmath.mpf(5) / 4 < start.phi < 2:
-        raise CheckFailed(f"φ = {mpmath.nstr(start.phi, 6)} outside (5/4, 2): the arrest "
+    if not 1.25 < float(start.phi) < 2:
+        raise CheckFailed(f"φ = {float(start.phi):.6g} outside (5/4, 2): the arrest "
                           "variables are not monotone; no local analysis for this case")
 
 
-def integrate(start, dps):
-    """Integrate to arrest twice; return (trajectory, t_a* Estimate, S_a* Estimate)."""
+#: DOP853 tolerance range used on the float64 path (below 1e-13 it stops improving).
+FLOAT_RTOL = (1e-13, 1e-8)
+
+
+def integrate(start, dps, rtol=None):
+    """Integrate to arrest twice; return (trajectory, t_a* Estimate, S_a* Estimate).
+
+    ``rtol`` selects the float64 integrator (DOP853) at that tolerance (clipped to
+    FLOAT_RTOL); otherwise dps ≤ 15 uses DOP853 at 1e-13 and larger dps the GBS
+    integrator at 10^-(dps+5).  The coarse run is 100 times looser; the
+    difference of the two runs is the error estimate of the finer one.
+    """
     check_start(start)
-    if dps <= _FLOAT_DPS:
-        coarse, fine = _solve_float(start, 1e-11), _solve_float(start, 1e-13)
-        floor = mpmath.mpf(10) ** -13
+    if rtol is not None or dps <= _FLOAT_DPS:
+        fine_tol = min(max(rtol or 0, FLOAT_RTOL[0]), FLOAT_RTOL[1])
+        coarse, fine = _solve_float(start, 100 * fine_tol), _solve_float(start, fine_tol)
+        floor = mpmath.mpf(fine_tol)
     else:
         with mpmath.workdps(dps + 10):
-            coarse = _solve_mpmath(start, dps + 2)
+            coarse = _solve_mpmath(start, dps + 3)
             fine = _solve_mpmath(start, dps + 5)
         floor = mpmath.mpf(10) ** (-dps - 3)
     ta = Estimate(fine.ta, abs(fine.ta - coarse.ta) + floor * abs(fine.ta))
@@ -137,12 +139,23 @@ def integrate(start, dps):
     return fine, ta, Sa
 
 
-def state_at(trajectory, t):
-    """(S*, h*, ū*) at time t* in [t_d*, t_a*) by solving t*(s) = t on the trajectory."""
+def state_at(trajectory, t, ctx=mpmath.mp):
+    """(S*, h*, ū*) at time t* in [t_d*, t_a*).
+
+    Solves t*(s) = t on the trajectory by a bracketed secant (t* increases with s);
+    beyond the integrated range (within ~10^-dps of arrest) the local arrest
+    expansion ū* = -(3/5) S_a* (t_a* - t*), w = w* is used.
+    """
     start = trajectory.start
-    target = mpmath.mpf(t) - start.td
-    s = mpmath.findroot(lambda s: trajectory.at(s)[0] - target,
-                        (mpmath.mpf(0), mpmath.mpf(trajectory.length)), solver="anderson")
+    target = ctx.mpf(t) - ctx.mpf(start.td)
+    end_t, S_end, w_end = trajectory.at(trajectory.length)
+    if target >= end_t:
+        ub = -gen.arrest_dub_dt(ctx, ctx.mpf(S_end), ctx.mpf(w_end), ctx.mpf(start.phi),
+                                ctx.mpf(start.psi)) * ctx.mpf(trajectory.ta - ctx.mpf(t))
+        ub = max(ub, 0)
+        return ctx.mpf(S_end), (ctx.mpf(w_end) * ub) ** (ctx.mpf(2) / 3), ub
+    s = ctx.findroot(lambda s: trajectory.at(s)[0] - target,
+                     (ctx.mpf(0), ctx.mpf(trajectory.length)), solver="illinois", verify=False)
     _, S, w = trajectory.at(s)
-    ub = start.ubd * mpmath.exp(-s)
-    return S, (w * ub) ** (mpmath.mpf(2) / 3), ub
+    ub = ctx.mpf(start.ubd) * ctx.exp(-s)
+    return S, (w * ub) ** (ctx.mpf(2) / 3), ub

@@ -12,8 +12,6 @@ and the scan starts where the tail is below 1e-3 h_e*^{1/2}.
 
 from dataclasses import dataclass
 
-import mpmath
-
 from eigen.errors import CheckFailed
 
 from .estimate import Estimate
@@ -29,26 +27,27 @@ class Onset:
 
 
 def _derivative_bound(series, tau, order):
-    m = series.modes
-    total = sum(abs(lam) ** order * abs(P) * mpmath.exp(-mpmath.re(lam) * tau)
+    m, ctx = series.modes, series.ctx
+    total = sum(abs(lam) ** order * abs(P) * ctx.exp(-ctx.re(lam) * tau)
                 for lam, P in zip(m.lam, m.Cprime))
     return total + series.tail("gamma", tau, derivative=order)
 
 
 def _dominated(series, tau):
     """True when mode 1 (real, C'_1 > 0) exceeds all others at every τ' ≥ τ."""
-    m = series.modes
-    if mpmath.im(m.lam[0]) != 0 or mpmath.re(m.Cprime[0]) <= 0:
+    m, ctx = series.modes, series.ctx
+    if ctx.im(m.lam[0]) != 0 or ctx.re(m.Cprime[0]) <= 0:
         return False
-    lam1 = mpmath.re(m.lam[0])
-    rest = sum(abs(P) * mpmath.exp(-(mpmath.re(lam) - lam1) * tau)
+    lam1 = ctx.re(m.lam[0])
+    rest = sum(abs(P) * ctx.exp(-(ctx.re(lam) - lam1) * tau)
                for lam, P in zip(m.lam[1:], m.Cprime[1:]))
-    return rest + series.tail("gamma", tau) * mpmath.exp(lam1 * tau) < mpmath.re(m.Cprime[0])
+    return rest + series.tail("gamma", tau) * ctx.exp(lam1 * tau) < ctx.re(m.Cprime[0])
 
 
 def scan(series, tau_start, tau_max):
     """Walk from ``tau_start`` to the first sign change of γ*, certifying positivity."""
-    tau, points = mpmath.mpf(tau_start), 0
+    ctx = series.ctx
+    tau, points = ctx.mpf(tau_start), 0
     g = series.value("gamma", tau)
     min_step = (tau_max - tau) / 4000
     while tau < tau_max:
@@ -67,15 +66,16 @@ def scan(series, tau_start, tau_max):
                 raise CheckFailed("cannot certify a simple first zero of γ*; raise dps")
             return (tau, tau + step), points
         tau, g = tau + step, g_next
-    raise CheckFailed(f"γ* has no sign change up to τ = {mpmath.nstr(tau_max, 5)}")
+    raise CheckFailed(f"γ* has no sign change up to τ = {ctx.nstr(tau_max, 5)}")
 
 
 def refine(series, bracket, dps):
     """The zero of γ* in ``bracket`` at ``dps`` digits, with its error estimate."""
+    ctx = series.ctx
     f = lambda tau: series.value("gamma", tau)  # noqa: E731
-    tau = mpmath.findroot(f, bracket, solver="anderson")
+    tau = ctx.findroot(f, bracket, solver="anderson")
     for _ in range(3):
         tau -= f(tau) / series.value("gamma", tau, derivative=1)
     slope = abs(series.value("gamma", tau, derivative=1))
     err = (abs(f(tau)) + series.estimate("gamma", tau).error) / slope
-    return Estimate(tau, err + abs(tau) * mpmath.mpf(10) ** (-dps))
+    return Estimate(tau, err + abs(tau) * ctx.mpf(10) ** (-dps))

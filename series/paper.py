@@ -10,13 +10,11 @@ same two terms (3.29) — not the N = 8 of (3.23) — reproduces the printed S_d
 3.291 with N = 2).
 """
 
-import mpmath
-
 from eigen.errors import CheckFailed
 
 from . import onset as onset_search
 from .bypass import Series
-from .estimate import Estimate
+from .estimate import Estimate, exact
 
 #: modes used for the onset estimate and for sampling S_d*, q_d*, u_d*.
 PAPER_MODES = 2
@@ -24,26 +22,26 @@ PAPER_MODES = 2
 
 def two_term_onset(modes):
     """τ_d from (3.30): the first positive zero of the λ_1, λ_2 pair of (3.29)."""
+    ctx = modes.ctx
     lam1, P1 = modes.lam[0], modes.Cprime[0]
-    alpha, beta = mpmath.re(lam1), mpmath.im(lam1)
+    beta = ctx.im(lam1)
     if beta == 0:
         return None
-    A, B = mpmath.re(P1), mpmath.im(P1)
-    tau = mpmath.atan(-A / B) / beta
+    A, B = ctx.re(P1), ctx.im(P1)
+    tau = ctx.atan(-A / B) / beta
     if tau <= 0:
-        tau += mpmath.pi / beta
-    del alpha
+        tau += ctx.pi / beta
     return tau
 
 
 def paper_onset(av):
     """The onset the paper used: (3.30) on the λ_1, λ_2 pair; no zero when λ_1 is real."""
-    with mpmath.workdps(av.dps + 10):
+    with av.ctx.workdps(av.dps + 10):
         s = Series(av.modes(PAPER_MODES), truncated=True)
         tau = two_term_onset(s.modes)
         if tau is None:
             return onset_search.Onset(None, 0, PAPER_MODES)
         if tau <= 0:
             raise CheckFailed("(3.30) gives no positive onset time")
-        return onset_search.Onset(Estimate(tau, abs(tau) * mpmath.mpf(10) ** (-av.dps)), 0,
-                                  PAPER_MODES)
+        err = exact(tau, av.ctx, av.dps).error
+        return onset_search.Onset(Estimate(tau, err), 0, PAPER_MODES)

@@ -4,15 +4,21 @@ The modes (1, f_n) are orthogonal for the bilinear form
 ``B((S,u),(T,v)) = -ST/(8h) + ∫_0^1 uv dη`` (derived in :mod:`symbolic.bypass`), so
 the initial state (3.21) projects as ``C_n = B((1,u_0), φ_n)/B(φ_n, φ_n)``.  Both
 integrals have closed forms (Green's identity: the Lommel-type integrals of the
-Bessel modes), giving ``C_n = (16/5) h^{5/2} F_{2/3}(-aλ_n)/(λ_n E'(λ_n))``; the
+Bessel modes), giving ``C_n = (16/5) h^{5/2} F_{2/3}(-aλ_n)/(λ_n E'(λ_n))``, evaluated in
+the form exact at a root (``C_coef_root``) that stays accurate for high modes; the
 basal shear-rate coefficients are ``C'_n = C_n (h^{1/2} + λ_n²/(8h^{1/2}))``, which
 equals (3.28) at a root.  Quadrature is kept for the tests only.
+
+Errors: on the mpmath path the coefficients are recomputed at a second precision;
+on the float64 path they are recomputed in mpmath at ``CHECK_DPS`` digits.  Both add
+the propagated root error (|dC/dλ| times the root's error).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mpmath
 
+from eigen.roots import CHECK_DPS
 from symbolic import generated as gen
 
 GUARD = 10
@@ -22,9 +28,8 @@ GUARD = 10
 class Modes:
     """Roots and projected coefficients of the first N bypass modes.
 
-    ``lam``, ``C``, ``Cprime`` and ``norm`` (= B(φ_n, φ_n)) are tuples of mpmath
-    numbers; ``C_error`` and ``Cprime_error`` are absolute error estimates from
-    a second precision plus the propagated root error.
+    ``lam``, ``C``, ``Cprime`` and ``norm`` (= B(φ_n, φ_n)) are tuples of numbers of
+    context ``ctx``; ``C_error`` and ``Cprime_error`` are absolute error estimates.
     """
 
     h: object
@@ -35,36 +40,48 @@ class Modes:
     Cprime: tuple
     Cprime_error: tuple
     norm: tuple
+    ctx: object = mpmath.mp
 
     @property
     def N(self):
         return len(self.lam)
 
+    def first(self, n):
+        """The first ``n`` modes."""
+        return replace(self, **{k: v[:n] for k, v in self.__dict__.items()
+                                if isinstance(v, tuple)})
 
-def _coefficients(lam, h):
-    ctx = mpmath.mp
-    C = gen.C_coef(ctx, lam, h)
-    return C, C * gen.Cprime_ratio(ctx, lam, h), gen.norm(ctx, lam, h)
+
+def coefficients(ctx, lam, h):
+    """(C_n, C'_n, B(φ_n, φ_n)) at a root λ_n in context ``ctx``."""
+    C = gen.C_coef_root(ctx, lam, h)
+    return C, C * gen.Cprime_ratio(ctx, lam, h), gen.norm_root(ctx, lam, h)
+
+
+def _checked(ctx, root, h, dps):
+    """Coefficients of one root with errors from a second evaluation and from λ's error."""
+    C, P, B = coefficients(ctx, root.value, h)
+    with mpmath.workdps(dps + (GUARD if ctx is mpmath.mp else 0)):
+        lam = mpmath.mpmathify(root.value)
+        hm = mpmath.mpmathify(h)
+        Cx, Px, _ = coefficients(mpmath.mp, lam, hm)
+        step = max(mpmath.mpf(root.error), abs(lam) * mpmath.mpf(10) ** (-dps // 2))
+        C2, P2, _ = coefficients(mpmath.mp, lam + step, hm)
+        scale = mpmath.mpf(root.error) / step
+        errs = (abs(C - Cx) + abs(C2 - Cx) * scale, abs(P - Px) + abs(P2 - Px) * scale)
+    return C, P, B, tuple(ctx.mpf(e) for e in errs)
 
 
 def project(rootset):
     """Project the initial state (3.21) on the modes of ``rootset`` (an eigen.RootSet)."""
-    dps = rootset.dps
-    out = {k: [] for k in ("C", "Ce", "P", "Pe", "B")}
+    ctx, dps = getattr(rootset, "ctx", mpmath.mp), rootset.dps
+    second = dps + 2 * GUARD if ctx is mpmath.mp else CHECK_DPS
+    rows = []
     for root in rootset.roots:
-        with mpmath.workdps(dps + GUARD):
-            C, P, B = _coefficients(root.value, rootset.h)
-            # sensitivity to the root error through dC/dλ (numerical, step = error scale)
-            step = max(root.error, abs(root.value) * mpmath.mpf(10) ** (-dps))
-            C2, P2, _ = _coefficients(root.value + step, rootset.h)
-        with mpmath.workdps(dps + 2 * GUARD):
-            Cx, Px, _ = _coefficients(root.value, rootset.h)
-        out["C"].append(C)
-        out["Ce"].append(abs(C - Cx) + abs(C2 - C) * root.error / step)
-        out["P"].append(P)
-        out["Pe"].append(abs(P - Px) + abs(P2 - P) * root.error / step)
-        out["B"].append(B)
+        with ctx.workdps(dps + GUARD):
+            rows.append(_checked(ctx, root, rootset.h, second))
+    C, P, B, errs = zip(*rows)
     return Modes(h=rootset.h, lam=tuple(r.value for r in rootset.roots),
-                 lam_error=tuple(r.error for r in rootset.roots),
-                 C=tuple(out["C"]), C_error=tuple(out["Ce"]), Cprime=tuple(out["P"]),
-                 Cprime_error=tuple(out["Pe"]), norm=tuple(out["B"]))
+                 lam_error=tuple(r.error for r in rootset.roots), C=C,
+                 C_error=tuple(e[0] for e in errs), Cprime=P,
+                 Cprime_error=tuple(e[1] for e in errs), norm=B, ctx=ctx)

@@ -6,8 +6,6 @@ closed-form Gram entries derived in :mod:`symbolic.bypass` (no quadrature).
 
 from dataclasses import dataclass
 
-import mpmath
-
 from symbolic import generated as gen
 
 
@@ -21,10 +19,9 @@ class ShapeFactors:
 
 def shape_factors(modes, amplitudes):
     """φ and ψ of u = Σ c_n f_n with ``amplitudes`` c_n (h cancels in both)."""
-    h = modes.h
-    S = mpmath.re(sum(amplitudes))
-    ub = mpmath.re(sum(c * gen.q_weight(mpmath.mp, lam) for c, lam in zip(amplitudes, modes.lam))) / h
-    D1 = mpmath.re(sum(c**2 * B for c, B in zip(amplitudes, modes.norm)))
-    D2 = mpmath.re(sum(c**2 * lam * B for c, lam, B in zip(amplitudes, modes.lam, modes.norm)))
-    ctx = mpmath.mp
+    h, ctx = modes.h, modes.ctx
+    S = ctx.re(sum(amplitudes))
+    ub = ctx.re(sum(c * gen.q_weight(ctx, lam) for c, lam in zip(amplitudes, modes.lam))) / h
+    D1 = ctx.re(sum(c**2 * B for c, B in zip(amplitudes, modes.norm)))
+    D2 = ctx.re(sum(c**2 * lam * B for c, lam, B in zip(amplitudes, modes.lam, modes.norm)))
     return ShapeFactors(phi=gen.shape_phi(ctx, S, ub, h, D1), psi=gen.shape_psi(ctx, S, ub, h, D2))

@@ -77,6 +77,12 @@ projection_numerator = -R(2, 5) * h ** R(3, 2) / lam
 #: C_n = B((1,u_0), φ_n) / B(φ_n, φ_n) = (16/5) h^{5/2} F_{2/3}(-aλ) / (λ E'(λ)).
 C_coef = R(16, 5) * h ** R(5, 2) * F23 / (lam * dE)
 
+#: the same two quantities with F_{2/3}(-aλ) = E_slope/λ, exact at a root (E = 0):
+#: no factor that vanishes with F_{2/3} near its zeros (the high modes), so they
+#: keep their relative accuracy in float64.
+C_coef_root = R(16, 5) * h ** R(5, 2) * E_slope / (lam**2 * dE)
+norm_root = -lam * dE / (8 * h * E_slope)
+
 #: (3.28) as printed, C'_n/C_n = -f_n'(1)/h in Bessel form.
 Cprime_ratio_bessel = (sp.besselj(R(2, 3), kappa) - sp.besselj(R(-4, 3), kappa)) / (
     2 * sp.sqrt(lam) * h ** R(1, 4) * sp.besselj(R(-1, 3), kappa)
@@ -155,14 +161,18 @@ def check_projection_numerator():
 
 
 def check_f_boundary():
-    """f(1) = 0 exactly (3.20b); f'(η)/η^{1/2} → -h^{3/2}/F_{2/3}(-aλ), finite, so f'(0) = 0 (3.20a)."""
+    """f(1) = 0 exactly (3.20b); f'(η)/η^{1/2} → -h^{3/2}/F_{2/3}(-aλ), finite, so f'(0) = 0
+    (3.20a)."""
     regular = sp.powsimp(sp.expand(df_mode / sp.sqrt(eta)), force=True).subs(eta, 0)
     return [sp.simplify(f_mode.subs(eta, 1)), sp.simplify(regular + h ** R(3, 2) / F23)]
 
 
 def check_projection_formula():
-    """C_n equals the quotient of the projection numerator and the modal norm."""
-    return sp.simplify(C_coef - projection_numerator / norm)
+    """C_n equals the quotient of the projection numerator and the modal norm, and
+    the root forms differ from the general ones by multiples of E (zero at a root)."""
+    return [sp.simplify(C_coef - projection_numerator / norm),
+            sp.simplify(C_coef - C_coef_root - R(16, 5) * h ** R(5, 2) * E / (lam**2 * dE)),
+            sp.simplify(1 / norm - 1 / norm_root + 8 * h * E / (lam * dE))]
 
 
 def _E_of_sf():

@@ -28,7 +28,8 @@ _hd, _ud = sp.symbols("hd ud")
 
 dS_dt = -8 * h * ub
 _momentum = sp.Eq(_hd * ub + h * _ud, h * S)
-_energy = sp.Eq(R(1, 2) * phi * (_hd * ub**2 + 2 * h * ub * _ud), h * ub * S - psi * ub**2 / sp.sqrt(h))
+_energy = sp.Eq(R(1, 2) * phi * (_hd * ub**2 + 2 * h * ub * _ud),
+                h * ub * S - psi * ub**2 / sp.sqrt(h))
 _sol = sp.solve([_momentum, _energy], [_hd, _ud], dict=True)[0]
 
 #: (3.36) and (3.37) solved for the rates.

@@ -83,6 +83,14 @@ te = that_e / time_scale
 #: t*(x) with x = Ŝ' = (S - 1)/(S_f - 1), from (3.13).
 t_of_x = (that_e - G54) / time_scale
 
+#: (3.6) and (3.8) on the unit circle (3.10): the radicand (S_f-1)²(1-x²) never
+#: rounds negative, unlike (S_f-1)² - (S-1)² near S = S_f.
+_s = sp.symbols("s", positive=True)
+h_of_x = _positive(sp.simplify(sp.powsimp(sp.factor(
+    h_of_S.subs({S: 1 + _s * x, Sf: 1 + _s})), force=True)).subs(_s, Sf - 1))
+q_of_x = _positive(sp.simplify(sp.powsimp(sp.factor(
+    q_of_S.subs({S: 1 + _s * x, Sf: 1 + _s})), force=True)).subs(_s, Sf - 1))
+
 
 def check_bagnold_bcs():
     """(2.35), (2.36) and the entrainment condition (3.1) for the profile (3.2)."""
@@ -117,7 +125,10 @@ def check_time():
     ]
 
 
-def check_arcsine_derivative(points=(R(1, 5), R(1, 2), R(9, 10)), digits=40):
+_POINTS = (R(1, 5), R(1, 2), R(9, 10))
+
+
+def check_arcsine_derivative(points=_POINTS, digits=40):
     """dG_{5/4}/dx = (1-x²)^{-5/8} (3.14), checked at rational points to ``digits``."""
     d = sp.diff(G54, x)
     return [sp.N((d - dG54).subs(x, p), digits) for p in points]

@@ -43,6 +43,16 @@ def dS_dt_of_S(ctx, S, Sf):
     return -ctx.mpf(4)/ctx.mpf(5)*2**(ctx.mpf(1)/ctx.mpf(8))*(-5*(S - 1)**2 + 5*(Sf - 1)**2)**(ctx.mpf(5)/ctx.mpf(8))
 
 
+def h_of_x(ctx, x, Sf):
+    """(3.6) thickness at Ŝ' = x."""
+    return (ctx.mpf(1)/ctx.mpf(2))*(10 - 10*x**2)**(ctx.mpf(1)/ctx.mpf(4))*ctx.sqrt(Sf - 1)
+
+
+def q_of_x(ctx, x, Sf):
+    """(3.8) discharge at Ŝ' = x."""
+    return (ctx.mpf(1)/ctx.mpf(10))*2**(ctx.mpf(1)/ctx.mpf(8))*(5 - 5*x**2)**(ctx.mpf(5)/ctx.mpf(8))*(Sf - 1)**(ctx.mpf(5)/ctx.mpf(4))
+
+
 def G54(ctx, x):
     """(3.14) generalised arcsine G_{5/4}."""
     return x*ctx.hyp2f1(ctx.mpf(1)/ctx.mpf(2), ctx.mpf(5)/ctx.mpf(8), ctx.mpf(3)/ctx.mpf(2), x**2)
@@ -141,6 +151,16 @@ def projection_numerator(ctx, lam, h):
 def C_coef(ctx, lam, h):
     """projected coefficient C_n."""
     return (ctx.mpf(16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)/(lam*(-ctx.mpf(2)/ctx.mpf(3)*h**(ctx.mpf(3)/ctx.mpf(2))*lam*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + (ctx.mpf(8)/ctx.mpf(15))*h**4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)))
+
+
+def C_coef_root(ctx, lam, h):
+    """C_n in the form exact at a root."""
+    return (ctx.mpf(256)/ctx.mpf(25))*h**5*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)/(lam**2*(-ctx.mpf(2)/ctx.mpf(3)*h**(ctx.mpf(3)/ctx.mpf(2))*lam*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + (ctx.mpf(8)/ctx.mpf(15))*h**4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)))
+
+
+def norm_root(ctx, lam, h):
+    """B(φ_n, φ_n) in the form exact at a root."""
+    return -ctx.mpf(5)/ctx.mpf(128)*lam*(-ctx.mpf(2)/ctx.mpf(3)*h**(ctx.mpf(3)/ctx.mpf(2))*lam*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + (ctx.mpf(8)/ctx.mpf(15))*h**4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam))/(h**(ctx.mpf(7)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam))
 
 
 def Cprime_ratio(ctx, lam, h):

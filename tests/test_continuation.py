@@ -56,13 +56,16 @@ def test_labels_consistent_through_critical_damping():
 
 
 def test_coarse_step_is_caught_by_guard():
-    """One step 1.1 → 1.3 with a constant predictor: unguarded, Newton silently lands
-    λ_3 on a higher root (109.2 instead of 41.17, found by a cold start); guarded,
-    the step is rejected, halved, and the result equals the cold start."""
-    ref = find_roots("1.3", 3, 30).values()
-    blind = track(["1.1", "1.3"], 3, 30, first_step="0.2", guard=False)
-    assert _max_diff(blind.points[-1].values(), ref) > 10  # the jump the guard must stop
-    guarded = track(["1.1", "1.3"], 3, 30, first_step="0.2")
+    """One step 1.1 → 4 from a single accepted point (the lowest-order predictor):
+    unguarded, the corrector silently lands λ_1 on the conjugate branch (Im λ_1 < 0,
+    the labels of the pair swapped, against a cold start); guarded, the step is
+    rejected, halved, and the result equals the cold start."""
+    ref = find_roots("4", 3, 30).values()
+    blind = track(["1.1", "4"], 3, 30, first_step="2.9", guard=False)
+    lam1 = blind.points[-1].values()[0]
+    assert mpmath.im(lam1) < 0 < mpmath.im(ref[0])  # the label swap the guard must stop
+    assert _max_diff(blind.points[-1].values(), ref) > 1
+    guarded = track(["1.1", "4"], 3, 30, first_step="2.9")
     assert guarded.rejected >= 1
     assert any(not s.accepted and s.sf_to == guarded.points[-1].sf for s in guarded.steps)
     assert _max_diff(guarded.points[-1].values(), ref) < mpmath.mpf("1e-28")
@@ -89,6 +92,24 @@ def test_work_counters():
     assert path.accepted >= 1 and path.evaluations > path.cold_start_evaluations
     assert all(len(s.iterations) == 4 for s in path.steps)
     assert 1 <= path.mean_iterations() <= 8
+
+
+@pytest.mark.parametrize("dps", [30, 100])
+def test_continuation_cheaper_than_cold_start(dps):
+    """On 17 points of [1.2, 2.0] (through S_c), N = 3: fewer mpmath evaluations of
+    the E family (E, its derivatives, Taylor expansions) than a cold start at every
+    point, counting the critical point, the continuation's own cold start and the
+    checks, and at most 3 corrector iterations per root per accepted step (issue 3).
+    Counts, not seconds: machine independent (papers/bench_continuation.py)."""
+    with mpmath.workdps(30):
+        grid = [mpmath.nstr(mpmath.mpf("1.2") + mpmath.mpf("0.05") * k, 20) for k in range(17)]
+    path = track(grid, 3, dps)
+    cold = [find_roots(sf, 3, dps) for sf in grid]
+    assert (path.evaluations + path.derivative_evaluations
+            < sum(rs.evaluations + rs.derivative_evaluations for rs in cold))
+    assert path.mean_iterations() <= 3
+    for point, rs in zip(path.points, cold, strict=True):
+        assert _max_diff(point.values(), rs.values()) < mpmath.mpf(10) ** (2 - dps)
 
 
 @pytest.mark.parametrize("grid", [[], ["1.2", "0.9"], ["1.2", "1.4", "1.3"], ["nan"]])

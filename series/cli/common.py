@@ -13,8 +13,22 @@ def add_sf(parser):
 
 
 def add_dps(parser, default):
-    parser.add_argument("--dps", type=int, default=default,
-                        help=f"significant digits, {DPS_MIN}..{DPS_MAX} (default {default})")
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--dps", type=int, default=None,
+                       help=f"significant digits, {DPS_MIN}..{DPS_MAX} (default {default})")
+    group.add_argument("--rtol", type=float, default=None,
+                       help="target relative accuracy instead of --dps (path chosen for it)")
+    parser.set_defaults(default_dps=default)
+
+
+def digits(args, ctx_dps):
+    """Digits to print: --dps, or enough for --rtol, or the path's precision."""
+    if args.dps is not None:
+        return args.dps
+    if args.rtol is not None:
+        import math
+        return max(6, min(ctx_dps, math.ceil(-math.log10(args.rtol)) + 2))
+    return args.default_dps
 
 
 def parse_times(text):
@@ -46,7 +60,7 @@ def cnum(value, dps):
 
 
 def err(estimate):
-    return None if estimate is None else mpmath.nstr(estimate.error, 3)
+    return None if estimate is None else mpmath.nstr(mpmath.mpmathify(estimate.error), 3)
 
 
 def emit(obj):

@@ -4,9 +4,10 @@ import mpmath
 
 from eigen import find_roots
 from eigen.certify import certify_roots
+from eigen.roots import roots_to_tolerance
 from series.projection import project
 
-from .common import add_dps, add_sf, cnum, emit, num, table
+from .common import add_dps, add_sf, cnum, digits, emit, num, table
 
 NAME = "roots"
 HELP = "first N roots of K(λ) = 0 (3.25) with the coefficients C_n, C'_n"
@@ -22,10 +23,13 @@ def add_arguments(parser):
 
 
 def run(args):
-    rs = find_roots(args.sf, args.n, dps=args.dps)
+    if args.rtol is not None:
+        rs = roots_to_tolerance(args.sf, args.n, args.rtol)
+    else:
+        rs = find_roots(args.sf, args.n, dps=args.dps or args.default_dps)
     modes = project(rs)
     radii = certify_roots(rs) if args.certify else None
-    d = args.dps
+    d = digits(args, rs.dps)
     rows = []
     for k, (root, C, Cp, Ce) in enumerate(zip(rs.roots, modes.C, modes.Cprime, modes.C_error)):
         row = {"n": root.n, "lambda": cnum(root.value, d), "C": cnum(C, d),

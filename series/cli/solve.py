@@ -1,8 +1,8 @@
 """``slump solve``: one avalanche from failure to arrest."""
 
-from series.avalanche import Avalanche
+from series.avalanche import Avalanche, solve
 
-from .common import add_dps, add_sf, emit, err, num, parse_times, table
+from .common import add_dps, add_sf, digits, emit, err, num, parse_times, table
 
 NAME = "solve"
 HELP = "one avalanche from failure to arrest: t_e, t_d, t_a, S_a and states at given times"
@@ -21,11 +21,14 @@ def add_arguments(parser):
 
 def run(args):
     times = parse_times(args.at) if args.at is not None else []
-    av = Avalanche(args.sf, dps=args.dps, mode=args.mode)
-    d = args.dps
+    if args.rtol is not None:
+        av = solve(args.sf, args.rtol, mode=args.mode)
+    else:
+        av = Avalanche(args.sf, dps=args.dps or args.default_dps, mode=args.mode)
+    d = digits(args, av.dps)
     values = {k: getattr(av, k) for k in QUANTITIES}
     states = [av.state_at(t) for t in times]
-    out = {"sf": num(av.sf, d), "dps": d, "mode": av.mode, "regime": av.regime}
+    out = {"sf": num(av.sf, d), "dps": d, "mode": av.mode, "regime": av.regime, "path": av.path}
     out.update({k: (None if v is None else num(v.value, d)) for k, v in values.items()})
     out["at"] = [dict({"t": num(s.t, d), "stage": s.stage},
                       **{f: num(getattr(s, f).value, d) for f in STATE_FIELDS}) for s in states]

@@ -1,0 +1,104 @@
+"""Error norms of another solver's time series against the direct reference, and the direct
+milestones against the semi-analytic solution of paper §3 (``series.avalanche.Avalanche``).
+
+A file value is flagged when it differs from the reference by more than the combined error bar
+(reference error + the file's own ``*_err`` column when present) plus ``rel_tol`` times the
+reference scale of that column.  A file written by ``write_reference`` with the same resolutions
+reproduces the reference bit for bit: all norms are exactly zero.
+"""
+
+from dataclasses import dataclass
+
+import mpmath
+import numpy as np
+
+from .reference import FIELD_OF, read_series, sample_levels
+from .summary import DEFAULT_CONTROLS, MILESTONES, solve_levels
+
+
+@dataclass(frozen=True)
+class ColumnReport:
+    """Norms of file - reference for one column; ``worst`` is max |diff| / tolerance."""
+
+    name: str
+    max_abs: float
+    rms: float
+    worst: float
+    flagged: bool
+
+
+@dataclass(frozen=True)
+class ComparisonReport:
+    """Per-column norms over ``count`` sample times; ``flagged`` if any column is."""
+
+    path: str
+    sf: float
+    count: int
+    columns: tuple
+
+    @property
+    def flagged(self):
+        return any(c.flagged for c in self.columns)
+
+
+def _column_report(name, diff, tolerance):
+    worst = float(np.max(np.abs(diff) / tolerance))
+    return ColumnReport(name, float(np.max(np.abs(diff))), float(np.sqrt(np.mean(diff**2))),
+                        worst, bool(worst > 1.0))
+
+
+def compare_series(path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
+    """Compare the series CSV at ``path`` with the direct reference at its own sample times."""
+    table = read_series(path)
+    ref = sample_levels(solve_levels(sf, resolutions, controls), table.t)
+    reports = []
+    for name, values, errors in zip(table.columns, table.values, table.errors, strict=True):
+        field = FIELD_OF[name]
+        ref_val, ref_err = getattr(ref.values, field), getattr(ref.errors, field)
+        scale = max(float(np.max(np.abs(ref_val))), 1e-300)
+        tol = ref_err + (0.0 if errors is None else np.abs(errors)) + rel_tol * scale
+        tol = np.maximum(tol, 1e-300)
+        reports.append(_column_report(name, values - ref_val, tol))
+    return ComparisonReport(str(path), float(sf), len(table.t), tuple(reports))
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """direct - semi-analytic for one milestone, with the combined error bar.
+
+    ``consistent`` means |difference| ≤ ``factor`` × combined error (only expected where the
+    semi-analytic value is exact: entrainment and bypass; for t_a, S_a the difference is the
+    error of the closure (3.31))."""
+
+    name: str
+    direct: float
+    direct_error: float
+    semi: float
+    semi_error: float
+    difference: float
+    combined_error: float
+    consistent: bool
+
+    def as_dict(self):
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def _semi(av, name):
+    est = getattr(av, name)
+    if est is None or est.value == mpmath.inf:
+        return None
+    return float(est.value), float(est.error)
+
+
+def against_semianalytic(m, av, factor=1.0):
+    """Agreement for every milestone present in both the direct result ``m`` and ``av``."""
+    out = []
+    for name in MILESTONES:
+        direct, semi = getattr(m, name), _semi(av, name)
+        if direct is None or semi is None:
+            continue
+        diff = direct.value - semi[0]
+        combined = direct.error + semi[1]
+        out.append(Agreement(name, direct.value, direct.error, semi[0], semi[1], diff, combined,
+                             bool(abs(diff) <= factor * combined)))
+    return tuple(out)
