@@ -53,6 +53,9 @@ def main(argv=None):
     except SlumpError as exc:
         print(f"slump: error: {exc}", file=sys.stderr)
         return 2 if isinstance(exc, ValueError) else 1
+    except BrokenPipeError:  # output piped into a reader that closed early (e.g. head)
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":

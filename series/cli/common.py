@@ -52,7 +52,7 @@ def num(value, dps):
         return None
     if value == mpmath.inf:
         return "inf"
-    return mpmath.nstr(mpmath.re(value), dps)
+    return mpmath.nstr(mpmath.re(value), dps, strip_zeros=False)
 
 
 def cnum(value, dps):
