@@ -60,6 +60,15 @@ class Root:
 
 
 @dataclass(frozen=True)
+class PairRegion:
+    """A disc |λ - centre| < radius holding exactly the colliding pair λ_1, λ_2
+    (argument-principle count 2), left to a confluent evaluation."""
+
+    centre: float
+    radius: float
+
+
+@dataclass(frozen=True)
 class RootSet:
     """The first N roots for one S_f*, with the evidence that none is missing.
 
@@ -69,6 +78,8 @@ class RootSet:
     ``evaluations`` counts E evaluations at working precision (float64 samples are
     counted separately in ``float_evaluations``).  ``ctx`` is the numeric context
     of the values: ``mpmath.mp``, or :data:`eigen.float64.FLOAT64` for the fast path.
+    With ``pair`` set (a :class:`PairRegion`) the colliding pair was not resolved
+    and ``roots`` starts at n = 3.
     """
 
     sf: mpmath.mpf
@@ -83,6 +94,7 @@ class RootSet:
     derivative_evaluations: int
     float_evaluations: int = 0
     ctx: object = mpmath.mp
+    pair: object = None
 
     def values(self):
         return [r.value for r in self.roots]
@@ -146,11 +158,16 @@ def _core_size(layout, n):
 
 def _moments(layout, radius, pmax):
     """(1/2πi)∮ λ^p E'/E dλ on |λ| = radius, p = 0..pmax, M doubled until stable."""
+    return _moments_on(layout, 0.0, radius, pmax)
+
+
+def _moments_on(layout, centre, radius, pmax):
+    """(1/2πi)∮ λ^p E'/E dλ on |λ - centre| = radius, trapezoidal rule, M doubled."""
     points, previous = 256, None
     while points <= 2**16:
-        lam = layout.circle(radius, points)
+        lam = centre + layout.circle(radius, points)
         layout.samples += 2 * lam.size
-        g = gen.dE(FLOAT64, lam, layout.h) / gen.E(FLOAT64, lam, layout.h) * lam / points
+        g = gen.dE(FLOAT64, lam, layout.h) / gen.E(FLOAT64, lam, layout.h) * (lam - centre) / points
         current = np.array([np.sum(g * lam**p) for p in range(pmax + 1)])
         if previous is not None:
             scale = np.maximum(1, np.abs(current))
@@ -315,7 +332,22 @@ def _distinct(kf, start, found, tol):
     return root
 
 
-def find_roots(sf, n, dps=30, path="mpmath"):
+def _pair_region(layout, seeds):
+    """Disc around the two smallest core roots, away from λ = 0 and from λ_3."""
+    ordered = sorted(seeds, key=lambda s: s.real)
+    pair, rest = ordered[:2], ordered[2:]
+    centre = 0.5 * (pair[0].real + pair[1].real)
+    spread = max(abs(s - centre) for s in pair)
+    radius = 0.5 * min(centre, min(abs(s - centre) for s in rest))
+    if spread >= radius / 2:
+        raise CheckFailed("the pair λ_1, λ_2 is not isolated enough for a confluent evaluation")
+    moments = _moments_on(layout, centre, radius, 0)
+    if abs(moments[0].real - 2) > 1e-6:
+        raise CheckFailed(f"the pair disc holds {moments[0].real:.6f} roots, not 2")
+    return PairRegion(centre, radius), rest
+
+
+def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
     """The first ``n`` roots λ_n of K(λ) = 0 for failure slope ``sf`` > 1.
 
     Roots are ordered by real part, a conjugate pair as (α + iβ, α - iβ).  Each
@@ -323,7 +355,9 @@ def find_roots(sf, n, dps=30, path="mpmath"):
     correction (``path="mpmath"``, ``dps`` digits) or from the float64 residual and
     rounding level (``path="float64"``, the fast path); the returned
     :class:`RootSet` records the argument-principle count and the Rouché margin
-    that show no root was skipped.
+    that show no root was skipped.  ``exclude_pair=True`` leaves λ_1, λ_2 unresolved
+    in a :class:`PairRegion` (for evaluation in confluent form near critical
+    damping) and returns λ_3 .. λ_n.
     """
     dps, n = check_dps(dps), check_count(n)
     if path not in ("mpmath", "float64"):
@@ -348,19 +382,23 @@ def find_roots(sf, n, dps=30, path="mpmath"):
             dps = FLOAT64.dps
         else:
             kf, tol, checked = KFunction(h), mpmath.mpf(10) ** (-(dps + GUARD - 3)), _checked_roots
-        found = sorted(_polish(kf, seeds[:core_seeds], tol) + _polish(kf, seeds[core_seeds:], tol),
+        core, pair = seeds[:core_seeds], None
+        if exclude_pair:
+            pair, core = _pair_region(layout, core)
+        found = sorted(_polish(kf, core, tol) + _polish(kf, seeds[core_seeds:], tol),
                        key=_order)
-        inside = sum(1 for z, _, _ in found if abs(z) < radius)
+        inside = sum(1 for z, _, _ in found if abs(z) < radius) + (2 if pair else 0)
         if inside != count:
             raise CheckFailed(f"{inside} roots polished inside the core circle, {count} counted")
-        if len(found) < n:
-            raise CheckFailed(f"found {len(found)} roots, {n} requested")
-        roots = checked(kf, found[:n], dps, h)
+        wanted = n - 2 if pair else n
+        if len(found) < wanted:
+            raise CheckFailed(f"found {len(found)} roots, {wanted} requested")
+        roots = checked(kf, found[:wanted], dps, h, first=3 if pair else 1)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
                        derivative_evaluations=kf.derivative_evaluations,
-                       float_evaluations=layout.samples, ctx=kf.ctx)
+                       float_evaluations=layout.samples, ctx=kf.ctx, pair=pair)
 
 
 def _order(item):
@@ -379,9 +417,9 @@ def _error_estimate(kf, z, dps):
         return 2 * abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
 
 
-def _checked_roots(kf, found, dps, h=None):
+def _checked_roots(kf, found, dps, h=None, first=1):
     roots = []
-    for i, (z, step, steps) in enumerate(found, start=1):
+    for i, (z, step, steps) in enumerate(found, start=first):
         err, residual = _error_estimate(kf, z, dps)
         err = max(err, step)
         if err > mpmath.mpf(10) ** (-dps) * abs(z):
@@ -391,7 +429,7 @@ def _checked_roots(kf, found, dps, h=None):
     return _distinct_roots(roots)
 
 
-def _checked_float(kf, found, dps, h, limit=1e-9):
+def _checked_float(kf, found, dps, h, limit=1e-9, first=1):
     """Float64 roots, each checked by one Newton correction at CHECK_DPS digits.
 
     SciPy's 0F1 loses relative accuracy near its zeros, which is where the roots
@@ -403,7 +441,7 @@ def _checked_float(kf, found, dps, h, limit=1e-9):
     """
     check = KFunction(h)
     roots = []
-    for i, (z, _, steps) in enumerate(found, start=1):
+    for i, (z, _, steps) in enumerate(found, start=first):
         with mpmath.workdps(CHECK_DPS):
             zm = mpmath.mpmathify(z)
             correction = check.E(zm) / check.dE(zm)

@@ -21,6 +21,7 @@ from functools import cached_property
 import mpmath
 
 from eigen import find_roots
+from eigen.critical import find_critical
 from eigen.errors import CheckFailed, InputError
 from eigen.float64 import FLOAT64
 from eigen.validate import check_dps, check_sf
@@ -31,12 +32,19 @@ from .detrainment import DetrainmentStart, integrate
 from .detrainment import state_at as detrainment_state
 from .entrainment import Entrainment
 from .estimate import Estimate, exact
+from .pair import build_pair
 from .projection import project
 from .shape import shape_factors
 from .state import State
 
 GUARD = 10
 MODES_START, MODES_MAX = 8, 256
+#: |λ_1 - λ_2| below which the pair is summed in confluent form (C_1,2 ~ 1/|λ_1 - λ_2|).
+PAIR_SWITCH = 0.25
+#: bound on the log-sensitivities of the arrest to the detrainment inputs (see detrainment).
+INPUT_SENSITIVITY = 3
+#: S_f,crit* to 5 digits, only to decide whether to look for the exact value.
+SF_CRIT_APPROX = 1.4976
 SCAN_DPS = 20
 MODES = ("exact", "paper")
 #: smallest rtol the float64 path is trusted with.
@@ -76,6 +84,7 @@ class Avalanche:
         self.sf = check_sf(sf, self.dps)
         self.ran = []
         self._rootsets = {}
+        self._pairs = {}
 
     def _mark(self, stage):
         if stage not in self.ran:
@@ -96,7 +105,17 @@ class Avalanche:
         """"none" (S_f* ≤ 1), "overdamped" (real λ_1, λ_2) or "underdamped"."""
         if self.sf <= 1:
             return "none"
+        if "confluent-pair" in self.ran or self._near_critical():
+            return "overdamped" if self.sf <= self._critical().sf_crit else "underdamped"
         return "overdamped" if self.ctx.im(self.modes(2).lam[0]) == 0 else "underdamped"
+
+    def _critical(self):
+        self._mark("critical-point")
+        return find_critical(self.dps + 2 * GUARD)
+
+    def _near_critical(self):
+        """A cheap float64 look at whether S_f* is within 10^-4 of S_c (1.4976...)."""
+        return abs(float(self.sf) - SF_CRIT_APPROX) < 1e-4
 
     @cached_property
     def entrainment(self):
@@ -113,31 +132,74 @@ class Avalanche:
     qe = property(lambda self: self._closed("qe"), doc="q_e* (3.9)")
 
     # --- bypass ------------------------------------------------------------------
+    @cached_property
+    def confluent(self):
+        """True when λ_1, λ_2 are summed in confluent form (:mod:`series.pair`).
+
+        That is when the two roots are closer than PAIR_SWITCH, or so close that
+        they cannot be resolved separately at the working precision.
+        """
+        if self.sf <= 1:
+            return False
+        try:
+            rs = self._find(MODES_START, self.dps + GUARD, exclude_pair=False)
+        except CheckFailed:
+            if self.path == "float64":
+                raise
+            self._mark("confluent-pair")
+            return True
+        self._rootsets[(MODES_START, self.dps + GUARD)] = rs
+        close = abs(rs.roots[0].value - rs.roots[1].value) < PAIR_SWITCH
+        if close:
+            if self.path == "float64":
+                raise CheckFailed("λ_1, λ_2 nearly coincide: the float64 path has no "
+                                  "confluent form; use the mpmath path (dps or a smaller rtol)")
+            self._rootsets.clear()
+            self._mark("confluent-pair")
+        return close
+
+    def _find(self, n, dps, exclude_pair):
+        self._mark("roots")
+        if self.path == "float64":
+            return find_roots(self.sf, n, path="float64")
+        return find_roots(self.sf, n, dps=dps, exclude_pair=exclude_pair)
+
     def rootset(self, n, dps=None):
-        """The first ``n`` roots (cached; a larger or more precise set serves)."""
+        """The first ``n`` roots (cached; a larger or more precise set serves).
+
+        In confluent form the set holds λ_3 .. λ_n and the pair's disc.
+        """
         dps = dps or self.dps + GUARD
         for (m, d), rs in self._rootsets.items():
             if m >= n and d >= dps:
                 return rs
-        self._mark("roots")
-        if self.path == "float64":
-            rs = find_roots(self.sf, n, path="float64")
-        else:
-            rs = find_roots(self.sf, n, dps=dps)
+        rs = self._find(n, dps, exclude_pair=self.confluent)
         self._rootsets[(n, dps)] = rs
         return rs
 
     def modes(self, n, dps=None):
-        """Projected modes (C_n, C'_n) of the first ``n`` roots."""
+        """Projected modes (C_n, C'_n) of the first ``n`` roots (n ≥ 3 in confluent form)."""
         rs = self.rootset(n, dps)
         self._mark("projection")
-        return project(rs).first(n)
+        return project(rs).first(n - 2 if rs.pair else n)
+
+    def _pair(self, dps):
+        if dps not in self._pairs:
+            rs = self.rootset(MODES_START, dps)
+            self._pairs[dps] = build_pair(rs.pair, rs.h, dps - GUARD)
+        return self._pairs[dps]
+
+    def _series_of(self, n, dps=None):
+        """The bypass series with ``n`` modes in all (the pair counting as two)."""
+        dps = dps or self.dps + GUARD
+        pair = self._pair(dps) if self.confluent else None
+        return Series(self.modes(n, dps), pair=pair)
 
     def series(self, tau, tol, dps=None):
         """A truncated bypass series whose tails at ``tau`` are below ``tol``."""
         n = MODES_START
         while n <= MODES_MAX:
-            s = Series(self.modes(n, dps))
+            s = self._series_of(n, dps)
             if all(s.tail(kind, tau) <= tol for kind in ("S", "q", "gamma")):
                 return s
             n *= 2
@@ -154,14 +216,14 @@ class Avalanche:
             from .paper import paper_onset
             return paper_onset(self)
         ctx = self.ctx
-        scan_dps = SCAN_DPS if self.path == "mpmath" else None
-        with ctx.workdps(SCAN_DPS):
+        # the confluent pair's δ² must be resolved to its sign: scan at full precision
+        scan_dps = SCAN_DPS if self.path == "mpmath" and not self.confluent else None
+        with ctx.workdps(scan_dps or self.dps + GUARD):
             h = self.he.value
             tau0 = ctx.mpf(10) ** -3
             scan_series = self.series(tau0, tau0 * ctx.sqrt(h), scan_dps)
-            lam1 = scan_series.modes.lam[0]
-            tau_max = 4 * (ctx.pi / abs(ctx.im(lam1)) if ctx.im(lam1) else 50 / ctx.re(lam1))
-            bracket, points = onset_search.scan(scan_series, tau0, tau_max)
+            bracket, points = onset_search.scan(scan_series, tau0,
+                                                onset_search.scan_limit(scan_series))
         if bracket is None:
             return onset_search.Onset(None, points, scan_series.modes.N)
         with self._wp():
@@ -205,21 +267,35 @@ class Avalanche:
             return None
         s, tau = self._onset_series(), self.onset.tau
         with self._wp():
-            base = shape_factors(s.modes, s.amplitudes(tau.value))
-            more = shape_factors(*self._more_modes(s, tau.value))
+            base = shape_factors(s, tau.value)
+            more = shape_factors(self._more_modes(s), tau.value)
             step = max(tau.error, abs(tau.value) * self.ctx.mpf(10) ** (-self.dps // 2))
-            shifted = shape_factors(s.modes, s.amplitudes(tau.value + step))
+            shifted = shape_factors(s, tau.value + step)
+            coeff = 4 * self._amplitude_error(s, tau.value)
             errs = [abs(getattr(more, k) - getattr(base, k))
                     + abs(getattr(shifted, k) - getattr(base, k)) * tau.error / step
                     + exact(getattr(base, k), self.ctx, self.dps + GUARD).error
+                    + coeff * abs(getattr(base, k))
                     for k in ("phi", "psi")]
         return Estimate(base.phi, errs[0]), Estimate(base.psi, errs[1])
 
-    def _more_modes(self, s, tau):
+    def _amplitude_error(self, s, tau):
+        """Relative error of the modal amplitudes c_n = C_n e^{-λ_n τ}, weighted by |c_n|.
+
+        φ and ψ are ratios of quadratic forms in the c_n, so their relative error is
+        at most about twice this per form (the caller multiplies by 4).
+        """
+        m, ctx = s.modes, self.ctx
+        amps = [abs(C * ctx.exp(-lam * tau)) for lam, C in zip(m.lam, m.C)]
+        errs = [a * (eC / abs(C) + eL * tau) for a, C, eC, eL
+                in zip(amps, m.C, m.C_error, m.lam_error)]
+        return sum(errs) / sum(amps)
+
+    def _more_modes(self, s):
+        """The same series with four more modes (the truncation check of φ, ψ)."""
         if s.truncated:
-            return s.modes, s.amplitudes(tau)
-        bigger = Series(self.modes(s.modes.N + 4))
-        return bigger.modes, bigger.amplitudes(tau)
+            return s
+        return self._series_of(s.modes.N + 4 + (2 if s.pair else 0))
 
     phi = property(lambda self: self.shape and self.shape[0], doc="φ (3.35a) of u_d*")
     psi = property(lambda self: self.shape and self.shape[1], doc="ψ (3.35b) of u_d*")
@@ -237,9 +313,16 @@ class Avalanche:
                                      psi=self.psi.value)
             rtol = None if self.path == "mpmath" else self.rtol / 100
             traj, ta, Sa = integrate(start, self.dps, rtol)
-            inputs = sum(v.error for v in (self.td, self.Sd, self.qd, self.phi, self.psi))
-            return (traj, Estimate(ta.value, ta.error + 10 * inputs),
-                    Estimate(Sa.value, Sa.error + 10 * inputs))
+            # the stage is homogeneous of degree 1 in (S, ū): S_a* scales with the
+            # initial state, t_a* - t_d* depends on its shape.  The log-sensitivities
+            # of S_a* and t_a* - t_d* to S_d*, ū_d*, φ, ψ are below 2 in magnitude
+            # (measured for S_f* = 1.6 ... 100, largest ∂ln(t_a-t_d)/∂ln φ = 1.9),
+            # so relative input errors are propagated with the factor INPUT_SENSITIVITY
+            rel = INPUT_SENSITIVITY * sum(v.error / abs(v.value)
+                                          for v in (self.Sd, self.qd, self.phi, self.psi))
+            duration = abs(ta.value - self.td.value)
+            return (traj, Estimate(ta.value, ta.error + self.td.error + rel * duration),
+                    Estimate(Sa.value, Sa.error + rel * abs(Sa.value)))
 
     @property
     def ta(self):

@@ -7,9 +7,11 @@ also measured on the last two computed modes and the slower of the two is used.
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 from symbolic import generated as gen
 
+from . import pair as confluent
 from .estimate import Estimate
 
 #: decay exponents of |C_n|, |λ_n C_n/8| and |C'_n| in λ_n.
@@ -21,11 +23,14 @@ class Series:
     """Modal sums of one bypass stage: h = h_e*, τ = t* - t_e*.
 
     With ``truncated=True`` the N-term sum *is* the quantity (the paper's
-    shortcut): the tail is not part of its error.
+    shortcut): the tail is not part of its error.  With ``pair`` (a
+    :class:`series.pair.PairContour`) modes 1 and 2 are summed in confluent form and
+    ``modes`` holds n ≥ 3.
     """
 
     modes: object
     truncated: bool = False
+    pair: object = None
 
     @property
     def ctx(self):
@@ -47,6 +52,8 @@ class Series:
         ctx, total = self.ctx, 0
         for lam, wn in zip(self.modes.lam, self.weights(kind)):
             total += wn * (-lam) ** derivative * ctx.exp(-lam * tau)
+        if self.pair is not None:
+            total += self.pair.sum(pair_numerator(self.pair, kind, derivative), tau)[0]
         return ctx.re(total)
 
     def tail(self, kind, tau, derivative=0):
@@ -93,6 +100,8 @@ class Series:
             # d/dλ of (-λ)^d e^{-λτ}: (d/|λ| + τ) |λ|^d e^{-Re λ τ}
             sens = (derivative / abs(lam) + tau) * lam_d * decay * abs(w)
             coeff_err += ew * lam_d * decay + sens * el
+        if self.pair is not None:
+            coeff_err += self.pair.sum(pair_numerator(self.pair, kind, derivative), tau)[1]
         return Estimate(self.value(kind, tau, derivative),
                         self.tail(kind, tau, derivative) + coeff_err)
 
@@ -101,9 +110,37 @@ class Series:
         ctx, total = self.ctx, 0
         for lam, C in zip(self.modes.lam, self.modes.C):
             total += C * gen.f_mode(ctx, eta, lam, self.modes.h) * ctx.exp(-lam * tau)
+        if self.pair is not None:
+            total += self.pair.sum(confluent.profile_numerator(self.pair, eta), tau)[0]
         return ctx.re(total)
+
+    def diagonal(self, tau, power):
+        """Σ C_n² B_n λ_n^p e^{-2λ_n τ}: the diagonal Gram sums D1 (p = 0), D2 (p = 1)."""
+        ctx, m = self.ctx, self.modes
+        total = sum(C**2 * B * lam**power * ctx.exp(-2 * lam * tau)
+                    for lam, C, B in zip(m.lam, m.C, m.norm))
+        if self.pair is not None:
+            total += self.pair.sum(_pair_diagonal(self.pair, power), 2 * tau)[0]
+        return ctx.re(total)
+
+    def pair_bound(self, tau, derivative=0):
+        """Bound, valid for all τ' ≥ τ, on |d^k/dτ^k| of the confluent pair part of γ*."""
+        if self.pair is None:
+            return 0
+        m0, m1 = self.pair.moments(pair_numerator(self.pair, "gamma", derivative))
+        return self.pair.decay_bound(m0, m1, tau)
 
     def amplitudes(self, tau):
         """c_n = C_n e^{-λ_n τ}: the modal content of the profile at τ."""
         ctx = self.ctx
         return tuple(C * ctx.exp(-lam * tau) for lam, C in zip(self.modes.lam, self.modes.C))
+
+
+@lru_cache(maxsize=64)
+def pair_numerator(pair, kind, derivative):
+    return confluent.numerator(kind, pair, derivative)
+
+
+@lru_cache(maxsize=16)
+def _pair_diagonal(pair, power):
+    return confluent.diagonal_numerator(pair, power)

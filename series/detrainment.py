@@ -53,11 +53,13 @@ class Trajectory:
 
 
 def _rhs(start, ctx):
-    phi, psi, xi_d = start.phi, start.psi, ctx.log(start.ubd)
+    """Right-hand side in s = ln(ū_d/ū); ū = ū_d e^{-s} keeps its relative accuracy
+    even when ū_d is astronomically small (just above critical damping)."""
+    phi, psi, ubd = start.phi, start.psi, start.ubd
 
     def F(s, y):
         t, S, w = y
-        ub = ctx.exp(xi_d - s)
+        ub = ubd * ctx.exp(-s)
         return [-gen.arrest_dt_dxi(ctx, S, w, ub, phi, psi),
                 -gen.arrest_dS_dxi(ctx, S, w, ub, phi, psi),
                 -gen.arrest_dw_dxi(ctx, S, w, phi, psi)]
@@ -94,8 +96,9 @@ def _solve_float(start, rtol):
                                                     start.phi, start.psi)))
     length = float(_length(start, 15))
     y0 = [0.0, fstart.Sd, fstart.he ** 1.5 / fstart.ubd]
+    atol = [rtol * 1e-2 * (abs(v) if v else 1.0) for v in y0]  # each component relative
     sol = solve_ivp(_rhs(fstart, FLOAT64), (0.0, length), y0, method="DOP853",
-                    rtol=rtol, atol=rtol * 1e-2, dense_output=True)
+                    rtol=rtol, atol=atol, dense_output=True)
     if not sol.success:
         raise CheckFailed(f"detrainment integration failed: {sol.message}")
     with mpmath.workdps(20):

@@ -17,6 +17,9 @@ import mpmath
 from eigen.errors import CheckFailed
 
 _SEQUENCE = (2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32)
+#: step-size factor after a step that converged in column k: aim at k ≈ 7, where the
+#: work per unit step of the extrapolation tableau is near its minimum.
+_GROWTH = {2: 2, 3: 2, 4: 2, 5: mpmath.mpf(3) / 2, 6: mpmath.mpf(5) / 4, 7: 1, 8: 1}
 
 
 def _midpoint(f, x, y, H, n):
@@ -29,8 +32,14 @@ def _midpoint(f, x, y, H, n):
     return [(a + b + h * c) / 2 for a, b, c in zip(z0, z1, end)]
 
 
-def gbs_step(f, x, y, H, tol):
-    """One extrapolated step; returns (y_new, error estimate) or None if not converged."""
+def gbs_step(f, x, y, H, tol, scale=None):
+    """One extrapolated step; returns (y_new, error estimate, columns) or None.
+
+    The error test is componentwise: |Δy_i| ≤ tol·max(|y_i|, scale_i), so components
+    of very different sizes (S* tiny, w huge near critical damping) are each held
+    to the relative tolerance.
+    """
+    scale = scale or [1] * len(y)
     table = []
     for k, n in enumerate(_SEQUENCE):
         row = [_midpoint(f, x, y, H, n)]
@@ -39,9 +48,9 @@ def gbs_step(f, x, y, H, tol):
             row.append([a + (a - b) / factor for a, b in zip(row[j - 1], table[k - 1][j - 1])])
         table.append(row)
         if k >= 2:
-            err = max(abs(a - b) for a, b in zip(row[-1], table[k - 1][-1]))
-            scale = max(1, max(abs(a) for a in row[-1]))
-            if err <= tol * scale:
+            err = max(abs(a - b) / max(abs(a), s)
+                      for a, b, s in zip(row[-1], table[k - 1][-1], scale))
+            if err <= tol:
                 return row[-1], err, k
     return None
 
@@ -52,6 +61,7 @@ class Solution:
 
     f: object
     tol: object
+    scale: list = None
     xs: list = field(default_factory=list)
     ys: list = field(default_factory=list)
     error: object = 0
@@ -62,26 +72,31 @@ class Solution:
         i = max(0, bisect_right(self.xs, x) - 1)
         if x == self.xs[i]:
             return list(self.ys[i])
-        out = gbs_step(self.f, self.xs[i], self.ys[i], x - self.xs[i], self.tol)
+        out = gbs_step(self.f, self.xs[i], self.ys[i], x - self.xs[i], self.tol, self.scale)
         if out is None:
             raise CheckFailed("extrapolation did not converge inside an accepted step")
         return out[0]
 
 
 def integrate(f, x0, y0, x1, tol, first_step=None):
-    """Integrate y' = f(x, y) from x0 to x1 > x0 to relative tolerance ``tol``."""
+    """Integrate y' = f(x, y) from x0 to x1 > x0 to relative tolerance ``tol``.
+
+    Each component is measured against the larger of its current and initial size
+    (1 for a component that starts at 0).
+    """
     counted = {"n": 0}
 
     def g(x, y):
         counted["n"] += 1
         return f(x, y)
 
-    sol = Solution(g, tol, [mpmath.mpf(x0)], [list(y0)])
+    scale = [abs(v) if v != 0 else 1 for v in y0]
+    sol = Solution(g, tol, scale, [mpmath.mpf(x0)], [list(y0)])
     x, y = mpmath.mpf(x0), list(y0)
     H = mpmath.mpf(first_step or (x1 - x0) / 20)
     while x < x1:
         H = min(H, x1 - x)
-        out = gbs_step(g, x, y, H, tol)
+        out = gbs_step(g, x, y, H, tol, scale)
         if out is None:
             H /= 2
             if H < (x1 - x0) * mpmath.mpf(10) ** -12:
@@ -92,6 +107,6 @@ def integrate(f, x0, y0, x1, tol, first_step=None):
         sol.xs.append(x)
         sol.ys.append(list(y))
         sol.error += err
-        H *= 2 if k <= 4 else (mpmath.mpf(3) / 2 if k <= 7 else 1)
+        H *= _GROWTH.get(k, mpmath.mpf(7) / 10)
     sol.evaluations = counted["n"]
     return sol

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from eigen.errors import CheckFailed
 
+from .bypass import pair_numerator
 from .estimate import Estimate
 
 
@@ -30,18 +31,79 @@ def _derivative_bound(series, tau, order):
     m, ctx = series.modes, series.ctx
     total = sum(abs(lam) ** order * abs(P) * ctx.exp(-ctx.re(lam) * tau)
                 for lam, P in zip(m.lam, m.Cprime))
-    return total + series.tail("gamma", tau, derivative=order)
+    return total + series.tail("gamma", tau, derivative=order) + series.pair_bound(tau, order)
+
+
+def _pair_floor(series):
+    """(L, rate) with pair part of γ* ≥ L e^{-rate τ'} for all τ' ≥ 0, or None.
+
+    With δ² ≥ 0 the bracket m_0 cosh δτ - m_1 sinh(δτ)/δ is at least m_0 when m_1 ≤ 0,
+    and at least (m_0 + m_1/δ)/2 e^{-δτ} when m_1 > 0 and m_0 ≥ m_1/δ.
+    """
+    pair, ctx = series.pair, series.ctx
+    if pair.delta2 < 0:
+        return None
+    m0, m1 = (ctx.re(v) for v in pair.moments(pair_numerator(pair, "gamma", 0)))
+    delta = ctx.sqrt(pair.delta2)
+    if m1 <= 0 and m0 > 0:
+        return m0, pair.centre + delta
+    if delta > 0 and m0 >= m1 / delta:
+        return (m0 + m1 / delta) / 2, pair.centre + delta
+    return None
 
 
 def _dominated(series, tau):
-    """True when mode 1 (real, C'_1 > 0) exceeds all others at every τ' ≥ τ."""
+    """True when the slowest part (mode 1, real with C'_1 > 0, or the confluent pair)
+    exceeds all the others at every τ' ≥ τ."""
     m, ctx = series.modes, series.ctx
+    if series.pair is not None:
+        floor = _pair_floor(series)
+        if floor is None:
+            return False
+        level, rate = floor
+        rest = sum(abs(P) * ctx.exp(-(ctx.re(lam) - rate) * tau)
+                   for lam, P in zip(m.lam, m.Cprime))
+        return rest + series.tail("gamma", tau) * ctx.exp(rate * tau) < level
     if ctx.im(m.lam[0]) != 0 or ctx.re(m.Cprime[0]) <= 0:
         return False
     lam1 = ctx.re(m.lam[0])
     rest = sum(abs(P) * ctx.exp(-(ctx.re(lam) - lam1) * tau)
                for lam, P in zip(m.lam[1:], m.Cprime[1:]))
     return rest + series.tail("gamma", tau) * ctx.exp(lam1 * tau) < ctx.re(m.Cprime[0])
+
+
+def scan_limit(series):
+    """τ beyond which a zero must have appeared: four periods of the slowest pair."""
+    ctx = series.ctx
+    if series.pair is not None:
+        beta2 = -series.pair.delta2
+        if beta2 > 0:
+            return 4 * ctx.pi / ctx.sqrt(beta2)
+        return 50 / series.pair.centre
+    lam1 = series.modes.lam[0]
+    return 4 * (ctx.pi / abs(ctx.im(lam1)) if ctx.im(lam1) else 50 / ctx.re(lam1))
+
+
+def _pair_alone(series, tau):
+    """True when modes n ≥ 3 and the tail are negligible next to the pair at τ."""
+    ctx = series.ctx
+    rest = sum(abs(P) * ctx.exp(-ctx.re(lam) * tau)
+               for lam, P in zip(series.modes.lam, series.modes.Cprime))
+    rest += series.tail("gamma", tau)
+    m0, m1 = series.pair.moments(pair_numerator(series.pair, "gamma", 0))
+    scale = (abs(m0) + abs(m1) / ctx.sqrt(abs(series.pair.delta2) + ctx.eps)) * ctx.exp(
+        -series.pair.centre * tau)
+    return rest < scale * ctx.eps ** 2
+
+
+def _pair_zero(series, tau):
+    """First zero after τ of the pair bracket m_0 cos βτ - m_1 sin(βτ)/β (δ² = -β² < 0)."""
+    ctx, pair = series.ctx, series.pair
+    m0, m1 = (ctx.re(v) for v in pair.moments(pair_numerator(pair, "gamma", 0)))
+    beta = ctx.sqrt(-pair.delta2)
+    phase = ctx.atan2(m0 * beta, m1)  # zero where tan(βτ) = m0 β / m1
+    k = ctx.ceil((beta * tau - phase) / ctx.pi)
+    return (phase + k * ctx.pi) / beta
 
 
 def scan(series, tau_start, tau_max):
@@ -54,6 +116,10 @@ def scan(series, tau_start, tau_max):
         points += 1
         if _dominated(series, tau):
             return None, points
+        if series.pair is not None and series.pair.delta2 < 0 and _pair_alone(series, tau):
+            zero = _pair_zero(series, tau)
+            width = zero * ctx.mpf(10) ** (-ctx.dps // 2)
+            return (zero - width, zero + width), points
         M = _derivative_bound(series, tau, 1)
         margin = g - series.tail("gamma", tau)
         if margin <= 0:

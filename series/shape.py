@@ -17,11 +17,15 @@ class ShapeFactors:
     psi: object
 
 
-def shape_factors(modes, amplitudes):
-    """φ and ψ of u = Σ c_n f_n with ``amplitudes`` c_n (h cancels in both)."""
-    h, ctx = modes.h, modes.ctx
-    S = ctx.re(sum(amplitudes))
-    ub = ctx.re(sum(c * gen.q_weight(ctx, lam) for c, lam in zip(amplitudes, modes.lam))) / h
-    D1 = ctx.re(sum(c**2 * B for c, B in zip(amplitudes, modes.norm)))
-    D2 = ctx.re(sum(c**2 * lam * B for c, lam, B in zip(amplitudes, modes.lam, modes.norm)))
+def shape_factors(series, tau):
+    """φ and ψ of the bypass profile u*(η, τ) of ``series`` (h cancels in both).
+
+    S = Σ c_n and ū = Σ c_n λ_n/(8h) are the series' own sums; the diagonal Gram
+    sums D1 = Σ c_n² B_n and D2 = Σ c_n² λ_n B_n come from :meth:`Series.diagonal`
+    (which also covers a confluent pair).
+    """
+    ctx, h = series.ctx, series.modes.h
+    S = series.value("S", tau)
+    ub = series.value("q", tau) / h
+    D1, D2 = series.diagonal(tau, 0), series.diagonal(tau, 1)
     return ShapeFactors(phi=gen.shape_phi(ctx, S, ub, h, D1), psi=gen.shape_psi(ctx, S, ub, h, D2))

@@ -83,6 +83,13 @@ C_coef = R(16, 5) * h ** R(5, 2) * F23 / (lam * dE)
 C_coef_root = R(16, 5) * h ** R(5, 2) * E_slope / (lam**2 * dE)
 norm_root = -lam * dE / (8 * h * E_slope)
 
+#: residue numerators: C_n = Res_{λ_n} C_numerator/E, C_n² B_n = Res diagonal_numerator/E
+#: and C_n f_n(η) = Res profile_numerator/E.  They are analytic near the pair λ_1, λ_2,
+#: so contour integrals of them over E give the pair in confluent form.
+C_numerator = R(16, 5) * h ** R(5, 2) * F23 / lam
+diagonal_numerator = -C_numerator**2 / (8 * h * F23)
+profile_numerator = R(16, 5) * h ** R(5, 2) * (g_mode - F23) / lam**2
+
 #: (3.28) as printed, C'_n/C_n = -f_n'(1)/h in Bessel form.
 Cprime_ratio_bessel = (sp.besselj(R(2, 3), kappa) - sp.besselj(R(-4, 3), kappa)) / (
     2 * sp.sqrt(lam) * h ** R(1, 4) * sp.besselj(R(-1, 3), kappa)
@@ -169,8 +176,12 @@ def check_f_boundary():
 
 def check_projection_formula():
     """C_n equals the quotient of the projection numerator and the modal norm, and
-    the root forms differ from the general ones by multiples of E (zero at a root)."""
+    the root forms differ from the general ones by multiples of E (zero at a root);
+    the residue numerators reproduce C_n, C_n² B_n and C_n f_n."""
     return [sp.simplify(C_coef - projection_numerator / norm),
+            sp.simplify(C_coef - C_numerator / dE),
+            sp.simplify(C_coef**2 * norm - diagonal_numerator / dE),
+            sp.simplify(C_coef * f_mode - profile_numerator / dE),
             sp.simplify(C_coef - C_coef_root - R(16, 5) * h ** R(5, 2) * E / (lam**2 * dE)),
             sp.simplify(1 / norm - 1 / norm_root + 8 * h * E / (lam * dE))]
 

@@ -158,6 +158,21 @@ def C_coef_root(ctx, lam, h):
     return (ctx.mpf(256)/ctx.mpf(25))*h**5*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)/(lam**2*(-ctx.mpf(2)/ctx.mpf(3)*h**(ctx.mpf(3)/ctx.mpf(2))*lam*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + (ctx.mpf(8)/ctx.mpf(15))*h**4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)))
 
 
+def C_numerator(ctx, lam, h):
+    """C_n = Res C_numerator/E."""
+    return (ctx.mpf(16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)/lam
+
+
+def diagonal_numerator(ctx, lam, h):
+    """C_n² B_n = Res ·/E."""
+    return -ctx.mpf(32)/ctx.mpf(25)*h**4*ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)/lam**2
+
+
+def profile_numerator(ctx, eta, lam, h):
+    """C_n f_n(η) = Res ·/E."""
+    return (ctx.mpf(16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*(-ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*eta**(ctx.mpf(3)/ctx.mpf(2))*h**(ctx.mpf(3)/ctx.mpf(2))*lam))/lam**2
+
+
 def norm_root(ctx, lam, h):
     """B(φ_n, φ_n) in the form exact at a root."""
     return -ctx.mpf(5)/ctx.mpf(128)*lam*(-ctx.mpf(2)/ctx.mpf(3)*h**(ctx.mpf(3)/ctx.mpf(2))*lam*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + (ctx.mpf(8)/ctx.mpf(15))*h**4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam))/(h**(ctx.mpf(7)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam))

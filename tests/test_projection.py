@@ -203,7 +203,7 @@ def test_shape_factors_of_bagnold_profile(modes32):
     with mpmath.workdps(20):
         for N in (8, 16, 32):
             m = _truncate(modes32, N)
-            sh = shape_factors(m, Series(m).amplitudes(0))
+            sh = shape_factors(Series(m), 0)
             errs.append((abs(sh.phi - mpmath.mpf(5) / 4), abs(sh.psi - mpmath.mpf(5) / 2)))
     for (p0, s0), (p1, s1) in zip(errs, errs[1:], strict=False):
         assert p1 * 8 < p0 and s1 * 8 < s0
@@ -232,7 +232,7 @@ def test_shape_factors_equal_quadrature(modes30, tau):
         ub = mpmath.quad(u, [0, 1])
         phi = mpmath.quad(lambda e: u(e) ** 2, [0, 1]) / ub**2
         psi = mpmath.quad(lambda e: mpmath.sqrt(e) * du(e) ** 2, [0, 1]) / ub**2
-        sh = shape_factors(m, amps)
+        sh = shape_factors(Series(m), t)
         assert abs(sh.phi - phi) <= mpmath.mpf(10) ** -22 * phi, (sh.phi, phi)
         assert abs(sh.psi - psi) <= mpmath.mpf(10) ** -22 * psi, (sh.psi, psi)
         # the mean velocity is the discharge series over h (3.26)

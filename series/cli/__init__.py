@@ -14,7 +14,7 @@ from eigen.errors import SlumpError
 
 #: command modules, in the order ``slump --help`` lists them.
 COMMANDS = ["roots", "solve", "critical", "table", "reference", "compare", "verify"]
-COMMANDS += ["scene", "analyse"]
+COMMANDS += ["scene", "analyse", "bench"]
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,134 @@
+"""The colliding pair λ_1, λ_2 in confluent form, for S_f* near critical damping.
+
+As S_f* → S_c the roots λ_1, λ_2 merge and C_1, C_2 grow like (S_f* - S_c)^{-1/2}
+with opposite signs, so the modal sum loses digits to cancellation and fails at
+S_c itself.  Any pair sum is a residue sum: with a disc D holding exactly λ_1 and
+λ_2 (:class:`eigen.roots.PairRegion`), c = (λ_1 + λ_2)/2 and δ² = ((λ_1 - λ_2)/2)²,
+
+    Σ_{j=1,2} ν(λ_j)/E'(λ_j) e^{-λ_j T} = e^{-cT} [m_0 cosh(δT) - m_1 sinh(δT)/δ],
+    m_k = (1/2πi) ∮_∂D (λ - c)^k ν(λ)/E(λ) dλ,
+
+which is analytic in S_f* through S_c (at S_c, δ = 0, it is the Jordan-chain form
+(m_0 - m_1 T) e^{-λ_c T}).  c and δ² are symmetric functions of the pair, taken from
+the moments of E'/E; nothing needs the two roots separately.  ν is one of the
+residue numerators of :mod:`symbolic.bypass` (C_n, C_n f_n(η), C_n² B_n) times the
+weight of the quantity.  Integrals use the trapezoidal rule on ∂D, doubled until
+converged; the difference from the rule on half the nodes is the error estimate.
+"""
+
+from dataclasses import dataclass
+
+import mpmath
+
+from eigen.errors import CheckFailed
+from symbolic import generated as gen
+
+GUARD = 10
+_POINTS = 32
+_MAX_POINTS = 4096
+
+
+@dataclass(frozen=True)
+class PairContour:
+    """Nodes and weights of the pair disc, the pair's midpoint c and δ²."""
+
+    h: object
+    centre: object
+    delta2: object
+    nodes: tuple
+    weights: tuple
+    ctx: object = mpmath.mp
+
+    def sum(self, numerator, T):
+        """(pair sum of ν/E' e^{-λT}, error) for node values ``numerator`` of ν."""
+        full = self._combine(numerator, T, 1)
+        half = self._combine(numerator, T, 2)
+        return full, abs(full - half) + abs(full) * self.ctx.eps
+
+    def moments(self, nu, stride=1):
+        """m_0, m_1 of ν/E about the midpoint c (trapezoidal rule, every ``stride`` node)."""
+        c, m0, m1 = self.centre, 0, 0
+        for lam, w, v in zip(self.nodes[::stride], self.weights[::stride], nu[::stride]):
+            m0 += stride * w * v
+            m1 += stride * w * v * (lam - c)
+        return m0, m1
+
+    def decay_bound(self, m0, m1, tau):
+        """Bound on |e^{-cτ'}(m_0 cosh δτ' - m_1 sinh(δτ')/δ)| for all τ' ≥ τ.
+
+        Uses |cosh δτ| ≤ e^{|δ|τ} and |sinh(δτ)/δ| ≤ τ e^{|δ|τ}; the second bound's
+        maximum over τ' ≥ τ sits at τ* = max(τ, 1/(c - |δ|)).
+        """
+        ctx = self.ctx
+        rate = self.centre - ctx.sqrt(abs(self.delta2))
+        peak = max(tau, 1 / rate)
+        return abs(m0) * ctx.exp(-rate * tau) + abs(m1) * peak * ctx.exp(-rate * peak)
+
+    def _combine(self, nu, T, stride):
+        ctx, c = self.ctx, self.centre
+        m0, m1 = self.moments(nu, stride)
+        delta = ctx.sqrt(self.delta2)
+        if delta == 0:
+            shape_c, shape_s = 1, T
+        else:
+            shape_c, shape_s = ctx.cosh(delta * T), ctx.sinh(delta * T) / delta
+        return ctx.re(ctx.exp(-c * T) * (m0 * shape_c - m1 * shape_s))
+
+
+def _trapezoid(kf_h, centre, radius, points):
+    """Nodes, E'/E-moments p_0..p_2 about ``centre`` and weights (λ - centre)/(M E)."""
+    ctx = mpmath.mp
+    nodes, weights, p = [], [], [0, 0, 0]
+    for j in range(points):
+        lam = centre + radius * ctx.expjpi(ctx.mpf(2 * j + 1) / points)
+        E = gen.E(ctx, lam, kf_h)
+        ratio = gen.dE(ctx, lam, kf_h) / E * (lam - centre) / points
+        for k in range(3):
+            p[k] += ratio * (lam - centre) ** k
+        nodes.append(lam)
+        weights.append((lam - centre) / (points * E))
+    return nodes, weights, p
+
+
+def build_pair(region, h, dps):
+    """The converged :class:`PairContour` for ``region`` at ``dps`` digits."""
+    tol = mpmath.mpf(10) ** (-(dps + GUARD // 2))
+    radius = mpmath.mpf(region.radius)
+    with mpmath.workdps(dps + GUARD):
+        centre, points, previous = mpmath.mpf(region.centre), _POINTS, None
+        for _ in range(2):  # second pass re-centred on the computed midpoint
+            while True:
+                nodes, weights, p = _trapezoid(h, centre, radius, points)
+                if previous is not None and all(abs(a - b) < tol for a, b in zip(p, previous)):
+                    break
+                previous, points = p, 2 * points
+                if points > _MAX_POINTS:
+                    raise CheckFailed("pair contour did not converge; raise dps")
+            if abs(p[0] - 2) > mpmath.mpf(10) ** -6:
+                raise CheckFailed(f"pair disc holds {mpmath.nstr(p[0], 8)} roots, not 2")
+            shift = mpmath.re(p[1]) / 2
+            delta2 = mpmath.re(p[2]) / 2 - shift**2
+            centre, previous = centre + shift, None
+        return PairContour(h=h, centre=centre, delta2=delta2, nodes=tuple(nodes),
+                           weights=tuple(weights))
+
+
+def numerator(kind, pair, derivative=0):
+    """Node values of ν for quantity ``kind`` ("S", "q", "gamma") and d/dτ order."""
+    ctx, h = pair.ctx, pair.h
+    weight = {"S": lambda lam: 1, "q": lambda lam: gen.q_weight(ctx, lam),
+              "gamma": lambda lam: gen.Cprime_ratio(ctx, lam, h)}[kind]
+    return tuple(weight(lam) * (-lam) ** derivative * gen.C_numerator(ctx, lam, h)
+                 for lam in pair.nodes)
+
+
+def diagonal_numerator(pair, power):
+    """Node values of C_n² B_n λ_n^p residue numerators (shape factors)."""
+    ctx, h = pair.ctx, pair.h
+    return tuple(gen.diagonal_numerator(ctx, lam, h) * lam**power for lam in pair.nodes)
+
+
+def profile_numerator(pair, eta):
+    """Node values of the C_n f_n(η) residue numerator."""
+    ctx, h = pair.ctx, pair.h
+    return tuple(gen.profile_numerator(ctx, eta, lam, h) for lam in pair.nodes)
