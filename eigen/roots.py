@@ -137,13 +137,22 @@ class _Layout:
         return radius * np.exp(2j * np.pi * (np.arange(points) + 0.5) / points)
 
     def ratio(self, radius):
-        """max |slope term| / |inertia term| of E on |λ| = radius (float64 samples)."""
+        """max |slope term| / |inertia term| of E on |λ| = radius.
+
+        Float64 samples; where 0F1 overflows float64 (|aλ| ≳ 1.2e5) the samples are
+        taken in mpmath at 15 digits instead.
+        """
         lam = self.circle(radius)
         self.samples += lam.size
         with np.errstate(all="ignore"):
             r = np.abs(gen.E_slope(FLOAT64, lam, self.h)) / np.abs(gen.E_inertia(FLOAT64, lam,
                                                                                  self.h))
-        return float(np.max(r)) if np.all(np.isfinite(r)) else np.inf
+        if np.all(np.isfinite(r)):
+            return float(np.max(r))
+        with mpmath.workdps(15):
+            h = mpmath.mpf(self.h)
+            return float(max(abs(gen.E_slope(mpmath.mp, mpmath.mpc(z), h))
+                             / abs(gen.E_inertia(mpmath.mp, mpmath.mpc(z), h)) for z in lam))
 
 
 def _core_size(layout, n):

@@ -16,7 +16,7 @@ against ``rtol`` and escalates to the next path when they miss it.
 """
 
 import math
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import mpmath
 
@@ -39,8 +39,8 @@ from .state import State
 
 GUARD = 10
 MODES_START, MODES_MAX = 8, 256
-#: |λ_1 - λ_2| below which the pair is summed in confluent form (C_1,2 ~ 1/|λ_1 - λ_2|).
-PAIR_SWITCH = 0.25
+#: |S_f* - S_c| below which the pair is summed in confluent form (C_1,2 ~ |S_f* - S_c|^{-1/2}).
+PAIR_WINDOW = mpmath.mpf("1e-3")
 #: bound on the log-sensitivities of the arrest to the detrainment inputs (see detrainment).
 INPUT_SENSITIVITY = 3
 #: S_f,crit* to 5 digits, only to decide whether to look for the exact value.
@@ -54,6 +54,16 @@ DEFAULT_DPS = 20
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 
 
+def _float64_resolves(sf, rtol):
+    """Whether S_f* - 1 survives rounding S_f* to float64 to rtol/10 (weak avalanches
+    S_f* → 1+ go to the mpmath path)."""
+    try:
+        excess = float(mpmath.mpmathify(sf) - 1)
+    except (TypeError, ValueError):
+        return True  # the constructor's own check reports the bad input
+    return excess <= 0 or FLOAT64.eps / excess <= float(rtol) / 10
+
+
 def check_rtol(rtol):
     try:
         value = float(rtol)
@@ -62,6 +72,12 @@ def check_rtol(rtol):
     if not (math.isfinite(value) and 1e-1000 < value <= 1e-2) and not (0 < value <= 1e-2):
         raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
     return value
+
+
+@lru_cache(maxsize=8)
+def critical_point(dps):
+    """S_c and λ_c at ``dps`` digits (cached: it depends on nothing else)."""
+    return find_critical(dps)
 
 
 class Avalanche:
@@ -73,7 +89,7 @@ class Avalanche:
         if dps is not None and rtol is not None:
             raise InputError("give either dps or rtol, not both")
         self.rtol = None if rtol is None else check_rtol(rtol)
-        if self.rtol is not None and self.rtol >= FLOAT64_RTOL:
+        if self.rtol is not None and self.rtol >= FLOAT64_RTOL and _float64_resolves(sf, rtol):
             self.path, self.ctx, self.dps = "float64", FLOAT64, FLOAT64.dps
         else:
             digits = DEFAULT_DPS if dps is None else dps
@@ -105,17 +121,17 @@ class Avalanche:
         """"none" (S_f* ≤ 1), "overdamped" (real λ_1, λ_2) or "underdamped"."""
         if self.sf <= 1:
             return "none"
-        if "confluent-pair" in self.ran or self._near_critical():
+        if self._near_critical():
             return "overdamped" if self.sf <= self._critical().sf_crit else "underdamped"
         return "overdamped" if self.ctx.im(self.modes(2).lam[0]) == 0 else "underdamped"
 
     def _critical(self):
         self._mark("critical-point")
-        return find_critical(self.dps + 2 * GUARD)
+        return critical_point(self.dps + 2 * GUARD)
 
     def _near_critical(self):
-        """A cheap float64 look at whether S_f* is within 10^-4 of S_c (1.4976...)."""
-        return abs(float(self.sf) - SF_CRIT_APPROX) < 1e-4
+        """A float64 look at whether S_f* may lie within PAIR_WINDOW of S_c."""
+        return abs(float(self.sf) - SF_CRIT_APPROX) < 2 * PAIR_WINDOW
 
     @cached_property
     def entrainment(self):
@@ -134,29 +150,18 @@ class Avalanche:
     # --- bypass ------------------------------------------------------------------
     @cached_property
     def confluent(self):
-        """True when λ_1, λ_2 are summed in confluent form (:mod:`series.pair`).
-
-        That is when the two roots are closer than PAIR_SWITCH, or so close that
-        they cannot be resolved separately at the working precision.
-        """
-        if self.sf <= 1:
+        """True when λ_1, λ_2 are summed in confluent form (:mod:`series.pair`):
+        within PAIR_WINDOW of S_c, where |λ_1 - λ_2| ≈ 2a|S_f* - S_c|^{1/2} < 0.25 and
+        C_1, C_2 would cancel to more than a digit."""
+        if self.sf <= 1 or not self._near_critical():
             return False
-        try:
-            rs = self._find(MODES_START, self.dps + GUARD, exclude_pair=False)
-        except CheckFailed:
-            if self.path == "float64":
-                raise
-            self._mark("confluent-pair")
-            return True
-        self._rootsets[(MODES_START, self.dps + GUARD)] = rs
-        close = abs(rs.roots[0].value - rs.roots[1].value) < PAIR_SWITCH
-        if close:
-            if self.path == "float64":
-                raise CheckFailed("λ_1, λ_2 nearly coincide: the float64 path has no "
-                                  "confluent form; use the mpmath path (dps or a smaller rtol)")
-            self._rootsets.clear()
-            self._mark("confluent-pair")
-        return close
+        if abs(self.sf - self._critical().sf_crit) > PAIR_WINDOW:
+            return False
+        if self.path == "float64":
+            raise CheckFailed("S_f* is within 1e-3 of critical damping, where the float64 "
+                              "path has no confluent form; use the mpmath path")
+        self._mark("confluent-pair")
+        return True
 
     def _find(self, n, dps, exclude_pair):
         self._mark("roots")
