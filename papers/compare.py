@@ -1,5 +1,6 @@
 """Rounding a computed value the way the paper printed it, and writing the tables."""
 
+import argparse
 import csv
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -63,3 +64,19 @@ def write(entries, out_dir, stem, title):
               f"| {e.difference} | {'yes' if e.agrees else '**no**'} |" for e in entries]
     (out / f"{stem}.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     return out / f"{stem}.csv"
+
+
+def table_main(argv, doc, stem, title, entries, default_dps):
+    """Command line of a table module: ``--out DIR --dps D``; writes and summarises."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--out", default="out")
+    parser.add_argument("--dps", type=int, default=default_dps)
+    args = parser.parse_args(argv)
+    rows = entries(args.dps)
+    path = write(rows, args.out, stem, title)
+    for mode in sorted({e.mode for e in rows}):
+        sub = [e for e in rows if e.mode == mode]
+        print(f"{stem} ({mode}): {sum(e.agrees for e in sub)}/{len(sub)} entries agree "
+              "to the printed digits")
+    print(f"wrote {path}")
+    return 0

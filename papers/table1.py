@@ -6,14 +6,12 @@ rounded as printed, the printed value and the difference.  Roots and coefficient
 no shortcut to reproduce, so there is a single (exact) mode.
 """
 
-import argparse
-
 import mpmath
 
 from eigen import find_roots
 from series.projection import project
 
-from .compare import entry, write
+from .compare import entry, table_main
 from .printed import SF, TABLE1
 
 
@@ -43,15 +41,7 @@ def entries(dps=20):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="out")
-    parser.add_argument("--dps", type=int, default=20)
-    args = parser.parse_args(argv)
-    rows = entries(args.dps)
-    path = write(rows, args.out, "table1", "Table 1: roots and coefficients")
-    bad = [e for e in rows if not e.agrees]
-    print(f"wrote {path}: {len(rows) - len(bad)}/{len(rows)} entries agree to the printed digits")
-    return 0
+    return table_main(argv, __doc__, "table1", "Table 1: roots and coefficients", entries, 20)
 
 
 if __name__ == "__main__":

@@ -5,11 +5,9 @@ runtime about 2 minutes.  Each row is computed in both modes: ``exact`` (first z
 the full series, converged modes) and ``paper`` (the shortcuts of :mod:`series.paper`).
 """
 
-import argparse
-
 from series.avalanche import Avalanche
 
-from .compare import entry, write
+from .compare import entry, table_main
 from .printed import SF, TABLE2, TABLE2_COLUMNS
 
 
@@ -26,18 +24,7 @@ def entries(dps=15, modes=("exact", "paper")):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="out")
-    parser.add_argument("--dps", type=int, default=15)
-    args = parser.parse_args(argv)
-    rows = entries(args.dps)
-    path = write(rows, args.out, "table2", "Table 2: solution properties")
-    for mode in ("exact", "paper"):
-        sub = [e for e in rows if e.mode == mode]
-        ok = sum(e.agrees for e in sub)
-        print(f"{mode}: {ok}/{len(sub)} entries agree to the printed digits")
-    print(f"wrote {path}")
-    return 0
+    return table_main(argv, __doc__, "table2", "Table 2: solution properties", entries, 15)
 
 
 if __name__ == "__main__":
