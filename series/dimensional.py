@@ -142,6 +142,17 @@ class Scales:
         """q (mm²/s) = U H q* (2.32)."""
         return self._scaled(est, self.Q, "mm^2/s")
 
+    def shear_scale(self):
+        """U/H (1/s), the shear-rate scale of (2.32f), with both scales' roundings."""
+        with mpmath.workdps(self.dps + GUARD):
+            v = self.U.value / self.H.value
+            rel = self.U.error / self.U.value + self.H.error / self.H.value
+            return Quantity(v, abs(v) * rel, "1/s")
+
+    def shear_rate(self, est):
+        """γ (1/s) = (U/H) γ* (2.32f)."""
+        return self._scaled(est, self.shear_scale(), "1/s")
+
     def rate(self, est):
         """dθ/dt (deg/s) from dS*/dt*, with dθ/dt ≈ cos²θ_c dS/dt (§2.2)."""
         return self._scaled(est, self.dtheta, "deg/s")

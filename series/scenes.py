@@ -426,6 +426,13 @@ def _jsonable(v):
     return {k: _jsonable(x) for k, x in v.items()}
 
 
+def brittleness_and_scales(scene):
+    """S_f* and the :class:`~series.dimensional.Scales` of a loaded scene (mean θ_f),
+    exactly as a scene run computes them."""
+    run = _Run(scene)
+    return run.sf, run.scales
+
+
 class _Run:
     """Lazy computation state of one scene run; every attribute is built on first use."""
 

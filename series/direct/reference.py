@@ -154,15 +154,23 @@ def _fmt(v):
     return repr(float(v)) if math.isfinite(v) else "nan"
 
 
-def write_reference(ref, out_dir):
-    """Write ``sf<X>_series.csv``, ``sf<X>_profiles.csv`` and ``sf<X>.json``; return the paths."""
+def reference_stem(sf):
+    """The file stem ``sf<X>`` shared by every file of one reference set."""
+    return f"sf{sf:g}"
+
+
+def write_reference(ref, out_dir, extra=None):
+    """Write ``sf<X>_series.csv``, ``sf<X>_profiles.csv`` and ``sf<X>.json``; return the paths.
+
+    ``extra`` maps further sidecar keys to their blocks (e.g. "dimensional")."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    stem = f"sf{ref.sf:g}"
+    stem = reference_stem(ref.sf)
     series_path, profile_path = out / f"{stem}_series.csv", out / f"{stem}_profiles.csv"
     _write_series(ref.series, series_path)
     _write_profiles(ref.profiles, profile_path)
     meta = metadata_record(ref, {"series": series_path.name, "profiles": profile_path.name})
+    meta.update(extra or {})
     json_path = out / f"{stem}.json"
     json_path.write_text(json.dumps(meta, indent=2) + "\n")
     return series_path, profile_path, json_path

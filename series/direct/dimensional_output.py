@@ -1,0 +1,192 @@
+"""Reference data in physical units: a :class:`~series.direct.reference.Reference` through the
+scales of one scene (paper §2.3).
+
+Every conversion is one of :class:`series.dimensional.Scales` (t - t_f = T t*, h = H h*,
+q = U H q*, u = U u*, θ = atan(tan θ_c + S_e S*) by (2.22), (2.32)); the basal shear rate uses
+the scale U/H of (2.32f).  The failure time is t_f = 0.  An error bar is the dimensionless one
+times the scale plus the value times the scale's own rounding (for θ: dθ/dS* times the error
+plus one rounding of θ).  ``write_dimensional`` writes ``<stem>_dimensional.csv``,
+``<stem>_profiles_dimensional.csv`` and returns the "dimensional" block of the JSON sidecar.
+"""
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import mpmath
+import numpy as np
+
+from series import dimensional as dim
+from series import scenes
+from series.estimate import Estimate
+
+from .reference import FIELD_OF, reference_stem
+
+#: (dimensionless column, dimensional name, unit, unit suffix of the CSV header).
+SERIES_UNITS = (
+    ("S", "theta", "deg", "deg"),
+    ("h", "h", "mm", "mm"),
+    ("q", "q", "mm^2/s", "mm2_s"),
+    ("gamma_b", "gamma_b", "1/s", "per_s"),
+    ("u_s", "u_s", "mm/s", "mm_s"),
+)
+SERIES_HEADER = ("t_s", "stage") + tuple(
+    f"{name}{err}_{suffix}" for _, name, _, suffix in SERIES_UNITS for err in ("", "_err"))
+PROFILE_HEADER = ("t_s", "y_mm", "u_mm_s", "u_err_mm_s")
+COLUMN_UNITS = {
+    "series": {"t_s": "s", "stage": "–", **{f"{name}{err}_{suffix}": unit
+                                           for _, name, unit, suffix in SERIES_UNITS
+                                           for err in ("", "_err")}},
+    "profiles": {"t_s": "s", "y_mm": "mm", "u_mm_s": "mm/s", "u_err_mm_s": "mm/s"},
+}
+
+
+@dataclass(frozen=True)
+class SceneScales:
+    """The scene a reference is converted for: S_f* (–), its :class:`~series.dimensional.Scales`
+    and the shear-rate scale U/H (1/s, (2.32f))."""
+
+    scene: scenes.Scene
+    variant: object
+    sf: object
+    scales: dim.Scales
+    shear: dim.Quantity
+
+    def converters(self):
+        """Dimensionless column -> function Estimate -> Quantity (each one of ``Scales``)."""
+        sc = self.scales
+        return {"S": sc.angle, "h": sc.depth, "q": sc.discharge, "u_s": sc.velocity,
+                "gamma_b": sc.shear_rate}
+
+
+def scene_scales(scene, variant=None):
+    """S_f* and the scales of a loaded scene, as :mod:`series.scenes` computes them (mean θ_f)."""
+    sf, scales = scenes.brittleness_and_scales(scene)
+    return SceneScales(scene, variant, sf, scales, scales.shear_scale())
+
+
+@dataclass(frozen=True)
+class DimensionalSeries:
+    """Times (s), stages and, per row of SERIES_UNITS, dimensional values and error bars."""
+
+    t: np.ndarray
+    stage: tuple
+    values: tuple
+    errors: tuple
+
+
+@dataclass(frozen=True)
+class DimensionalProfiles:
+    """u (mm/s) with error bars at times ``t`` (s, rows) and depths ``y`` (mm, columns)."""
+
+    t: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    u_err: np.ndarray
+
+
+def convert(fn, values, errors=None):
+    """Apply the conversion ``fn`` elementwise; returns float arrays (values, errors)."""
+    values = np.asarray(values, float)
+    errors = np.zeros_like(values) if errors is None else np.asarray(errors, float)
+    out = [fn(Estimate(mpmath.mpf(v), mpmath.mpf(e)))
+           for v, e in zip(values.ravel(), errors.ravel(), strict=True)]
+    shape = values.shape
+    return (np.array([float(q.value) for q in out]).reshape(shape),
+            np.array([float(q.error) for q in out]).reshape(shape))
+
+
+def dimensional_series(series, ss):
+    """The reference time series in physical units."""
+    conv = ss.converters()
+    pairs = [convert(conv[col], getattr(series.values, FIELD_OF[col]),
+                     getattr(series.errors, FIELD_OF[col])) for col, *_ in SERIES_UNITS]
+    t, _ = convert(ss.scales.time, series.t)
+    return DimensionalSeries(t, tuple(series.stage), tuple(p[0] for p in pairs),
+                             tuple(p[1] for p in pairs))
+
+
+def dimensional_profiles(prof, ss):
+    """The reference velocity profiles in physical units."""
+    u, u_err = convert(ss.scales.velocity, prof.u, prof.u_err)
+    return DimensionalProfiles(convert(ss.scales.time, prof.t)[0],
+                               convert(ss.scales.depth, prof.y)[0], u, u_err)
+
+
+def _fmt(v):
+    return repr(float(v)) if np.isfinite(v) else "nan"
+
+
+def _write_series(ds, path):
+    with open(path, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(SERIES_HEADER)
+        for k, t in enumerate(ds.t):
+            row = [_fmt(t), ds.stage[k]]
+            for v, e in zip(ds.values, ds.errors, strict=True):
+                row += [_fmt(v[k]), _fmt(e[k])]
+            writer.writerow(row)
+
+
+def _write_profiles(dp, path):
+    with open(path, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(PROFILE_HEADER)
+        for i, t in enumerate(dp.t):
+            for j, y in enumerate(dp.y):
+                writer.writerow([_fmt(t), _fmt(y), _fmt(dp.u[i, j]), _fmt(dp.u_err[i, j])])
+
+
+def _given(value, unit):
+    return None if value is None else {"value": float(value), "unit": unit}
+
+
+def parameters_record(ss):
+    """The scene's physical parameters, with units (failure angle: the mean, as Table 3)."""
+    s, b = ss.scene, ss.scene.brittleness
+    return {
+        "L": _given(s.drum.L, "mm"), "D": _given(s.drum.D, "mm"), "chi": _given(s.drum.chi, "–"),
+        "g": _given(s.drum.g, "mm/s^2"), "theta_c": _given(s.drum.theta_c, "deg"),
+        "theta_f": _given(s.failure.mean, "deg"), "theta_f_std": _given(s.failure.std, "deg"),
+        "W": _given(s.width, "mm"), "rotation_rate": _given(s.rotation_rate, "deg/s"),
+        "brittleness": {"kind": b.kind, **_given(b.value, "deg" if b.kind == "theta_e" else "–")},
+        "sf": _given(ss.sf, "–"),
+    }
+
+
+def scales_record(ss):
+    """H, T, U, S_e and the derived scales Q = U H, U/H, with their rounding errors."""
+    sc = ss.scales
+    Se = dim.Quantity(sc.Se, abs(sc.Se) * mpmath.mpf(10) ** -(sc.dps + dim.GUARD), "–")
+    named = {"H": sc.H, "T": sc.T, "U": sc.U, "S_e": Se, "Q": sc.Q, "shear_rate": ss.shear}
+    return {k: q.as_dict(digits=17) for k, q in named.items()}
+
+
+def dimensional_record(ss, files):
+    """The "dimensional" block of the JSON sidecar."""
+    return {
+        "scene": {"file": Path(ss.scene.path).name, "name": ss.scene.name,
+                  "variant": ss.variant},
+        "parameters": parameters_record(ss),
+        "scales": scales_record(ss),
+        "conversions": "t = t_f + T t* with t_f = 0; y, h = H (y*, h*); u = U u*; q = U H q*; "
+                       "gamma_b = (U/H) gamma_b*; theta = atan(tan theta_c + S_e S*) "
+                       "(paper (2.22), (2.29)-(2.32))",
+        "error_bars": "dimensionless Richardson error times the scale plus value times the "
+                      "scale's rounding; theta: (dtheta/dS*) S*_err plus one rounding of theta",
+        "files": files,
+        "columns": COLUMN_UNITS,
+    }
+
+
+def write_dimensional(ref, ss, out_dir):
+    """Write the two dimensional CSVs of ``ref`` into ``out_dir``; return (paths, block)."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = reference_stem(ref.sf)
+    series_path = out / f"{stem}_dimensional.csv"
+    profile_path = out / f"{stem}_profiles_dimensional.csv"
+    _write_series(dimensional_series(ref.series, ss), series_path)
+    _write_profiles(dimensional_profiles(ref.profiles, ss), profile_path)
+    block = dimensional_record(ss, {"series": series_path.name, "profiles": profile_path.name})
+    return (series_path, profile_path), block
