@@ -15,6 +15,8 @@ from .estimate import Estimate, exact, rounding
 from .state import State
 
 GUARD = 10
+#: the orbit is solved for w = 1 - Ŝ'² while w ≤ W_SWITCH (early times), for Ŝ' after.
+W_SWITCH = "0.5"
 
 
 @dataclass(frozen=True)
@@ -39,42 +41,60 @@ class Entrainment:
     ue = property(lambda self: self._closed(gen.ue), doc="surface velocity at t_e* (§4)")
 
     def orbit_variable(self, t):
-        """Ŝ' = (S* - 1)/(S_f* - 1) at time t* in [0, t_e*], from (3.13).
+        """The point of the orbit at time t* in [0, t_e*], from (3.13).
 
-        Solves t_of_x(x) = t on [0, 1] by the Anderson–Björck bracketed method; the
-        error estimate is the residual divided by dt/dx at a second precision.
+        Returns ``(name, Estimate)``: for t* up to T_SWITCH the variable w = 1 - Ŝ'²
+        (solving ½B_w(3/8, 1/2) = t̂, with no cancellation near failure), beyond it
+        x = Ŝ' = (S* - 1)/(S_f* - 1) (solving t̂_e - G_{5/4}(x) = t̂).  Both by the
+        Anderson–Björck bracketed method; the error estimate is the residual at a
+        second precision divided by the derivative.
         """
         ctx = self.ctx
         with self._wp():
             t, sf = ctx.mpf(t), ctx.mpf(self.sf)
             if t <= 0:
-                return Estimate(ctx.mpf(1), ctx.mpf(0))
+                return "w", Estimate(ctx.mpf(0), ctx.mpf(0))
             if t >= gen.te(ctx, sf):
-                return Estimate(ctx.mpf(0), ctx.mpf(0))
-            x = ctx.findroot(lambda x: gen.t_of_x(ctx, x, sf) - t, (ctx.mpf(0), ctx.mpf(1)),
-                             solver="anderson")
+                return "x", Estimate(ctx.mpf(0), ctx.mpf(0))
+            name = "w" if t <= gen.t_of_w(ctx, ctx.mpf(W_SWITCH), sf) else "x"
+            if name == "w":  # in σ = w^{3/8}, t* is nearly linear: relative accuracy at t → 0
+                power = ctx.mpf(8) / 3
+                f = lambda sg: gen.t_of_w(ctx, sg**power, sf) - t  # noqa: E731
+                df = lambda sg: gen.dt_of_w(ctx, sg**power, sf) * power * sg ** (power - 1)  # noqa: E731
+                top = ctx.mpf(W_SWITCH) ** (1 / power)
+            else:
+                f = lambda v: gen.t_of_x(ctx, v, sf) - t  # noqa: E731
+                df = lambda v: -gen.dG54(ctx, v) * gen.te(ctx, sf) / gen.that_e(ctx)  # noqa: E731
+                top = ctx.mpf(1)
+            v = ctx.findroot(f, (ctx.mpf(0), top), solver="anderson", verify=False)
+            for _ in range(3):
+                v -= f(v) / df(v)
+            if name == "w":
+                v = v**power
         with mpmath.workdps(max(self.dps, 15) + 2 * GUARD):  # residual at a second precision
-            xm, tm, sfm = (mpmath.mpmathify(v) for v in (x, t, self.sf))
-            slope = gen.dG54(mpmath.mp, xm) * gen.te(mpmath.mp, sfm) / gen.that_e(mpmath.mp)
-            err = abs(gen.t_of_x(mpmath.mp, xm, sfm) - tm) / slope
-        return Estimate(x, ctx.mpf(err) + abs(x) * rounding(ctx, self.dps + GUARD))
+            vm, tm, sfm = (mpmath.mpmathify(a) for a in (v, t, self.sf))
+            rate = abs(gen.dt_of_w(mpmath.mp, vm, sfm)) if name == "w" else (
+                gen.dG54(mpmath.mp, vm) * gen.te(mpmath.mp, sfm) / gen.that_e(mpmath.mp))
+            err = abs((gen.t_of_w if name == "w" else gen.t_of_x)(mpmath.mp, vm, sfm) - tm) / rate
+        return name, Estimate(v, ctx.mpf(err) + abs(v) * rounding(ctx, self.dps + GUARD))
 
     def state_at(self, t):
         """Slope, discharge, thickness, basal shear rate and surface velocity at t*."""
-        x = self.orbit_variable(t)
+        name, v = self.orbit_variable(t)
         ctx = self.ctx
+        h_of, q_of = (gen.h_of_w, gen.q_of_w) if name == "w" else (gen.h_of_x, gen.q_of_x)
         with self._wp():
             sf = ctx.mpf(self.sf)
-            S = 1 + (sf - 1) * x.value
-            h = gen.h_of_x(ctx, x.value, sf)
-            q = gen.q_of_x(ctx, x.value, sf)
+            x = ctx.sqrt(1 - v.value) if name == "w" else v.value
+            S = 1 + (sf - 1) * x
+            h, q = h_of(ctx, v.value, sf), q_of(ctx, v.value, sf)
             us = gen.bagnold_u(ctx, 0, h)
             # sensitivities to the orbit variable, for the error estimate
-            dS = (sf - 1) * x.error
+            dS = (sf - 1) * (v.error if name == "x" else v.error / (2 * max(x, ctx.mpf(1) / 2)))
             rel = rounding(ctx, self.dps + GUARD)
-            xs = max(x.value - x.error, ctx.mpf(0))
-            dh = abs(h) * rel + abs(gen.h_of_x(ctx, xs, sf) - h)
-            dq = abs(q) * rel + abs(gen.q_of_x(ctx, xs, sf) - q)
+            shifted = v.value + v.error if name == "w" else max(v.value - v.error, ctx.mpf(0))
+            dh = abs(h) * rel + abs(h_of(ctx, shifted, sf) - h)
+            dq = abs(q) * rel + abs(q_of(ctx, shifted, sf) - q)
             return State(
                 t=ctx.mpf(t), stage="entrainment",
                 S=Estimate(S, dS + abs(S) * rel), q=Estimate(q, dq), h=Estimate(h, dh),

@@ -12,15 +12,6 @@ class Estimate:
     value: object
     error: object
 
-    def digits(self, dps):
-        """``value`` as a decimal string with ``dps`` significant digits."""
-        if self.value == mpmath.inf:
-            return "inf"
-        return mpmath.nstr(self.value, dps)
-
-    def error_string(self):
-        return mpmath.nstr(self.error, 3)
-
 
 #: relative accuracy assumed for a float64 closed form (gamma, 2F1, powers: a few ulps).
 FLOAT64_CLOSED_FORM = 1e-14

@@ -18,6 +18,7 @@ import sympy as sp
 from .symbols import S, Sf, h, t, x, y
 
 R = sp.Rational
+_POINTS = (R(1, 5), R(1, 2), R(9, 10))
 
 #: Bagnold profile (3.2) at thickness ``h``, depth ``y`` below the surface.
 u_bagnold = R(2, 3) * (h ** R(3, 2) - y ** R(3, 2))
@@ -83,6 +84,21 @@ te = that_e / time_scale
 #: t*(x) with x = Ŝ' = (S - 1)/(S_f - 1), from (3.13).
 t_of_x = (that_e - G54) / time_scale
 
+#: near failure x = Ŝ' → 1 and (3.13) is better solved for w = 1 - x²: the remaining
+#: arcsine integral is ½ B_w(3/8, 1/2) = (4/3) w^{3/8} 2F1(3/8, 1/2; 11/8; w), so
+#: t̂ = t̂_e - G_{5/4}(x) needs no cancellation at small t.
+wv = sp.symbols("w", positive=True)
+that_of_w = R(4, 3) * wv ** R(3, 8) * sp.hyper([R(3, 8), R(1, 2)], [R(11, 8)], wv)
+t_of_w = that_of_w / time_scale
+dt_of_w = sp.diff(t_of_w, wv)
+
+
+def check_arcsine_near_one(points=_POINTS, digits=40):
+    """t̂_e - G_{5/4}(√(1-w)) = (4/3) w^{3/8} 2F1(3/8, 1/2; 11/8; w) at rational w."""
+    lhs = that_e - G54.subs(x, sp.sqrt(1 - wv))
+    return [sp.N((lhs - that_of_w).subs(wv, p), digits) for p in points]
+
+
 #: (3.6) and (3.8) on the unit circle (3.10): the radicand (S_f-1)²(1-x²) never
 #: rounds negative, unlike (S_f-1)² - (S-1)² near S = S_f.
 _s = sp.symbols("s", positive=True)
@@ -90,6 +106,9 @@ h_of_x = _positive(sp.simplify(sp.powsimp(sp.factor(
     h_of_S.subs({S: 1 + _s * x, Sf: 1 + _s})), force=True)).subs(_s, Sf - 1))
 q_of_x = _positive(sp.simplify(sp.powsimp(sp.factor(
     q_of_S.subs({S: 1 + _s * x, Sf: 1 + _s})), force=True)).subs(_s, Sf - 1))
+#: the same in w = 1 - x² (no cancellation in 1 - x² near failure).
+h_of_w = sp.simplify(h_of_x.subs(x, sp.sqrt(1 - wv)))
+q_of_w = sp.simplify(q_of_x.subs(x, sp.sqrt(1 - wv)))
 
 
 def check_bagnold_bcs():
@@ -123,9 +142,6 @@ def check_time():
         sp.simplify(t_of_x.subs(x, 1)),
         sp.simplify(sp.hyperexpand(G54.subs(x, 1)) - that_e),
     ]
-
-
-_POINTS = (R(1, 5), R(1, 2), R(9, 10))
 
 
 def check_arcsine_derivative(points=_POINTS, digits=40):

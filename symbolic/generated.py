@@ -48,6 +48,26 @@ def h_of_x(ctx, x, Sf):
     return (ctx.mpf(1)/ctx.mpf(2))*(10 - 10*x**2)**(ctx.mpf(1)/ctx.mpf(4))*ctx.sqrt(Sf - 1)
 
 
+def t_of_w(ctx, w, Sf):
+    """(3.13) time at w = 1 - Ŝ'^2."""
+    return (ctx.mpf(1)/ctx.mpf(6))*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*w**(ctx.mpf(3)/ctx.mpf(8))*ctx.hyp2f1(ctx.mpf(3)/ctx.mpf(8), ctx.mpf(1)/ctx.mpf(2), ctx.mpf(11)/ctx.mpf(8), w)/(Sf - 1)**(ctx.mpf(1)/ctx.mpf(4))
+
+
+def dt_of_w(ctx, w, Sf):
+    """d t*/dw."""
+    return (ctx.mpf(1)/ctx.mpf(44))*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*w**(ctx.mpf(3)/ctx.mpf(8))*ctx.hyp2f1(ctx.mpf(11)/ctx.mpf(8), ctx.mpf(3)/ctx.mpf(2), ctx.mpf(19)/ctx.mpf(8), w)/(Sf - 1)**(ctx.mpf(1)/ctx.mpf(4)) + (ctx.mpf(1)/ctx.mpf(16))*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*ctx.hyp2f1(ctx.mpf(3)/ctx.mpf(8), ctx.mpf(1)/ctx.mpf(2), ctx.mpf(11)/ctx.mpf(8), w)/(w**(ctx.mpf(5)/ctx.mpf(8))*(Sf - 1)**(ctx.mpf(1)/ctx.mpf(4)))
+
+
+def h_of_w(ctx, w, Sf):
+    """(3.6) thickness at w = 1 - Ŝ'^2."""
+    return (ctx.mpf(1)/ctx.mpf(2))*10**(ctx.mpf(1)/ctx.mpf(4))*w**(ctx.mpf(1)/ctx.mpf(4))*ctx.sqrt(Sf - 1)
+
+
+def q_of_w(ctx, w, Sf):
+    """(3.8) discharge at w = 1 - Ŝ'^2."""
+    return (ctx.mpf(1)/ctx.mpf(10))*6250**(ctx.mpf(1)/ctx.mpf(8))*w**(ctx.mpf(5)/ctx.mpf(8))*(Sf - 1)**(ctx.mpf(5)/ctx.mpf(4))
+
+
 def q_of_x(ctx, x, Sf):
     """(3.8) discharge at Ŝ' = x."""
     return (ctx.mpf(1)/ctx.mpf(10))*2**(ctx.mpf(1)/ctx.mpf(8))*(5 - 5*x**2)**(ctx.mpf(5)/ctx.mpf(8))*(Sf - 1)**(ctx.mpf(5)/ctx.mpf(4))

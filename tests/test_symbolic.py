@@ -21,7 +21,8 @@ MODULES = (entrainment, bypass, detrainment)
 #: the checks the derivation modules are expected to provide (a deleted check fails here).
 EXPECTED = {
     "symbolic.entrainment": {"check_bagnold_bcs", "check_orbit", "check_time",
-                             "check_arcsine_derivative", "check_peak_forms"},
+                             "check_arcsine_derivative", "check_arcsine_near_one",
+                             "check_peak_forms"},
     "symbolic.bypass": {"check_series_recurrence", "check_integral_of_g", "check_contiguous",
                         "check_root_condition", "check_bilinear_symmetry",
                         "check_projection_numerator", "check_f_boundary",
@@ -29,7 +30,7 @@ EXPECTED = {
     "symbolic.detrainment": {"check_printed_forms", "check_energy_decay", "check_arrest"},
 }
 
-NUMERIC = {"check_arcsine_derivative"}
+NUMERIC = {"check_arcsine_derivative", "check_arcsine_near_one"}
 
 
 def _checks():
@@ -68,6 +69,15 @@ def test_arcsine_derivative_numeric():
     """dG_{5/4}/dx − (1−x²)^{-5/8} at x = 1/5, 1/2, 9/10, evaluated to 40 digits
     (closed form (3.14)); tolerance 1e-35 absolute."""
     values = entrainment.check_arcsine_derivative()
+    assert len(values) == 3
+    for v in values:
+        assert abs(complex(v)) < 1e-35, v
+
+
+def test_arcsine_near_one_numeric():
+    """t̂_e − G_{5/4}(√(1−w)) = (4/3) w^{3/8} 2F1(3/8, 1/2; 11/8; w) (the incomplete-beta form
+    of (3.13) used near failure) at w = 1/5, 1/2, 9/10 to 40 digits; tolerance 1e-35."""
+    values = entrainment.check_arcsine_near_one()
     assert len(values) == 3
     for v in values:
         assert abs(complex(v)) < 1e-35, v

@@ -1,6 +1,7 @@
 """Argument types and number formatting shared by the commands."""
 
 import json
+import math
 
 import mpmath
 
@@ -26,7 +27,6 @@ def digits(args, ctx_dps):
     if args.dps is not None:
         return args.dps
     if args.rtol is not None:
-        import math
         return max(6, min(ctx_dps, math.ceil(-math.log10(args.rtol)) + 2))
     return args.default_dps
 

@@ -1,13 +1,12 @@
 """``slump solve``: one avalanche from failure to arrest."""
 
-from series.avalanche import Avalanche, solve
+from series.avalanche import QUANTITIES, Avalanche, solve
 
 from .common import add_dps, add_sf, digits, emit, err, num, parse_times, table
 
 NAME = "solve"
 HELP = "one avalanche from failure to arrest: t_e, t_d, t_a, S_a and states at given times"
 
-QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 STATE_FIELDS = ("S", "q", "h", "gamma", "u_surface")
 
 
@@ -36,7 +35,7 @@ def run(args):
     if args.json:
         emit(out)
         return 0
-    print(f"S_f* = {out['sf']}  regime: {out['regime']}  mode: {out['mode']}")
+    print(f"S_f* = {out['sf']}  regime: {out['regime']}  mode: {out['mode']}  path: {out['path']}")
     table([[k, out[k], out["error"][k]] for k in QUANTITIES], ["quantity", "value", "error"])
     if states:
         print()
