@@ -41,6 +41,8 @@ GUARD = 10
 MODES_START, MODES_MAX = 8, 256
 #: |S_f* - S_c| below which the pair is summed in confluent form (C_1,2 ~ |S_f* - S_c|^{-1/2}).
 PAIR_WINDOW = mpmath.mpf("1e-3")
+#: bypass times below which a state is the initial state (3.21) with a drift error.
+BYPASS_START = mpmath.mpf("1e-12")
 #: bound on the log-sensitivities of the arrest to the detrainment inputs (see detrainment).
 INPUT_SENSITIVITY = 3
 #: S_f,crit* to 5 digits, only to decide whether to look for the exact value.
@@ -100,6 +102,7 @@ class Avalanche:
         self.sf = check_sf(sf, self.dps)
         self.ran = []
         self._rootsets = {}
+        self._projections = {}
         self._pairs = {}
 
     def _mark(self, stage):
@@ -186,7 +189,9 @@ class Avalanche:
         """Projected modes (C_n, C'_n) of the first ``n`` roots (n ≥ 3 in confluent form)."""
         rs = self.rootset(n, dps)
         self._mark("projection")
-        return project(rs).first(n - 2 if rs.pair else n)
+        if id(rs) not in self._projections:
+            self._projections[id(rs)] = project(rs)
+        return self._projections[id(rs)].first(n - 2 if rs.pair else n)
 
     def _pair(self, dps):
         if dps not in self._pairs:
@@ -200,14 +205,22 @@ class Avalanche:
         pair = self._pair(dps) if self.confluent else None
         return Series(self.modes(n, dps), pair=pair)
 
-    def series(self, tau, tol, dps=None):
-        """A truncated bypass series whose tails at ``tau`` are below ``tol``."""
+    def series(self, tau, tol, dps=None, best_effort=False):
+        """A truncated bypass series whose tails at ``tau`` (≥ 0) are below ``tol``.
+
+        With ``best_effort`` the MODES_MAX series is returned when no smaller one meets
+        ``tol`` (its estimates then carry the larger tail); otherwise CheckFailed.
+        """
+        if tau < 0:
+            raise InputError(f"bypass time τ = t* - t_e* must be ≥ 0, got {self.ctx.nstr(tau, 5)}")
         n = MODES_START
         while n <= MODES_MAX:
             s = self._series_of(n, dps)
             if all(s.tail(kind, tau) <= tol for kind in ("S", "q", "gamma")):
                 return s
             n *= 2
+        if best_effort:
+            return s
         raise CheckFailed(f"the bypass series needs more than {MODES_MAX} modes at "
                           f"τ = {self.ctx.nstr(tau, 5)}; ask for a later time or fewer digits")
 
@@ -360,8 +373,9 @@ class Avalanche:
 
     # --- states ------------------------------------------------------------------
     def stage_at(self, t):
-        """Which stage holds at time t*."""
-        t = self.ctx.mpf(t)
+        """Which stage holds at time t* (compared at the working precision)."""
+        with self._wp():
+            t = self.ctx.mpf(t)
         if self.regime == "none" or t < 0:
             return "rest"
         if t <= self.te.value:
@@ -384,14 +398,27 @@ class Avalanche:
             return self._rest_state(t)
 
     def _bypass_state(self, t):
+        """State from the series; within BYPASS_START of t_e* the initial state (3.21) is
+        used instead (the series converges there only like λ_n^{-2}), with the drift
+        over that interval, bounded by the rates at t_e*, as its error."""
         tau = t - self.te.value
         tol = self._tol()
-        s = self.series(tau, tol)
+        if tau <= BYPASS_START * (1 + self.te.value):
+            return self._bypass_initial_state(t, tau)
+        s = self.series(tau, tol, best_effort=True)
         values = {k: s.estimate(k, tau) for k in ("S", "q", "gamma")}
         us = s.profile(0, tau)
         return State(t=t, stage="bypass", S=values["S"], q=values["q"], h=self.he,
                      gamma=values["gamma"],
                      u_surface=Estimate(us, values["q"].error * 10 + tol))
+
+    def _bypass_initial_state(self, t, tau):
+        """The state at t_e*: S* = 1, h* = h_e*, γ* = h_e*^{1/2}, Bagnold profile (3.21)."""
+        start = self.entrainment.state_at(self.te.value)
+        drift = tau * (8 * start.q.value + 1)  # |dS*/dt*| = 8 q*, |du*/dt*| ≤ |S*| + ...
+        widen = lambda est: Estimate(est.value, est.error + drift)  # noqa: E731
+        return State(t=t, stage="bypass", S=widen(start.S), q=widen(start.q), h=start.h,
+                     gamma=widen(start.gamma), u_surface=widen(start.u_surface))
 
     def _detrainment_state(self, t):
         traj = self.detrainment[0]
@@ -420,9 +447,15 @@ def solve(sf, rtol, mode="exact"):
     attempts = [dict(rtol=rtol)]
     digits = math.ceil(-math.log10(rtol))
     attempts += [dict(dps=digits + 6), dict(dps=digits + 12)]
+    failures = []
     for kwargs in attempts:
         av = Avalanche(sf, mode=mode, **kwargs)
-        achieved = [e for e in av.errors().values() if e is not None]
+        try:
+            achieved = [e for e in av.errors().values() if e is not None]
+        except CheckFailed as exc:  # e.g. the float64 path inside the confluent window
+            failures.append(f"{av.path}: {exc}")
+            continue
         if all(e <= rtol for e in achieved):
             return av
-    raise CheckFailed(f"could not meet rtol = {rtol:g}: best relative error {max(achieved):.2e}")
+        failures.append(f"{av.path}: best relative error {max(achieved):.2e}")
+    raise CheckFailed(f"could not meet rtol = {rtol:g} ({'; '.join(failures)})")

@@ -14,6 +14,8 @@ from symbolic import generated as gen
 from . import pair as confluent
 from .estimate import Estimate
 
+#: terms of the tail summed explicitly before the integral bound takes over.
+_TAIL_TERMS = 2000
 #: decay exponents of |C_n|, |λ_n C_n/8| and |C'_n| in λ_n.
 DECAY = {"S": 4, "q": 3, "gamma": 2}
 
@@ -73,8 +75,10 @@ class Series:
             lam_j = (3 * (kappa + j * ctx.pi) / 4) ** 2 / m.h ** (ctx.mpf(3) / 2)
             term = w_n * (lam_n / lam_j) ** p * ctx.exp(-lam_j * tau)
             total += term
-            if term <= total * ctx.eps or j > 10**6:
+            if term <= total * ctx.eps:
                 return 2 * total
+            if j >= _TAIL_TERMS:
+                return 2 * (total + _remainder(ctx, term, kappa, j, p, lam_j, m.h, tau))
             j += 1
 
     def weight_errors(self, kind):
@@ -144,3 +148,15 @@ def pair_numerator(pair, kind, derivative):
 @lru_cache(maxsize=16)
 def _pair_diagonal(pair, power):
     return confluent.diagonal_numerator(pair, power)
+
+
+def _remainder(ctx, term, kappa, j, p, lam_j, h, tau):
+    """Bound on the tail terms after the j-th: the factor (κ/π + j)^{-2p} gives an
+    integral bound for p > 1/2; otherwise e^{-λτ} with spacing Δλ ≥ λ_{j+1} - λ_j
+    gives a geometric one."""
+    if p > ctx.mpf(1) / 2:
+        return term * (kappa / ctx.pi + j) / (2 * p - 1)
+    spacing = (3 * (kappa + (j + 1) * ctx.pi) / 4) ** 2 / h ** (ctx.mpf(3) / 2) - lam_j
+    if spacing * tau <= 0:
+        return ctx.inf
+    return term / (1 - ctx.exp(-spacing * tau))

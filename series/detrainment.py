@@ -14,7 +14,7 @@ dps > 15, or SciPy's DOP853 at dps ≤ 15; either way the result is computed twi
 (two tolerances) and the difference is the error estimate.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mpmath
 from scipy.integrate import solve_ivp
@@ -43,13 +43,19 @@ class DetrainmentStart:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A solved detrainment stage: ``at(s)`` gives (t*, S*, w) at s = ln(ū_d/ū)."""
+    """A solved detrainment stage: ``at(s)`` gives (t*, S*/k, k·w) at s = ln(ū_d/ū).
+
+    The equations are homogeneous of degree 1 in (S*, ū*) at fixed h*, so they are
+    integrated for the state divided by k = |S_d*| (``start`` is that scaled state):
+    values of order one on every path, even when S_d* is 1e-200 just above S_c.
+    """
 
     start: DetrainmentStart
     length: object
     at: object
     ta: object
     Sa: object
+    scale: object = 1
 
 
 def _rhs(start, ctx):
@@ -128,18 +134,20 @@ def integrate(start, dps, rtol=None):
     difference of the two runs is the error estimate of the finer one.
     """
     check_start(start)
+    k = abs(mpmath.mpmathify(start.Sd))
+    scaled = replace(start, Sd=start.Sd / k, ubd=start.ubd / k)
     if rtol is not None or dps <= _FLOAT_DPS:
         fine_tol = min(max(rtol or 0, FLOAT_RTOL[0]), FLOAT_RTOL[1])
-        coarse, fine = _solve_float(start, 100 * fine_tol), _solve_float(start, fine_tol)
+        coarse, fine = _solve_float(scaled, 100 * fine_tol), _solve_float(scaled, fine_tol)
         floor = mpmath.mpf(fine_tol)
     else:
         with mpmath.workdps(dps + 10):
-            coarse = _solve_mpmath(start, dps + 3)
-            fine = _solve_mpmath(start, dps + 5)
+            coarse = _solve_mpmath(scaled, dps + 3)
+            fine = _solve_mpmath(scaled, dps + 5)
         floor = mpmath.mpf(10) ** (-dps - 3)
     ta = Estimate(fine.ta, abs(fine.ta - coarse.ta) + floor * abs(fine.ta))
-    Sa = Estimate(fine.Sa, abs(fine.Sa - coarse.Sa) + floor * abs(fine.Sa))
-    return fine, ta, Sa
+    Sa = Estimate(fine.Sa * k, (abs(fine.Sa - coarse.Sa) + floor * abs(fine.Sa)) * k)
+    return replace(fine, Sa=fine.Sa * k, scale=k), ta, Sa
 
 
 def state_at(trajectory, t, ctx=mpmath.mp):
@@ -149,16 +157,23 @@ def state_at(trajectory, t, ctx=mpmath.mp):
     beyond the integrated range (within ~10^-dps of arrest) the local arrest
     expansion ū* = -(3/5) S_a* (t_a* - t*), w = w* is used.
     """
-    start = trajectory.start
+    start, k = trajectory.start, ctx.mpf(trajectory.scale)
     target = ctx.mpf(t) - ctx.mpf(start.td)
     end_t, S_end, w_end = trajectory.at(trajectory.length)
     if target >= end_t:
         ub = -gen.arrest_dub_dt(ctx, ctx.mpf(S_end), ctx.mpf(w_end), ctx.mpf(start.phi),
                                 ctx.mpf(start.psi)) * ctx.mpf(trajectory.ta - ctx.mpf(t))
         ub = max(ub, 0)
-        return ctx.mpf(S_end), (ctx.mpf(w_end) * ub) ** (ctx.mpf(2) / 3), ub
+        return ctx.mpf(S_end) * k, (ctx.mpf(w_end) * ub) ** (ctx.mpf(2) / 3), ub * k
     s = ctx.findroot(lambda s: trajectory.at(s)[0] - target,
                      (ctx.mpf(0), ctx.mpf(trajectory.length)), solver="illinois", verify=False)
-    _, S, w = trajectory.at(s)
-    ub = ctx.mpf(start.ubd) * ctx.exp(-s)
-    return S, (w * ub) ** (ctx.mpf(2) / 3), ub
+    return sample(trajectory, s, ctx)[1:]
+
+
+def sample(trajectory, s, ctx=mpmath.mp):
+    """(t*, S*, h*, ū*) at s = ln(ū_d*/ū*) on the trajectory, in the unscaled variables."""
+    start, k = trajectory.start, ctx.mpf(trajectory.scale)
+    t, S, w = trajectory.at(s)
+    ub = ctx.mpf(start.ubd) * ctx.exp(-ctx.mpf(s))
+    return (ctx.mpf(start.td) + ctx.mpf(t), ctx.mpf(S) * k, (ctx.mpf(w) * ub) ** (ctx.mpf(2) / 3),
+            ub * k)

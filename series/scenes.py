@@ -41,6 +41,7 @@ from symbolic import generated as gen
 
 from . import dimensional as dim
 from .avalanche import Avalanche
+from .detrainment import sample
 from .estimate import Estimate
 
 #: unit -> factor to the internal unit (mm, deg, deg/s, mm/s², s).
@@ -533,13 +534,11 @@ def _uniform(av, n, t_end, closed):
 def _detrainment_samples(av, n):
     """(t*, S*, q*) on the detrainment trajectory at uniform s ∈ [0, L) (§3.3)."""
     traj = av.detrainment[0]
-    start, length = traj.start, float(traj.length)
+    length = float(traj.length)
     rows = []
     for k in range(n):
-        s = length * k / n
-        t, S, w = (float(v) for v in traj.at(s))
-        ub = float(start.ubd) * math.exp(-s)
-        rows.append((float(start.td) + t, S, (w * ub) ** (2 / 3) * ub))
+        t, S, h, ub = (float(v) for v in sample(traj, length * k / n))
+        rows.append((t, S, h * ub))
     rows = [r for i, r in enumerate(rows) if i == 0 or r[0] > rows[i - 1][0] + 1e-12]
     t, S, q = (np.array(c) for c in zip(*rows, strict=True))
     keep = t < float(av.ta.value) - 1e-9
