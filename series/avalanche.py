@@ -24,7 +24,7 @@ from eigen import find_roots
 from eigen.critical import find_critical
 from eigen.errors import CheckFailed, InputError
 from eigen.float64 import FLOAT64
-from eigen.validate import check_dps, check_sf
+from eigen.validate import DPS_MIN, check_dps, check_sf
 
 from . import onset as onset_search
 from .bypass import Series
@@ -440,13 +440,13 @@ def solve(sf, rtol, mode="exact"):
     """The cheapest :class:`Avalanche` whose achieved relative errors meet ``rtol``.
 
     Tries the path ``rtol`` selects; if any reported quantity's relative error
-    estimate exceeds ``rtol`` it retries on the mpmath path with three more digits
-    than that needs (and raises CheckFailed if that misses too).
+    estimate exceeds ``rtol`` (or a check fails) it retries on the mpmath path with
+    3, then 8, then 14 more digits than rtol asks for, and raises CheckFailed if all
+    miss.
     """
     rtol = check_rtol(rtol)
-    attempts = [dict(rtol=rtol)]
     digits = math.ceil(-math.log10(rtol))
-    attempts += [dict(dps=digits + 6), dict(dps=digits + 12)]
+    attempts = [dict(rtol=rtol)] + [dict(dps=max(DPS_MIN, digits + extra)) for extra in (3, 8, 14)]
     failures = []
     for kwargs in attempts:
         av = Avalanche(sf, mode=mode, **kwargs)

@@ -17,9 +17,10 @@ import mpmath
 from eigen.errors import CheckFailed
 
 _SEQUENCE = (2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32)
-#: step-size factor after a step that converged in column k: aim at k ≈ 7, where the
-#: work per unit step of the extrapolation tableau is near its minimum.
-_GROWTH = {2: 2, 3: 2, 4: 2, 5: mpmath.mpf(3) / 2, 6: mpmath.mpf(5) / 4, 7: 1, 8: 1}
+#: step-size factor after a step that converged in column k (deeper columns at high
+#: precision are cheaper than many short steps, so the step only stops growing at k > 9).
+_GROWTH = {2: 2, 3: 2, 4: 2, 5: 2, 6: mpmath.mpf(3) / 2, 7: mpmath.mpf(3) / 2,
+           8: mpmath.mpf(5) / 4, 9: 1}
 
 
 def _midpoint(f, x, y, H, n):
@@ -107,6 +108,6 @@ def integrate(f, x0, y0, x1, tol, first_step=None):
         sol.xs.append(x)
         sol.ys.append(list(y))
         sol.error += err
-        H *= _GROWTH.get(k, mpmath.mpf(7) / 10)
+        H *= _GROWTH.get(k, mpmath.mpf(4) / 5)
     sol.evaluations = counted["n"]
     return sol

@@ -9,7 +9,7 @@ HELP = "benchmark suite: error against cost, side-by-side comparisons, targets (
 def add_arguments(parser):
     parser.add_argument("--out", required=True, help="output directory")
     parser.add_argument("--quick", action="store_true",
-                        help="small grids (about 30 s) instead of the full run (about 7 min)")
+                        help="small grids (about 30 s) instead of the full run (about 15 min)")
 
 
 def run(args):

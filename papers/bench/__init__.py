@@ -1,0 +1,55 @@
+"""The cost report of issue 5: what accuracy costs, measured (``slump bench``).
+
+Command: ``slump bench [--quick] --out DIR``.  Runtime: about 15 min (``--quick``:
+about 30 s) on one core of a loaded machine.  Timings are wall-clock and machine
+dependent; the counters (E evaluations, float64 samples) are not.  Every error is
+measured against an independent run at higher precision (or a converged series),
+never taken from the run's own estimate, which is reported next to it.
+
+One module per study (each docstring says what it measures and how long it takes);
+:mod:`papers.bench.baseline` is the straightforward solver of the speed comparison.
+
+Files written to DIR (columns in order; every writer asserts its header):
+
+``precision.csv`` (:mod:`~papers.bench.precision`) — error against cost, 15 → 1000 digits:
+    quantity (lambda, C, Sc, td, ta, Sa), dps, reference_dps, error (achieved, largest
+    relative over the roots/coefficients), estimate (the run's own relative estimate),
+    seconds, evaluations (mpmath E calls; for Sc the critical point's derivative
+    evaluations), derivative_evaluations (mpmath dE/dλ calls), float_samples (float64 E
+    values), seconds_per_E (one mpmath E at dps), cost_in_E (seconds / seconds_per_E).
+``modes.csv`` (:mod:`~papers.bench.modes`) — truncation error against N = 1..12:
+    quantity (S, q, gamma, td), tau (τ = t* − t_e*; empty for td), N, value, reference,
+    error (relative; empty where the N-term γ* has no zero).
+``integrator.csv`` (:mod:`~papers.bench.integrator`) — t_a*, S_a* against tolerance:
+    method (dop853, integrate), tol, ta_error, Sa_error, ta_estimate, Sa_estimate (empty
+    for the raw integrator), seconds, rhs_evaluations.
+``roots.csv`` (:mod:`~papers.bench.roots_compare`) — root finders side by side:
+    kind (single, sweep), method, dps, points (S_f* values), error (largest relative
+    over λ_1..λ_8 and the points), found (roots matched, smallest over the points),
+    seconds, evaluations, derivative_evaluations, float_samples.
+``avalanche.csv`` (:mod:`~papers.bench.avalanche_cost`) — one avalanche, side by side:
+    case (baseline, paths, unit), method, path, dps, rtol, reference_dps, error (largest
+    relative over t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a*), worst (which one), estimate, seconds,
+    evaluations, derivative_evaluations, float_samples, seconds_per_E, cost_in_E.
+``startup.csv`` (:mod:`~papers.bench.startup`) — process start to exit:
+    command, seconds (smallest of the runs), runs, ratio (to the bare import).
+``imports.csv`` (:mod:`~papers.bench.startup`) — what ``slump solve`` imports:
+    module, cumulative_us, in_bare.
+``targets.csv`` (:mod:`~papers.bench.targets`) — the targets of issue 5:
+    target, measured, goal, met (True/False), note (by how much a miss is, and why).
+
+Plots (:mod:`~papers.bench.plots`): ``precision.png``, ``modes.png``, ``integrator.png``,
+``comparisons.png``.
+"""
+
+#: CSV files and their columns, as documented above (checked by tests/test_bench.py).
+FILES = {
+    "precision.csv": "papers.bench.precision",
+    "modes.csv": "papers.bench.modes",
+    "integrator.csv": "papers.bench.integrator",
+    "roots.csv": "papers.bench.roots_compare",
+    "avalanche.csv": "papers.bench.avalanche_cost",
+    "startup.csv": "papers.bench.startup",
+    "targets.csv": "papers.bench.targets",
+}
+PLOTS = ("precision.png", "modes.png", "integrator.png", "comparisons.png")

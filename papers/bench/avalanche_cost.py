@@ -1,0 +1,99 @@
+"""Cost of one avalanche (a Table 2 row, S_f* = 3, exact mode), measured side by side.
+
+Cases (column ``case``):
+
+* ``baseline``: :func:`series.avalanche.solve` at rtol = 1e-12 (method ``ours``, the
+  path it ends on in ``path``) against :func:`papers.bench.baseline.solve` at the
+  same rtol (method ``baseline``), one after the other in the same process;
+* ``paths``: the float64 path (``Avalanche(rtol=1e-11)``) against the mpmath path
+  at the same accuracy (``Avalanche(dps=15)``);
+* ``unit``: ``Avalanche(dps=15)`` and ``Avalanche(dps=50)`` (full run only: the
+  50-digit run takes about 2.5 min and its 56-digit reference about 5 min with the
+  current integrator) with their cost in units of one mpmath E evaluation at the same
+  precision (``cost_in_E``).
+
+Every run starts from a fresh object (no cached stage).  ``error`` is the largest
+relative error of t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a* (``worst`` names it) against an
+Avalanche at ``reference_dps`` digits; ``estimate`` is the run's own largest error
+estimate (None for the baseline).  Runtime: about 8 s (full: about 8 min more).
+"""
+
+import mpmath
+
+from series.avalanche import Avalanche, solve
+
+from . import baseline
+from .common import measure, reference_avalanche, rel_error, seconds_per_E, write_csv
+
+SF = "3.0"
+RTOL = 1e-12
+QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
+#: digits of the reference of the 50-digit run (its achieved errors are about 1e-56;
+#: the extrapolation integrator makes every further digit expensive).
+UNIT50_REF = 56
+
+COLUMNS = ("case", "method", "path", "dps", "rtol", "reference_dps", "error", "worst",
+           "estimate", "seconds", "evaluations", "derivative_evaluations", "float_samples",
+           "seconds_per_E", "cost_in_E")
+
+
+def _full(av):
+    for k in QUANTITIES:
+        getattr(av, k)
+    return av
+
+
+def _values(result):
+    return {k: (getattr(result, k).value if hasattr(getattr(result, k), "value")
+                else getattr(result, k)) for k in QUANTITIES}
+
+
+def _reference(dps):
+    return _values(reference_avalanche(SF, dps))
+
+
+def _row(case, method, run, ref, ref_dps, path, dps, rtol, estimate):
+    values = _values(run.value)
+    errors = {k: rel_error(values[k], ref[k]) for k in QUANTITIES}
+    worst = max(errors, key=errors.get)
+    unit = seconds_per_E(15 if dps is None else max(dps, 15))
+    return {"case": case, "method": method, "path": path, "dps": dps, "rtol": rtol,
+            "reference_dps": ref_dps, "error": errors[worst], "worst": worst,
+            "estimate": estimate, "seconds": run.seconds, "evaluations": run.evaluations,
+            "derivative_evaluations": run.derivative_evaluations,
+            "float_samples": run.float_samples, "seconds_per_E": unit,
+            "cost_in_E": run.seconds / unit}
+
+
+def _ours(case, method, ref, ref_dps, make, rtol=None):
+    run = measure(lambda: _full(make()))
+    av = run.value
+    estimate = max(e for k, e in av.errors().items() if k in QUANTITIES and e is not None)
+    return _row(case, method, run, ref, ref_dps, av.path, av.dps, rtol or av.rtol, estimate)
+
+
+def rows(quick=False):
+    out, ref30 = [], _reference(30)
+    out.append(_ours("baseline", "ours", ref30, 30, lambda: solve(SF, RTOL), RTOL))
+    run = measure(baseline.solve, SF, RTOL)
+    out.append(_row("baseline", "baseline", run, ref30, 30, "mpmath+RK45", None, RTOL, None))
+    out.append(_ours("paths", "float64", ref30, 30, lambda: Avalanche(SF, rtol=1e-11)))
+    out.append(_ours("paths", "mpmath", ref30, 30, lambda: Avalanche(SF, dps=15)))
+    out.append(_ours("unit", "dps15", ref30, 30, lambda: Avalanche(SF, dps=15)))
+    if not quick:
+        out.append(_ours("unit", "dps50", _reference(UNIT50_REF), UNIT50_REF,
+                         lambda: Avalanche(SF, dps=50)))
+    return out
+
+
+def ratio(table, case, slow, fast, column="seconds"):
+    """table[case, slow][column] / table[case, fast][column]."""
+    pick = {r["method"]: float(r[column]) for r in table if r["case"] == case}
+    return pick[slow] / pick[fast] if slow in pick and fast in pick else None
+
+
+def write(out_dir, quick=False):
+    with mpmath.workdps(15):
+        table = rows(quick)
+    write_csv(out_dir / "avalanche.csv", COLUMNS, table)
+    return table

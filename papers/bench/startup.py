@@ -1,0 +1,78 @@
+"""Start-up study: ``slump solve`` from process start to exit against a bare interpreter.
+
+Commands (each run :data:`REPEAT` times, quick: once; the smallest wall-clock time is kept):
+
+* ``bare``:  ``python -c "import numpy, scipy.special, mpmath"``;
+* ``solve``: ``python -m series.cli solve --sf 3 --rtol 1e-10`` (what the ``slump``
+  script runs; the console-script wrapper adds nothing measurable).
+
+``startup.csv`` has one row per command (``ratio`` = seconds / bare seconds).
+``imports.csv`` lists the costliest imports of the solve command (``python -X
+importtime``, one run): the :data:`TOP` modules with at most two dotted components,
+by cumulative microseconds, and whether the bare command imports them too (what
+``slump solve`` pays beyond the bare start-up is the rows with ``in_bare`` False).
+Runtime: about 10 s (quick: about 3 s).
+"""
+
+import subprocess
+import sys
+import time
+
+from .common import write_csv
+
+REPEAT = 5
+GOAL = 3.0
+BARE = ("-c", "import numpy, scipy.special, mpmath")
+SOLVE = ("-m", "series.cli", "solve", "--sf", "3", "--rtol", "1e-10")
+TOP = 12
+
+COLUMNS = ("command", "seconds", "runs", "ratio")
+IMPORT_COLUMNS = ("module", "cumulative_us", "in_bare")
+
+
+def _seconds(args, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, *args], check=True, capture_output=True)
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def import_times(args):
+    """{module: cumulative µs} from -X importtime, for modules of ≤ 2 dotted parts."""
+    proc = subprocess.run([sys.executable, "-X", "importtime", *args], check=True,
+                          capture_output=True, text=True)
+    totals = {}
+    for line in proc.stderr.splitlines():
+        if not line.startswith("import time:") or "|" not in line:
+            continue
+        _, cumulative, name = line.split("|")
+        name = name.strip()
+        if cumulative.strip().isdigit() and name.count(".") <= 1:
+            totals[name] = int(cumulative)
+    return totals
+
+
+def rows(quick=False):
+    repeat = 1 if quick else REPEAT
+    bare = _seconds(BARE, repeat)
+    solve = _seconds(SOLVE, repeat)
+    return [{"command": " ".join(("python",) + BARE), "seconds": bare, "runs": repeat,
+             "ratio": 1.0},
+            {"command": "slump " + " ".join(SOLVE[2:]), "seconds": solve, "runs": repeat,
+             "ratio": solve / bare}]
+
+
+def import_rows():
+    bare, solve = import_times(BARE), import_times(SOLVE)
+    ranked = sorted(solve.items(), key=lambda kv: -kv[1])[:TOP]
+    return [{"module": name, "cumulative_us": us, "in_bare": name in bare}
+            for name, us in ranked]
+
+
+def write(out_dir, quick=False):
+    table = rows(quick)
+    write_csv(out_dir / "startup.csv", COLUMNS, table)
+    write_csv(out_dir / "imports.csv", IMPORT_COLUMNS, import_rows())
+    return table

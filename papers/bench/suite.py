@@ -1,0 +1,28 @@
+"""Run every study, write its CSV, the plots and ``targets.csv`` (see :mod:`papers.bench`)."""
+
+import time
+from pathlib import Path
+
+import mpmath
+
+from . import avalanche_cost, integrator, modes, plots, precision, roots_compare, startup, targets
+
+#: study name -> module with ``write(out_dir, quick) -> rows``, in running order.
+STUDIES = {"startup": startup, "precision": precision, "modes": modes,
+           "integrator": integrator, "roots": roots_compare, "avalanche": avalanche_cost}
+
+
+def run(out, quick=False, log=print):
+    """Run the suite into directory ``out``; return the list of :class:`Target`."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for name, module in STUDIES.items():
+        t0 = time.perf_counter()
+        with mpmath.workdps(15):
+            results[name] = module.write(out, quick)
+        log(f"{name}: {time.perf_counter() - t0:.1f} s")
+    plots.write_all(out)
+    found = targets.evaluate(results, quick)
+    targets.write(out, found)
+    return found
