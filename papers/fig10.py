@@ -18,7 +18,8 @@ import numpy as np
 
 from series import scenes
 
-from .fig9 import figure_main, groups, pyplot, read_csv, save, write_csv
+from .fig9 import groups, pyplot, read_csv, save, write_csv
+from .figdata import figure_main
 
 SCENES = Path(__file__).with_name("scenes")
 CASES = ("case1", "case2", "case3a")

@@ -10,7 +10,6 @@ Runtime: --quick about 30 s (the three case values of S_f*); full about 2-3 min
 (16 values of S_f* in [2, 5], one underdamped avalanche each).
 """
 
-import argparse
 import csv
 import dataclasses
 from pathlib import Path
@@ -21,6 +20,8 @@ import numpy as np
 from series import scenes
 from series.avalanche import Avalanche
 from symbolic import generated as gen
+
+from .figdata import figure_main
 
 SCENES = Path(__file__).with_name("scenes")
 CASES = ("case1", "case2", "case3a")
@@ -108,20 +109,6 @@ def plot(out):
     ax[2].set_xlabel("S_f*")
     ax[2].legend()
     save(fig, out, "fig9")
-
-
-def figure_main(name, compute_fn, plot_fn, argv=None):
-    """The shared command line of the figure modules: --out DIR, --quick."""
-    p = argparse.ArgumentParser(description=f"paper {name}")
-    p.add_argument("--out", default="out", help="output folder (default ./out)")
-    p.add_argument("--quick", action="store_true", help="fewer points, for tests")
-    args = p.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    compute_fn(out, args.quick)
-    plot_fn(out)
-    print(out)
-    return 0
 
 
 def main(argv=None):

@@ -158,7 +158,8 @@ def save(fig, out, stem):
 
 
 def figure_main(name, compute_fn, plot_fn, argv=None):
-    """Command line of figures 3-6: ``--out DIR [--quick]``; compute then plot."""
+    """Command line of the figure modules: ``--out DIR [--quick]``; compute, then plot
+    from what compute wrote; prints the files and the two runtimes."""
     p = argparse.ArgumentParser(description=f"paper {name}")
     p.add_argument("--out", default="out", help="output folder (default ./out)")
     p.add_argument("--quick", action="store_true", help="fewer samples (tests)")
@@ -168,7 +169,7 @@ def figure_main(name, compute_fn, plot_fn, argv=None):
     start = time.perf_counter()
     csv_path = compute_fn(out, args.quick)
     computed = time.perf_counter()
-    for path in [csv_path, *plot_fn(out)]:
+    for path in [csv_path, *(plot_fn(out) or [])]:
         print(path)
     print(f"{name}: compute {computed - start:.1f} s, plot "
           f"{time.perf_counter() - computed:.1f} s")
