@@ -33,7 +33,7 @@ from symbolic import generated as gen
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
-from .validate import DPS_MIN, check_count, check_dps, check_sf
+from .validate import DPS_MIN, check_count, check_dps, check_rtol, check_sf
 
 GUARD = 10
 _MAX_NEWTON = 60
@@ -479,12 +479,7 @@ def roots_to_tolerance(sf, n, rtol):
     The float64 path is tried for ``rtol ≥ 1e-12``, otherwise (or when its achieved
     error misses ``rtol``) the mpmath path with ``ceil(-log10 rtol) + 2`` digits.
     """
-    try:
-        rtol = float(rtol)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
-    if not 0 < rtol <= 1e-2:
-        raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
+    rtol = check_rtol(rtol)
     if rtol >= 1e-12:
         rs = find_roots(sf, n, path="float64")
         if all(r.error <= rtol * abs(r.value) for r in rs.roots):

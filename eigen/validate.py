@@ -12,6 +12,17 @@ DPS_MIN, DPS_MAX = 5, 5000
 N_MAX = 400
 
 
+def check_rtol(rtol):
+    """Return ``rtol`` as a float in (0, 1e-2] or raise InputError."""
+    try:
+        value = float(rtol)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
+    if not (math.isfinite(value) and 0 < value <= 1e-2):
+        raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
+    return value
+
+
 def check_dps(dps):
     """Return ``dps`` as an int in [DPS_MIN, DPS_MAX] or raise InputError."""
     if isinstance(dps, bool) or not isinstance(dps, int):

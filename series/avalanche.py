@@ -24,7 +24,7 @@ from eigen import find_roots
 from eigen.critical import find_critical
 from eigen.errors import CheckFailed, InputError
 from eigen.float64 import FLOAT64
-from eigen.validate import DPS_MIN, check_dps, check_sf
+from eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
 
 from . import onset as onset_search
 from .bypass import Series
@@ -64,16 +64,6 @@ def _float64_resolves(sf, rtol):
     except (TypeError, ValueError):
         return True  # the constructor's own check reports the bad input
     return excess <= 0 or FLOAT64.eps / excess <= float(rtol) / 10
-
-
-def check_rtol(rtol):
-    try:
-        value = float(rtol)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
-    if not (math.isfinite(value) and 1e-1000 < value <= 1e-2) and not (0 < value <= 1e-2):
-        raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
-    return value
 
 
 @lru_cache(maxsize=8)
@@ -126,7 +116,8 @@ class Avalanche:
             return "none"
         if self._near_critical():
             return "overdamped" if self.sf <= self._critical().sf_crit else "underdamped"
-        return "overdamped" if self.ctx.im(self.modes(2).lam[0]) == 0 else "underdamped"
+        lam1 = self.modes(MODES_START).lam[0]  # the set the bypass series reuses
+        return "overdamped" if self.ctx.im(lam1) == 0 else "underdamped"
 
     def _critical(self):
         self._mark("critical-point")
