@@ -19,6 +19,13 @@ to the inertia term; there the ratio decays like (10/9)μ/z², z = aλ, μ = (8/
    the error estimate is |E/E'| at ``dps + 20`` digits (a second precision); a root
    whose estimate exceeds 10^-dps |λ| raises :class:`~eigen.errors.CheckFailed`, as do
    coincident roots or a count that does not close.
+4. *Close pair.*  Near critical damping (§3.2, S_f* ≈ S_c) the seeds of λ_1, λ_2 lie
+   within 1% of each other and Newton from float64 seeds cannot split them.  Their
+   symmetric functions are analytic through the collision, so they come from the
+   moments p_k = ∮ (λ - λ_0)^k E'/E dλ/2πi on a small circle about the pair, at
+   2(dps + 10) digits (a double root halves the digits): p_0 = 2, c = λ_0 + p_1/2,
+   δ² = p_2/2 - (p_1/2)², λ_{1,2} = c ∓ δ (real, δ² > 0) or c ± i|δ| (δ² < 0), see
+   :func:`_resolve_pair`.
 """
 
 from dataclasses import dataclass
@@ -42,6 +49,9 @@ _CIRCLE_POINTS = 512
 _CORE_MIN = 3
 #: digits of the mpmath evaluation that checks each float64 root.
 CHECK_DPS = 20
+#: float64 seeds of λ_1, λ_2 closer than this (relative) are resolved as a pair.
+_PAIR_GAP = 1e-2
+_PAIR_MAX_POINTS = 4096
 
 
 @dataclass(frozen=True)
@@ -356,6 +366,105 @@ def _pair_region(layout, seeds):
     return PairRegion(centre, radius), rest
 
 
+def _close_pair(seeds):
+    """(centre, radius, other seeds) of a circle about the seeds of λ_1, λ_2 when these
+    are within _PAIR_GAP (relative) of each other and the circle is far from the rest."""
+    ordered = sorted(seeds, key=lambda s: s.real)
+    pair, rest = ordered[:2], ordered[2:]
+    centre = 0.5 * (pair[0].real + pair[1].real)
+    spread = abs(pair[0] - pair[1]) / 2
+    if spread > _PAIR_GAP * abs(centre) / 2:
+        return None
+    radius = max(8 * spread, 1e-3 * abs(centre))
+    if rest and 4 * radius > min(abs(s - centre) for s in rest):
+        return None
+    return centre, radius, rest
+
+
+def _pair_moments(kf, centre, radius):
+    """c = (λ_1 + λ_2)/2 and δ² = ((λ_1 - λ_2)/2)² from p_k, k = 0, 1, 2 (module step 4).
+
+    Trapezoidal rule on |λ - centre| = radius (geometric convergence), M doubled until
+    c and δ² change by less than 10^-(digits - 10); E is real on the real axis, so the
+    nodes in the upper half-plane suffice.  Returns (c, δ², the last change of δ²).
+    """
+    ctx, points, previous = mpmath.mp, 16, None
+    tol = ctx.mpf(10) ** (GUARD - ctx.dps)
+    while points <= _PAIR_MAX_POINTS:
+        p = [ctx.mpf(0)] * 3
+        for j in range(points // 2 + 1):
+            w = radius * ctx.expjpi(ctx.mpf(2 * j) / points)  # λ - centre
+            g = kf.dE(centre + w) / kf.E(centre + w) * w / points
+            weight = 1 if j in (0, points // 2) else 2
+            p = [p[k] + weight * ctx.re(g * w**k) for k in range(3)]
+        c, delta2 = centre + p[1] / 2, p[2] / 2 - (p[1] / 2) ** 2
+        if previous is not None and abs(c - previous[0]) + abs(delta2 - previous[1]) <= tol:
+            if abs(p[0] - 2) > 1e-6:
+                raise CheckFailed(f"the pair circle holds {mpmath.nstr(p[0], 8)} roots, not 2")
+            return c, delta2, abs(delta2 - previous[1])
+        previous, points = (c, delta2), 2 * points
+    raise CheckFailed("the moments of E'/E about λ_1, λ_2 did not converge")
+
+
+def _newton_at(kf, z, tol):
+    """Newton at the current precision, without precision doubling (near a close pair a
+    low-precision step is swamped by rounding).  Returns (root, steps)."""
+    for steps in range(1, _MAX_NEWTON + 1):
+        step = kf.E(z) / kf.dE(z)
+        z -= step
+        if abs(step) <= tol * abs(z):
+            return z, steps
+    raise CheckFailed("Newton's method on a close pair λ_1, λ_2 did not converge; raise dps")
+
+
+def _resolve_pair(sf, centre, radius, dps):
+    """λ_1, λ_2 near critical damping, individually, as two :class:`Root` (step 4).
+
+    The roots of (3.25) move like |λ_1 - λ_2|^-1 times a change of E or S_f*, so the
+    work is at w = 2(dps + GUARD) digits, with S_f* read again at w digits: a gap down
+    to 10^-dps |λ| keeps more than dps + GUARD correct digits.  c ± δ from
+    :func:`_pair_moments` is polished by Newton at w digits and rounded to dps + GUARD;
+    the error estimate is 2|E/E'| at w + GUARD digits (S_f* read at that precision), a
+    bound on the distance to the root while it is below |δ|/2 (Kantorovich: the other
+    root is then at least three times as far).  Real pair (δ² > 0): c - δ < c + δ;
+    complex (δ² < 0): c + i|δ| and its conjugate.  Raises CheckFailed when
+    |λ_1 - λ_2| ≤ 10^-dps |λ|: S_f* is S_c to the requested precision and the pair a
+    double root, which is not returned twice.  Returns (roots, (E, E') evaluations).
+    """
+    w = 2 * (dps + GUARD)
+    with mpmath.workdps(w):
+        kf = KFunction(gen.he(mpmath.mp, mpmath.mpmathify(sf)))
+        c, delta2, change = _pair_moments(kf, mpmath.mpf(centre), mpmath.mpf(radius))
+        delta = mpmath.sqrt(abs(delta2))
+        if abs(delta2) <= change or 2 * delta <= mpmath.mpf(10) ** (-dps) * abs(c):
+            raise CheckFailed(
+                f"λ_1 and λ_2 agree to {dps} digits (|λ_1 - λ_2| = {mpmath.nstr(2 * delta, 3)}):"
+                " S_f* is critical damping to this precision and the pair a double root, "
+                "which find_roots does not return twice; raise dps to separate them, or use "
+                "exclude_pair=True (confluent form) or eigen.critical.find_critical")
+        tol = mpmath.mpf(10) ** (-(dps + 3 * GUARD // 2))
+        if delta2 > 0:
+            pair = [_newton_at(kf, c - delta, tol), _newton_at(kf, c + delta, tol)]
+        else:
+            z, steps = _newton_at(kf, mpmath.mpc(c, delta), tol)
+            pair = [(z, steps), (mpmath.conj(z), steps)]
+    with mpmath.workdps(w + GUARD):
+        check, roots = KFunction(gen.he(mpmath.mp, mpmath.mpmathify(sf))), []
+        for n, (z, steps) in enumerate(pair, start=1):
+            with mpmath.workdps(dps + GUARD):
+                z = +z
+            value = check.E(z)
+            err = 2 * abs(value / check.dE(z))
+            if err > delta / 2 or err > mpmath.mpf(10) ** (-dps) * abs(z):
+                raise CheckFailed(f"root {n} of the close pair failed its second-precision "
+                                  f"check: error {mpmath.nstr(err, 3)} for |λ_1 - λ_2| = "
+                                  f"{mpmath.nstr(2 * delta, 3)}; raise dps")
+            roots.append(Root(n=n, value=z, error=err, residual=abs(value) / check.scale(z),
+                              newton_steps=steps))
+    return roots, (kf.evaluations + check.evaluations,
+                   kf.derivative_evaluations + check.derivative_evaluations)
+
+
 def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
     """The first ``n`` roots λ_n of K(λ) = 0 for failure slope ``sf`` > 1.
 
@@ -366,13 +475,17 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
     :class:`RootSet` records the argument-principle count and the Rouché margin
     that show no root was skipped.  ``exclude_pair=True`` leaves λ_1, λ_2 unresolved
     in a :class:`PairRegion` (for evaluation in confluent form near critical
-    damping) and returns λ_3 .. λ_n.
+    damping) and returns λ_3 .. λ_n.  Otherwise, near critical damping (seeds of λ_1,
+    λ_2 within 1%) the mpmath path resolves the pair from contour moments
+    (:func:`_resolve_pair`) whenever |λ_1 - λ_2| > 10^-dps |λ_1|, i.e. for
+    |S_f* - S_c| ≳ 0.06·10^-2dps; closer to S_c, where the two agree to dps digits, it
+    raises CheckFailed rather than return the double root twice.
     """
     dps, n = check_dps(dps), check_count(n)
     if path not in ("mpmath", "float64"):
         raise InputError(f"path must be 'mpmath' or 'float64', got {path!r}")
     with mpmath.workdps(dps + GUARD):
-        sf = check_sf(sf, dps)
+        sf_in, sf = sf, check_sf(sf, dps)
         if sf <= 1:
             raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
         with mpmath.workdps(dps + 2 * GUARD):  # h exact to the check's precision
@@ -391,18 +504,25 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
             dps = FLOAT64.dps
         else:
             kf, tol, checked = KFunction(h), mpmath.mpf(10) ** (-(dps + GUARD - 3)), _checked_roots
-        core, pair = seeds[:core_seeds], None
+        core, pair, close = seeds[:core_seeds], None, []
         if exclude_pair:
             pair, core = _pair_region(layout, core)
+        elif path == "mpmath" and (disc := _close_pair(core)):
+            *circle, core = disc
+            close, counts = _resolve_pair(sf_in, *circle, dps)
+            kf.evaluations += counts[0]
+            kf.derivative_evaluations += counts[1]
         found = sorted(_polish(kf, core, tol) + _polish(kf, seeds[core_seeds:], tol),
                        key=_order)
-        inside = sum(1 for z, _, _ in found if abs(z) < radius) + (2 if pair else 0)
+        skipped = 2 if pair or close else 0
+        inside = sum(1 for z, _, _ in found if abs(z) < radius) + skipped
         if inside != count:
             raise CheckFailed(f"{inside} roots polished inside the core circle, {count} counted")
-        wanted = n - 2 if pair else n
+        wanted = max(n - skipped, 0)
         if len(found) < wanted:
             raise CheckFailed(f"found {len(found)} roots, {wanted} requested")
-        roots = checked(kf, found[:wanted], dps, h, first=3 if pair else 1)
+        roots = checked(kf, found[:wanted], dps, h, first=3 if skipped else 1)
+        roots = _distinct_roots(close[:n] + roots)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,

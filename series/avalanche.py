@@ -25,6 +25,7 @@ from eigen.critical import find_critical
 from eigen.errors import CheckFailed, InputError
 from eigen.float64 import FLOAT64
 from eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
+from symbolic import generated as gen
 
 from . import onset as onset_search
 from .bypass import Series
@@ -32,13 +33,17 @@ from .detrainment import DetrainmentStart, integrate
 from .detrainment import state_at as detrainment_state
 from .entrainment import Entrainment
 from .estimate import Estimate, exact
-from .pair import build_pair
+from .pair import build_pair, digits_lost
 from .projection import project
-from .shape import shape_factors
+from .shape import shape_factors, shape_from_sums
 from .state import State
+from .transform import Transform
 
 GUARD = 10
 MODES_START, MODES_MAX = 8, 256
+#: largest modal series the mpmath path sums (roots cost ~N dps² each); where more
+#: modes would be needed the Laplace-domain inversion (series.transform) is used.
+MODES_MAX_MPMATH = 64
 #: |S_f* - S_c| below which the pair is summed in confluent form (C_1,2 ~ |S_f* - S_c|^{-1/2}).
 PAIR_WINDOW = mpmath.mpf("1e-3")
 #: bypass times below which a state is the initial state (3.21) with a drift error.
@@ -90,6 +95,7 @@ class Avalanche:
             self.path, self.ctx, self.dps = "mpmath", mpmath.mp, check_dps(digits)
         self.mode = mode
         self.sf = check_sf(sf, self.dps)
+        self._sf_input = sf
         self.ran = []
         self._rootsets = {}
         self._projections = {}
@@ -111,13 +117,14 @@ class Avalanche:
     # --- regime and entrainment -------------------------------------------------
     @cached_property
     def regime(self):
-        """"none" (S_f* ≤ 1), "overdamped" (real λ_1, λ_2) or "underdamped"."""
+        """"none" (S_f* ≤ 1), "overdamped" (all λ_n real: S_f* ≤ S_c) or "underdamped"
+        (a complex pair: S_f* > S_c; for S_f* ≳ 400 real diffusion modes lie below it,
+        so the order of the roots does not decide)."""
         if self.sf <= 1:
             return "none"
         if self._near_critical():
             return "overdamped" if self.sf <= self._critical().sf_crit else "underdamped"
-        lam1 = self.modes(MODES_START).lam[0]  # the set the bypass series reuses
-        return "overdamped" if self.ctx.im(lam1) == 0 else "underdamped"
+        return "overdamped" if self.sf < SF_CRIT_APPROX else "underdamped"
 
     def _critical(self):
         self._mark("critical-point")
@@ -155,6 +162,11 @@ class Avalanche:
             raise CheckFailed("S_f* is within 1e-3 of critical damping, where the float64 "
                               "path has no confluent form; use the mpmath path")
         self._mark("confluent-pair")
+        # t_d* ~ π/(a ε^{1/2}) depends on ε = S_f* - S_c, so S_f* is read again with
+        # log10(1/ε) more digits: ε keeps the dps + 20 digits S_f* itself was read with
+        gap = abs(self.sf - self._critical().sf_crit)
+        if gap > 0 and gap < 1:
+            self.sf = check_sf(self._sf_input, self.dps + int(mpmath.ceil(-mpmath.log10(gap))))
         return True
 
     def _find(self, n, dps, exclude_pair):
@@ -185,9 +197,22 @@ class Avalanche:
         return self._projections[id(rs)].first(n - 2 if rs.pair else n)
 
     def _pair(self, dps):
+        """The confluent pair at ``dps`` digits.  Cancellation in δ² (see
+        :func:`series.pair.digits_lost`) is detected and the pair is rebuilt with that many
+        more digits (h_e* recomputed from S_f* to match), so that β and t_d* ~ π/β keep the
+        working precision (once: at S_f* = S_c to the working precision δ² stays noise,
+        which the bounded-time sums do not feel)."""
         if dps not in self._pairs:
             rs = self.rootset(MODES_START, dps)
-            self._pairs[dps] = build_pair(rs.pair, rs.h, dps - GUARD)
+            pair = build_pair(rs.pair, rs.h, dps - GUARD)
+            lost = digits_lost(pair)
+            if lost > GUARD // 2 and self.ctx.isfinite(lost):
+                self._mark("pair-precision-raised")
+                wp = dps + math.ceil(lost)
+                with self.ctx.workdps(wp + GUARD):
+                    h = gen.he(self.ctx, self.sf)
+                pair = build_pair(rs.pair, h, wp)
+            self._pairs[dps] = pair
         return self._pairs[dps]
 
     def _series_of(self, n, dps=None):
@@ -196,24 +221,41 @@ class Avalanche:
         pair = self._pair(dps) if self.confluent else None
         return Series(self.modes(n, dps), pair=pair)
 
-    def series(self, tau, tol, dps=None, best_effort=False):
+    def series(self, tau, tol, dps=None, best_effort=False, max_modes=MODES_MAX):
         """A truncated bypass series whose tails at ``tau`` (≥ 0) are below ``tol``.
 
-        With ``best_effort`` the MODES_MAX series is returned when no smaller one meets
+        With ``best_effort`` the ``max_modes`` series is returned when no smaller one meets
         ``tol`` (its estimates then carry the larger tail); otherwise CheckFailed.
         """
         if tau < 0:
             raise InputError(f"bypass time τ = t* - t_e* must be ≥ 0, got {self.ctx.nstr(tau, 5)}")
         n = MODES_START
-        while n <= MODES_MAX:
+        while n <= max_modes:
             s = self._series_of(n, dps)
             if all(s.tail(kind, tau) <= tol for kind in ("S", "q", "gamma")):
                 return s
             n *= 2
         if best_effort:
             return s
-        raise CheckFailed(f"the bypass series needs more than {MODES_MAX} modes at "
+        raise CheckFailed(f"the bypass series needs more than {max_modes} modes at "
                           f"τ = {self.ctx.nstr(tau, 5)}; ask for a later time or fewer digits")
+
+    def bypass_at(self, tau, tol, dps=None, best_effort=False):
+        """What evaluates the bypass stage at ``tau``: the modal series when at most
+        MODES_MAX_MPMATH modes (MODES_MAX on the float64 path) meet ``tol``, otherwise
+        the Laplace-domain inversion (:class:`series.transform.Transform`, mpmath path)."""
+        if self.path == "float64":
+            return self.series(tau, tol, dps, best_effort)
+        try:
+            return self.series(tau, tol, dps, max_modes=MODES_MAX_MPMATH)
+        except CheckFailed:
+            return self._transform(dps)
+
+    def _transform(self, dps=None):
+        self._mark("laplace-inversion")
+        digits = dps or self.dps + GUARD
+        with self.ctx.workdps(digits):
+            return Transform(+self.he.value, digits)
 
     @cached_property
     def onset(self):
@@ -230,15 +272,20 @@ class Avalanche:
         with ctx.workdps(scan_dps or self.dps + GUARD):
             h = self.he.value
             tau0 = ctx.mpf(10) ** -3
-            scan_series = self.series(tau0, tau0 * ctx.sqrt(h), scan_dps)
-            bracket, points = onset_search.scan(scan_series, tau0,
-                                                onset_search.scan_limit(scan_series))
+            values = self.bypass_at(tau0, tau0 * ctx.sqrt(h), scan_dps)
+            if isinstance(values, Transform):  # brittle slope: certify [0, τ_1] first
+                scan_series = self._series_of(MODES_MAX_MPMATH, scan_dps)
+                start = onset_search.initial_segment(values, tau0)
+            else:
+                scan_series, start, values = values, tau0, None
+            bracket, points = onset_search.scan(scan_series, start,
+                                                onset_search.scan_limit(scan_series), values)
         if bracket is None:
             return onset_search.Onset(None, points, scan_series.modes.N)
         with self._wp():
-            s = self.series(bracket[0], self._tol())
+            s = self.bypass_at(bracket[0], self._tol())
             tau = onset_search.refine(s, tuple(ctx.mpf(b) for b in bracket), self.dps)
-        return onset_search.Onset(tau, points, s.modes.N)
+        return onset_search.Onset(tau, points, _modes_used(s))
 
     def _onset_series(self):
         """The series sampled at t_d*: converged (exact mode) or two-term (paper mode)."""
@@ -246,7 +293,7 @@ class Avalanche:
             from .paper import PAPER_MODES
             return Series(self.modes(PAPER_MODES), truncated=True)
         with self._wp():
-            return self.series(self.onset.tau.value, self._tol())
+            return self.bypass_at(self.onset.tau.value, self._tol())
 
     def _at_onset(self, kind):
         if self.onset is None or self.onset.tau is None:
@@ -275,6 +322,8 @@ class Avalanche:
         if self.td is None:
             return None
         s, tau = self._onset_series(), self.onset.tau
+        if isinstance(s, Transform):
+            return self._transform_shape(s, tau)
         with self._wp():
             base = shape_factors(s, tau.value)
             more = shape_factors(self._more_modes(s), tau.value)
@@ -287,6 +336,15 @@ class Avalanche:
                     + coeff * abs(getattr(base, k))
                     for k in ("phi", "psi")]
         return Estimate(base.phi, errs[0]), Estimate(base.psi, errs[1])
+
+    def _transform_shape(self, transform, tau):
+        """φ, ψ from the Laplace-domain sums, plus the effect of the onset's error."""
+        with self._wp():
+            base = shape_from_sums(self.ctx, transform.h, *transform.sums(tau.value))
+            step = max(tau.error, abs(tau.value) * self.ctx.mpf(10) ** (-self.dps // 2))
+            shifted = shape_from_sums(self.ctx, transform.h, *transform.sums(tau.value + step))
+            return tuple(Estimate(b.value, b.error + abs(m.value - b.value) * tau.error / step)
+                         for b, m in zip((base.phi, base.psi), (shifted.phi, shifted.psi)))
 
     def _amplitude_error(self, s, tau):
         """Relative error of the modal amplitudes c_n = C_n e^{-λ_n τ}, weighted by |c_n|.
@@ -396,7 +454,7 @@ class Avalanche:
         tol = self._tol()
         if tau <= BYPASS_START * (1 + self.te.value):
             return self._bypass_initial_state(t, tau)
-        s = self.series(tau, tol, best_effort=True)
+        s = self.bypass_at(tau, tol, best_effort=True)
         values = {k: s.estimate(k, tau) for k in ("S", "q", "gamma")}
         us = s.profile(0, tau)
         return State(t=t, stage="bypass", S=values["S"], q=values["q"], h=self.he,
@@ -425,6 +483,11 @@ class Avalanche:
         zero = Estimate(self.ctx.mpf(0), self.ctx.mpf(0))
         S = self.Sa if self.regime == "underdamped" else Estimate(self.sf, 0)
         return State(t=t, stage="rest", S=S, q=zero, h=zero, gamma=zero, u_surface=zero)
+
+
+def _modes_used(evaluator):
+    """Modes summed by a bypass evaluator (None for the Laplace-domain inversion)."""
+    return None if isinstance(evaluator, Transform) else evaluator.modes.N
 
 
 def solve(sf, rtol, mode="exact"):

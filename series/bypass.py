@@ -38,6 +38,10 @@ class Series:
     def ctx(self):
         return self.modes.ctx
 
+    @property
+    def h(self):
+        return self.modes.h
+
     def weights(self, kind):
         """Coefficients of S (C_n), q (λ_n C_n/8) or γ (C'_n) in (3.22), (3.26), (3.27)."""
         m = self.modes

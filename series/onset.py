@@ -7,7 +7,12 @@ bracket [τ_i, τ_i + Δ] with a sign change is accepted only when the same kind
 bound shows γ*' < 0 on it (a single simple zero).  Overdamped cases end the
 scan once mode 1 provably dominates the rest for all later times.
 Before the first scan point τ_0 the truncated series is not used: γ*(0) = h_e*^{1/2}
-and the scan starts where the tail is below 1e-3 h_e*^{1/2}.
+and the scan starts where the tail is below 1e-3 h_e*^{1/2}.  For brittle slopes, where
+that would take more modes than the series is allowed, the values come from the
+Laplace-domain inversion (:mod:`series.transform`); positivity on [0, τ_1] comes from a
+Bromwich bound on γ*' (:func:`initial_segment`) and the modal sums supply the
+derivative bounds from τ_1 on.  Where the certified step would shrink
+(γ* close to its zero) a step over which γ*' < 0 provably holds is taken instead.
 """
 
 from dataclasses import dataclass
@@ -17,6 +22,12 @@ from eigen.errors import CheckFailed
 from .bypass import pair_numerator
 from .estimate import Estimate
 
+#: most scan points before the scan gives up (a certified step can shrink near a
+#: double zero of γ*).
+MAX_POINTS = 2000
+#: Newton steps allowed in :func:`refine` (bisection safeguards them).
+MAX_NEWTON = 100
+
 
 @dataclass(frozen=True)
 class Onset:
@@ -24,7 +35,7 @@ class Onset:
 
     tau: object
     scan_points: int
-    modes_used: int
+    modes_used: object  # int, or None when the Laplace inversion evaluated γ*
 
 
 def _derivative_bound(series, tau, order):
@@ -73,15 +84,18 @@ def _dominated(series, tau):
 
 
 def scan_limit(series):
-    """τ beyond which a zero must have appeared: four periods of the slowest pair."""
+    """τ beyond which a zero must have appeared: four periods of the slowest complex pair
+    (for S_f* ≳ 400 real diffusion modes lie below it, so it need not be λ_1, λ_2)."""
     ctx = series.ctx
     if series.pair is not None:
         beta2 = -series.pair.delta2
         if beta2 > 0:
             return 4 * ctx.pi / ctx.sqrt(beta2)
         return 50 / series.pair.centre
-    lam1 = series.modes.lam[0]
-    return 4 * (ctx.pi / abs(ctx.im(lam1)) if ctx.im(lam1) else 50 / ctx.re(lam1))
+    oscillating = [lam for lam in series.modes.lam if ctx.im(lam) != 0]
+    if oscillating:
+        return 4 * ctx.pi / abs(ctx.im(oscillating[0]))
+    return 50 / ctx.re(series.modes.lam[0])
 
 
 def _pair_alone(series, tau):
@@ -106,29 +120,77 @@ def _pair_zero(series, tau):
     return (phase + k * ctx.pi) / beta
 
 
-def scan(series, tau_start, tau_max):
-    """Walk from ``tau_start`` to the first sign change of γ*, certifying positivity."""
-    ctx = series.ctx
+def _certified_step(series, values, tau, g, short):
+    """A step over which γ* provably keeps its sign or has at most one (simple) zero.
+
+    Positivity: γ* ≥ (γ*(τ) - err) - M_1 Δ > 0 for Δ = margin/(2M_1).  When that step is
+    below ``short`` and γ*' < 0 is certain, monotonicity takes over: γ*' ≤ γ*'(τ) + M_2 Δ
+    stays negative for Δ = |γ*'(τ)|/(2M_2), so γ* has at most one zero on the step.
+    """
+    margin = g.value - g.error
+    if margin <= 0:
+        raise CheckFailed("γ* vanishes within its error bound before a sign change; raise dps")
+    bound = _derivative_bound(series, tau, 1)
+    if not series.ctx.isfinite(bound):
+        raise CheckFailed(f"no finite bound on γ*' at τ = {series.ctx.nstr(tau, 5)}")
+    step = margin / (2 * bound)
+    if step < short:
+        slope = _gamma_at(values, tau, derivative=1)
+        if slope.value + slope.error < 0:
+            step = max(step, -(slope.value + slope.error) / (2 * _derivative_bound(series, tau, 2)))
+    return step
+
+
+def _gamma_at(values, tau, derivative=0):
+    """γ*(τ) or γ*'(τ) with its error.  At τ = 0 exactly: h_e*^{1/2} (3.17) and 0 (the
+    initial profile (3.21b) is steady for S* = 1, so u*_t = 0 there)."""
+    if tau == 0:
+        return Estimate(values.ctx.sqrt(values.h) if derivative == 0 else values.ctx.mpf(0), 0)
+    return values.estimate("gamma", tau, derivative)
+
+
+def initial_segment(transform, tau_max):
+    """τ_1 ≤ ``tau_max`` with γ* > 0 on [0, τ_1] certified: γ*(0) = h_e*^{1/2} and
+    γ*(τ) ≥ h_e*^{1/2} - B(τ_1) τ_1 with the Bromwich bound B of
+    :meth:`series.transform.Transform.slope_bound` (the modal bounds are infinite at
+    τ = 0, where the series converges only like λ_n^{-1})."""
+    ctx = transform.ctx
+    g0, tau1 = ctx.sqrt(transform.h), ctx.mpf(tau_max)
+    for _ in range(40):
+        if transform.slope_bound(tau1) * tau1 < g0 / 2:
+            return tau1
+        tau1 /= 2
+    raise CheckFailed("cannot certify γ* > 0 near the start of bypass")
+
+
+def scan(series, tau_start, tau_max, values=None):
+    """Walk from ``tau_start`` to the first sign change of γ*, certifying positivity.
+
+    ``values`` (default: ``series``) gives γ*, γ*' with their errors, e.g. a
+    :class:`series.transform.Transform` at short times; ``series`` always gives the
+    bounds M_1, M_2 on |γ*'|, |γ*''| (modal sums with tails, valid for all later τ).
+    """
+    ctx, values = series.ctx, values or series
     tau, points = ctx.mpf(tau_start), 0
-    g = series.value("gamma", tau)
-    min_step = (tau_max - tau) / 4000
+    g = _gamma_at(values, tau)
+    short = (tau_max - tau) / 4000
     while tau < tau_max:
         points += 1
+        if points > MAX_POINTS:
+            raise CheckFailed(f"the certified scan of γ* stalls at τ = {ctx.nstr(tau, 8)} "
+                              f"after {MAX_POINTS} steps")
         if _dominated(series, tau):
             return None, points
         if series.pair is not None and series.pair.delta2 < 0 and _pair_alone(series, tau):
             zero = _pair_zero(series, tau)
             width = zero * ctx.mpf(10) ** (-ctx.dps // 2)
             return (zero - width, zero + width), points
-        M = _derivative_bound(series, tau, 1)
-        margin = g - series.tail("gamma", tau)
-        if margin <= 0:
-            raise CheckFailed("γ* vanishes within its truncation error before a sign change")
-        step = max(margin / (2 * M), min_step)
-        g_next = series.value("gamma", tau + step)
-        if g_next < 0:
-            slope_at = series.value("gamma", tau, derivative=1)
-            if slope_at + _derivative_bound(series, tau, 2) * step >= 0:
+        step = _certified_step(series, values, tau, g, short)
+        g_next = _gamma_at(values, tau + step)
+        if g_next.value < 0:
+            slope_at = _gamma_at(values, tau, derivative=1)
+            upper = slope_at.value + slope_at.error + _derivative_bound(series, tau, 2) * step
+            if upper >= 0:
                 raise CheckFailed("cannot certify a simple first zero of γ*; raise dps")
             return (tau, tau + step), points
         tau, g = tau + step, g_next
@@ -136,12 +198,27 @@ def scan(series, tau_start, tau_max):
 
 
 def refine(series, bracket, dps):
-    """The zero of γ* in ``bracket`` at ``dps`` digits, with its error estimate."""
+    """The zero of γ* in ``bracket`` at ``dps`` digits, with its error estimate.
+
+    Newton's method safeguarded by bisection: γ* > 0 left of the zero and γ*' < 0 on the
+    bracket (certified by :func:`scan`), so the sign of γ* keeps the bracket.  Value and
+    slope come from the same evaluation (cached nodes for a Laplace inversion).
+    """
     ctx = series.ctx
-    f = lambda tau: series.value("gamma", tau)  # noqa: E731
-    tau = ctx.findroot(f, bracket, solver="anderson")
-    for _ in range(3):
-        tau -= f(tau) / series.value("gamma", tau, derivative=1)
+    lo, hi = bracket
+    tau, tol = (lo + hi) / 2, abs(hi) * max(ctx.mpf(10) ** (-dps - 2), 4 * ctx.eps)
+    for _ in range(MAX_NEWTON):
+        g = series.value("gamma", tau)
+        lo, hi = (tau, hi) if g > 0 else (lo, tau)
+        step = g / series.value("gamma", tau, derivative=1)
+        if abs(step) < tol:
+            tau -= step
+            break
+        tau = tau - step if lo < tau - step < hi else (lo + hi) / 2
+    else:
+        raise CheckFailed(f"Newton's method for the zero of γ* did not converge in {MAX_NEWTON} "
+                          "steps")
     slope = abs(series.value("gamma", tau, derivative=1))
-    err = (abs(f(tau)) + series.estimate("gamma", tau).error) / slope
+    estimate = series.estimate("gamma", tau)
+    err = (abs(estimate.value) + estimate.error) / slope
     return Estimate(tau, err + abs(tau) * ctx.mpf(10) ** (-dps))

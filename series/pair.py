@@ -113,6 +113,18 @@ def build_pair(region, h, dps):
                            weights=tuple(weights))
 
 
+def digits_lost(pair):
+    """Digits of δ² lost to cancellation: the trapezoidal sums work on the scale radius²
+    of the disc, so near S_c (δ² ≈ -a²(S_f* - S_c)) about log10(radius²/|δ²|) of the
+    working digits are gone from δ², and β = |δ²|^{1/2} (hence t_d* ~ π/β) keeps only the
+    rest.  Infinite for δ² = 0."""
+    ctx = pair.ctx
+    radius2 = abs(pair.nodes[0] - pair.centre) ** 2
+    if pair.delta2 == 0:
+        return ctx.inf
+    return max(0, ctx.log10(radius2 / abs(pair.delta2)))
+
+
 def numerator(kind, pair, derivative=0):
     """Node values of ν for quantity ``kind`` ("S", "q", "gamma") and d/dτ order."""
     ctx, h = pair.ctx, pair.h

@@ -40,6 +40,10 @@ def paper_onset(av):
         s = Series(av.modes(PAPER_MODES), truncated=True)
         tau = two_term_onset(s.modes)
         if tau is None:
+            if av.regime == "underdamped":
+                raise CheckFailed("the two-term shortcut (3.29)-(3.30) needs λ_1, λ_2 to be the "
+                                  "oscillating pair; at this S_f* real modes lie below it "
+                                  "(use mode='exact')")
             return onset_search.Onset(None, 0, PAPER_MODES)
         if tau <= 0:
             raise CheckFailed("(3.30) gives no positive onset time")

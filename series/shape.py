@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 from symbolic import generated as gen
 
+from .estimate import Estimate
+
 
 @dataclass(frozen=True)
 class ShapeFactors:
@@ -29,3 +31,18 @@ def shape_factors(series, tau):
     ub = series.value("q", tau) / h
     D1, D2 = series.diagonal(tau, 0), series.diagonal(tau, 1)
     return ShapeFactors(phi=gen.shape_phi(ctx, S, ub, h, D1), psi=gen.shape_psi(ctx, S, ub, h, D2))
+
+
+def shape_from_sums(ctx, h, S, ub, D1, D2):
+    """φ and ψ as Estimates from Estimates of S, ū, D1, D2 (first-order propagation).
+
+    Used with :meth:`series.transform.Transform.sums`, where D1 = W(2τ) and
+    D2 = -W'(2τ) come from the Laplace domain instead of the Gram sums.
+    """
+    phi = gen.shape_phi(ctx, S.value, ub.value, h, D1.value)
+    psi = gen.shape_psi(ctx, S.value, ub.value, h, D2.value)
+    rel_ub = 2 * ub.error / abs(ub.value)
+    e_phi = (abs(S.value) * S.error / (4 * h) + D1.error) / ub.value**2 + abs(phi) * rel_ub
+    e_psi = (h ** ctx.mpf(1.5) * (2 * abs(ub.value) * S.error + 2 * abs(S.value) * ub.error
+                                  + D2.error) / ub.value**2 + abs(psi) * rel_ub)
+    return ShapeFactors(phi=Estimate(phi, e_phi), psi=Estimate(psi, e_psi))

@@ -218,3 +218,71 @@ profile_dissipation = h ** R(3, 2) * (2 * S_sum * ub_sum + D2)
 #: (3.35a) φ = ∫u² dη / ub² and (3.35b) ψ = ∫η^{1/2} u_η² dη / ub² (h cancels).
 shape_phi = profile_square / ub_sum**2
 shape_psi = profile_dissipation / ub_sum**2
+
+
+# --- Laplace domain: the bypass stage at short times --------------------------------
+# With p the Laplace variable of τ = t* - t_e* and λ = -p, transforming (3.19) with
+# (3.20) and (3.21b) gives û(η) = u_0(η)/p + s̃ f(η; λ), where s̃ = Ŝ - 1/p and f is
+# (3.24) at the non-root λ (it solves 1 + λf + Mf = 0, f'(0) = f(1) = 0 for any λ).
+# Transforming (3.18) with (3.21a) then fixes s̃ = -C_numerator(λ)/E(λ) (see
+# check_transform_slope).  Every linear functional ℓ of the state (S, u) therefore has
+#     ℓ̂(p) = ℓ(1, u_0)/p + ℓ(1, f(·; λ)) s̃,    λ = -p,
+# whose poles p = -λ_n carry the modal weights ℓ(φ_n) C_n of (3.22)-(3.27).
+wall = sp.Symbol("wall")
+#: F_{5/3}(-aλ)/F_{2/3}(-aλ): the only λ-dependence of ∫f and f'(1) off the roots.
+wall_ratio = F53 / F23
+#: ∫_0^1 f(η; λ) dη for any λ (from ∫_0^1 g = F_{5/3}, check_integral_of_g).
+int_f = (wall - 1) / lam
+#: ℓ(1, f) for S, q = h ∫u, γ = -u'(1)/h and W = B((1, u_0), ·), as functions of λ, h, wall.
+#: ∫u_0 f = (∫f - ∫u_0)/λ is Green's identity with M u_0 = -1 (check_transform_green).
+transform_weights = {
+    "S": sp.Integer(1),
+    "q": h * int_f,
+    "gamma": sp.sqrt(h) * wall,
+    "W": (int_f - R(2, 5) * h ** R(3, 2)) / lam - 1 / (8 * h),
+}
+#: ℓ(1, u_0): the values at τ = 0 (3.21); W(0) = -1/(8h) + ∫u_0² dη.
+transform_initial = {
+    "S": sp.Integer(1),
+    "q": h * sp.integrate(u0, (eta, 0, 1)),
+    "gamma": -sp.diff(u0, eta).subs(eta, 1) / h,
+    "W": -1 / (8 * h) + sp.integrate(u0**2, (eta, 0, 1)),
+}
+
+
+def check_transform_slope():
+    """-(16/5) h^{5/2}/(p (p + 8h ∫f)) at p = -λ equals -C_numerator/E: the transform of
+    (3.18), p s̃ = -8h (∫u_0/p + s̃ ∫f), solved with the contiguous relation."""
+    p = -lam
+    slope = -8 * h * R(2, 5) * h ** R(3, 2) / (p * (p + 8 * h * int_f.subs(wall, wall_ratio)))
+    contig = {F53: F23 - R(9, 10) * _arg * F83}
+    return sp.simplify((slope + C_numerator / E).subs(contig))
+
+
+def check_transform_green():
+    """The facts behind ∫u_0 f = (∫f - ∫u_0)/λ for any λ: u_0 M f - f M u_0 is the exact
+    derivative of η^{1/2}(u_0 f' - f u_0')/h^{3/2}, whose ends vanish (u_0(1) = f(1) = 0,
+    η^{1/2} → 0); with M f = -1 - λf and M u_0 = -1 it integrates to λ∫u_0 f = ∫f - ∫u_0."""
+    fn = sp.Function("f")(eta)
+    M = lambda v: sp.diff(sp.sqrt(eta) * sp.diff(v, eta), eta) / h ** R(3, 2)  # noqa: E731
+    flux = sp.sqrt(eta) * (u0 * sp.diff(fn, eta) - fn * sp.diff(u0, eta)) / h ** R(3, 2)
+    return [sp.simplify(u0 * M(fn) - fn * M(u0) - sp.diff(flux, eta)), u0.subs(eta, 1),
+            sp.simplify(f_mode.subs(eta, 1))]
+
+
+def check_transform_weights():
+    """At a root (wall = 1 + λ²/(8h), the root condition (3.25) in the form of
+    check_root_condition) the weights are those of (3.22), (3.26), (3.28) and the
+    projection numerator; off the roots the γ weight is -f'(1)/h."""
+    at_root = {wall: 1 + lam**2 / (8 * h)}
+    tw = {kind: sp.simplify(expr.subs(at_root)) for kind, expr in transform_weights.items()}
+    general = transform_weights["gamma"].subs(wall, wall_ratio)
+    return [tw["S"] - 1, sp.simplify(tw["q"] - q_weight), sp.simplify(tw["gamma"] - Cprime_ratio),
+            sp.simplify(tw["W"] - projection_numerator),
+            sp.simplify(sp.hyperexpand(general - Cprime_ratio_general))]
+
+#: C_numerator/E with F_{2/3}(-aλ), F_{8/3}(-aλ) as arguments ``F23``, ``F83``, so that a
+#: Talbot node evaluates each 0F1 once (F_{5/3} enters only through ``wall``).
+F_values = sp.symbols("F23 F53 F83")
+nu_over_E = (C_numerator / E).subs(dict(zip((F23, F53, F83), F_values)))
+wall_of_values = wall_ratio.subs(dict(zip((F23, F53, F83), F_values)))

@@ -62,6 +62,12 @@ FUNCTIONS = [
     ("Cprime_ratio_general", (lam, h), bypass.Cprime_ratio_general, "-f'(1;λ)/h, any λ"),
     ("Cprime_ratio_bessel", (lam, h), bypass.Cprime_ratio_bessel, "(3.28) as printed"),
     ("q_weight", (lam,), bypass.q_weight, "(3.26) discharge weight"),
+    ("F23_at", (lam, h), bypass.F23, "F_{2/3}(-aλ) = 0F1(; 2/3; -aλ)"),
+    ("F53_at", (lam, h), bypass.F53, "F_{5/3}(-aλ) = 0F1(; 5/3; -aλ)"),
+    ("F83_at", (lam, h), bypass.F83, "F_{8/3}(-aλ) = 0F1(; 8/3; -aλ)"),
+    ("wall_of_values", bypass.F_values[:2], bypass.wall_of_values, "wall = F_{5/3}/F_{2/3}"),
+    ("nu_over_E", (lam, h) + bypass.F_values[::2], bypass.nu_over_E,
+     "C_numerator/E from the 0F1 values F23, F83"),
     ("shape_phi", (bypass.S_sum, bypass.ub_sum, h, bypass.D1), bypass.shape_phi,
      "(3.35a) Boussinesq coefficient of a modal sum"),
     ("shape_psi", (bypass.S_sum, bypass.ub_sum, h, bypass.D2), bypass.shape_psi,
@@ -77,6 +83,11 @@ FUNCTIONS = [
     ("arrest_w_star", (S, phi, psi), detrainment.w_star, "fixed point of w at arrest"),
     ("arrest_rate", (phi,), detrainment.arrest_rate, "rate of approach to w*"),
 ]
+FUNCTIONS += [(f"transform_weight_{kind}", (lam, h, bypass.wall), expr,
+               f"ℓ(1, f(·; λ)) of {kind} in its Laplace transform (bypass, λ = -p)")
+              for kind, expr in bypass.transform_weights.items()]
+FUNCTIONS += [(f"initial_{kind}", (h,), expr, f"(3.21) {kind} at the start of bypass")
+              for kind, expr in bypass.transform_initial.items()]
 FUNCTIONS += [(f"E_sf_{i}{j}", (lam, Sf), expr, f"∂^{i}/∂λ^{i} ∂^{j}/∂S_f^{j} of E(λ; h_e*(S_f*))")
               for (i, j), expr in bypass.E_sf_derivatives.items()]
 _sc = scaling

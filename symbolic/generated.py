@@ -218,6 +218,31 @@ def q_weight(ctx, lam):
     return (ctx.mpf(1)/ctx.mpf(8))*lam
 
 
+def F23_at(ctx, lam, h):
+    """F_{2/3}(-aλ) = 0F1(; 2/3; -aλ)."""
+    return ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)
+
+
+def F53_at(ctx, lam, h):
+    """F_{5/3}(-aλ) = 0F1(; 5/3; -aλ)."""
+    return ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)
+
+
+def F83_at(ctx, lam, h):
+    """F_{8/3}(-aλ) = 0F1(; 8/3; -aλ)."""
+    return ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(4)/ctx.mpf(9)*h**(ctx.mpf(3)/ctx.mpf(2))*lam)
+
+
+def wall_of_values(ctx, F23, F53):
+    """wall = F_{5/3}/F_{2/3}."""
+    return F53/F23
+
+
+def nu_over_E(ctx, lam, h, F23, F83):
+    """C_numerator/E from the 0F1 values F23, F83."""
+    return (ctx.mpf(16)/ctx.mpf(5))*F23*h**(ctx.mpf(5)/ctx.mpf(2))/(lam*(F23*lam - ctx.mpf(16)/ctx.mpf(5)*F83*h**(ctx.mpf(5)/ctx.mpf(2))))
+
+
 def shape_phi(ctx, S_sum, ub_sum, h, D1):
     """(3.35a) Boussinesq coefficient of a modal sum."""
     return (D1 + (ctx.mpf(1)/ctx.mpf(8))*S_sum**2/h)/ub_sum**2
@@ -276,6 +301,46 @@ def arrest_w_star(ctx, S, phi, psi):
 def arrest_rate(ctx, phi):
     """rate of approach to w*."""
     return (ctx.mpf(5)/ctx.mpf(3))*(4*phi - 5)/phi
+
+
+def transform_weight_S(ctx, lam, h, wall):
+    """ℓ(1, f(·; λ)) of S in its Laplace transform (bypass, λ = -p)."""
+    return 1
+
+
+def transform_weight_q(ctx, lam, h, wall):
+    """ℓ(1, f(·; λ)) of q in its Laplace transform (bypass, λ = -p)."""
+    return h*(wall - 1)/lam
+
+
+def transform_weight_gamma(ctx, lam, h, wall):
+    """ℓ(1, f(·; λ)) of gamma in its Laplace transform (bypass, λ = -p)."""
+    return ctx.sqrt(h)*wall
+
+
+def transform_weight_W(ctx, lam, h, wall):
+    """ℓ(1, f(·; λ)) of W in its Laplace transform (bypass, λ = -p)."""
+    return (-ctx.mpf(2)/ctx.mpf(5)*h**(ctx.mpf(3)/ctx.mpf(2)) + (wall - 1)/lam)/lam - (ctx.mpf(1)/ctx.mpf(8))/h
+
+
+def initial_S(ctx, h):
+    """(3.21) S at the start of bypass."""
+    return 1
+
+
+def initial_q(ctx, h):
+    """(3.21) q at the start of bypass."""
+    return (ctx.mpf(2)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))
+
+
+def initial_gamma(ctx, h):
+    """(3.21) gamma at the start of bypass."""
+    return ctx.sqrt(h)
+
+
+def initial_W(ctx, h):
+    """(3.21) W at the start of bypass."""
+    return (ctx.mpf(1)/ctx.mpf(5))*h**3 - (ctx.mpf(1)/ctx.mpf(8))/h
 
 
 def E_sf_00(ctx, lam, Sf):

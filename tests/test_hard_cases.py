@@ -159,9 +159,7 @@ def test_jordan_form_at_critical():
     (|c - λ_c| ≤ 1e-26, |δ²| ≤ 1e-26); the modal pair sums P_± at S_c ± η, η = 1e-10
     (roots and C_n at 40 digits, C_1,2 ~ 1e4 cancelling): |P_± - P_J| ≤ 200η |P_J| (first
     order in η; measured 77η at τ = 5) and |(P_+ + P_-)/2 - P_J| ≤ 5000η² |P_J| (second
-    order; measured 1.3e3 η² at τ = 5, same coefficient at η = 1e-8).  (η = 1e-12 is
-    not used: find_roots cannot separate the real pair there, see
-    test_modal_pair_just_below_critical.)"""
+    order; measured 1.3e3 η² at τ = 5, same coefficient at η = 1e-8)."""
     av = avalanche(SC, 30)
     pair = av._series_of(8).pair
     cp = critical()
@@ -182,17 +180,19 @@ def test_jordan_form_at_critical():
             assert abs((pp + pm) / 2 - pj) <= 5e-17 * abs(pj)
 
 
-@pytest.mark.xfail(strict=True, reason="find_roots(S_c - 1e-12, 3, dps=40) raises CheckFailed "
-                   "'deflated Newton for a near-double real root did not converge' "
-                   "(λ_2 - λ_1 ≈ 2a·1e-6 = 7.9e-6); S_c - 1e-10 (gap 7.9e-5) works")
 def test_modal_pair_just_below_critical():
-    """find_roots resolves the two real roots at S_c - 1e-12 (dps 40); reference: the
-    Puiseux pair of find_critical(40), truncation O(ε²) = 1e-24, tolerance 1e-20."""
+    """find_roots resolves the two real roots at S_c - 1e-12 (dps 40; λ_2 - λ_1 ≈ 2a·1e-6
+    = 7.9e-6, from the contour moments of the close pair); reference: the Puiseux pair of
+    find_critical(40), truncation O(ε²) ≈ 5ε² = 5e-24 (terms a, b, c), tolerance 1e-20;
+    both real, λ_1 < λ_2, each error estimate below 1e-40·|λ|."""
     sf = offset(12, -1)
     rs = find_roots(sf, 3, dps=40)
+    l1, l2 = rs.roots[0], rs.roots[1]
+    assert l1.is_real and l2.is_real and l1.value < l2.value
     with mpmath.workdps(50):
-        l1, l2 = puiseux_pair(critical(), mpmath.mpf(sf))
-        assert abs(rs.roots[0].value - l1) <= 1e-20 and abs(rs.roots[1].value - l2) <= 1e-20
+        p1, p2 = puiseux_pair(critical(), mpmath.mpf(sf))
+        assert abs(l1.value - p1) <= 1e-20 and abs(l2.value - p2) <= 1e-20
+        assert all(r.error <= mpmath.mpf("1e-40") * abs(r.value) for r in (l1, l2))
 
 
 @functools.cache
@@ -297,8 +297,10 @@ def test_critical_extreme_offsets(k):
     assert above.regime == "underdamped" and below.regime == "overdamped"
     assert above.confluent and below.confluent
     a, K = critical().puiseux[0], jordan_limit()["K"]
-    with mpmath.workdps(60):
-        eps = mpmath.mpf(offset(k, 1)) - critical().sf_crit
+    with mpmath.workdps(80):
+        # π/(a√ε) ≈ 8e14 at k = 30 amplifies the error of ε: S_c to 70 digits keeps the
+        # comparison at the 1e-16 level (the 40-digit S_c would shift D by up to ~1e5)
+        eps = mpmath.mpf(offset(k, 1)) - critical(70).sf_crit
         assert rel(above.td.value, mpmath.mpf(MEASURED_TD[k])) <= 1e-13
         D = above.td.value - above.te.value - mpmath.pi / (a * mpmath.sqrt(eps)) - K
         assert abs(D) <= 1.2 * mpmath.sqrt(eps)

@@ -26,6 +26,8 @@ EXPECTED = {
     "symbolic.bypass": {"check_series_recurrence", "check_integral_of_g", "check_contiguous",
                         "check_root_condition", "check_bilinear_symmetry",
                         "check_projection_numerator", "check_f_boundary",
+                        "check_transform_slope", "check_transform_green",
+                        "check_transform_weights",
                         "check_projection_formula"},
     "symbolic.detrainment": {"check_printed_forms", "check_energy_decay", "check_arrest"},
 }
