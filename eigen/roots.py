@@ -381,15 +381,27 @@ def _close_pair(seeds):
     return centre, radius, rest
 
 
-def _pair_moments(kf, centre, radius):
-    """c = (λ_1 + λ_2)/2 and δ² = ((λ_1 - λ_2)/2)² from p_k, k = 0, 1, 2 (module step 4).
+@dataclass(frozen=True)
+class PairMoments:
+    """c = (λ_1 + λ_2)/2, δ² = ((λ_1 - λ_2)/2)², the last change of δ² under doubling, and
+    the number of trapezoidal nodes on the full circle at which they converged."""
 
-    Trapezoidal rule on |λ - centre| = radius (geometric convergence), M doubled until
-    c and δ² change by less than 10^-(digits - 10); E is real on the real axis, so the
-    nodes in the upper half-plane suffice.  Returns (c, δ², the last change of δ²).
+    centre: object
+    delta2: object
+    change: object
+    points: int
+
+
+def pair_moments(kf, centre, radius, tol=None):
+    """c and δ² of the two roots inside |λ - centre| = radius from p_k, k = 0, 1, 2
+    (module step 4).
+
+    Trapezoidal rule on the circle (geometric convergence), M doubled until c and δ²
+    change by less than ``tol`` (default 10^-(digits - 10)); E is real on the real axis
+    and ``centre`` is real, so the nodes in the upper half-plane suffice.  p_0 must be 2.
     """
     ctx, points, previous = mpmath.mp, 16, None
-    tol = ctx.mpf(10) ** (GUARD - ctx.dps)
+    tol = ctx.mpf(10) ** (GUARD - ctx.dps) if tol is None else tol
     while points <= _PAIR_MAX_POINTS:
         p = [ctx.mpf(0)] * 3
         for j in range(points // 2 + 1):
@@ -401,7 +413,7 @@ def _pair_moments(kf, centre, radius):
         if previous is not None and abs(c - previous[0]) + abs(delta2 - previous[1]) <= tol:
             if abs(p[0] - 2) > 1e-6:
                 raise CheckFailed(f"the pair circle holds {mpmath.nstr(p[0], 8)} roots, not 2")
-            return c, delta2, abs(delta2 - previous[1])
+            return PairMoments(c, delta2, abs(delta2 - previous[1]), points)
         previous, points = (c, delta2), 2 * points
     raise CheckFailed("the moments of E'/E about λ_1, λ_2 did not converge")
 
@@ -423,7 +435,7 @@ def _resolve_pair(sf, centre, radius, dps):
     The roots of (3.25) move like |λ_1 - λ_2|^-1 times a change of E or S_f*, so the
     work is at w = 2(dps + GUARD) digits, with S_f* read again at w digits: a gap down
     to 10^-dps |λ| keeps more than dps + GUARD correct digits.  c ± δ from
-    :func:`_pair_moments` is polished by Newton at w digits and rounded to dps + GUARD;
+    :func:`pair_moments` is polished by Newton at w digits and rounded to dps + GUARD;
     the error estimate is 2|E/E'| at w + GUARD digits (S_f* read at that precision), a
     bound on the distance to the root while it is below |δ|/2 (Kantorovich: the other
     root is then at least three times as far).  Real pair (δ² > 0): c - δ < c + δ;
@@ -434,7 +446,8 @@ def _resolve_pair(sf, centre, radius, dps):
     w = 2 * (dps + GUARD)
     with mpmath.workdps(w):
         kf = KFunction(gen.he(mpmath.mp, mpmath.mpmathify(sf)))
-        c, delta2, change = _pair_moments(kf, mpmath.mpf(centre), mpmath.mpf(radius))
+        m = pair_moments(kf, mpmath.mpf(centre), mpmath.mpf(radius))
+        c, delta2, change = m.centre, m.delta2, m.change
         delta = mpmath.sqrt(abs(delta2))
         if abs(delta2) <= change or 2 * delta <= mpmath.mpf(10) ** (-dps) * abs(c):
             raise CheckFailed(

@@ -18,8 +18,8 @@ import numpy as np
 
 from series import scenes
 
-from .fig9 import groups, pyplot, read_csv, save, write_csv
-from .figdata import figure_main
+from .fig9 import groups
+from .figdata import figure_main, pyplot, read_csv, save, write_csv
 
 SCENES = Path(__file__).with_name("scenes")
 CASES = ("case1", "case2", "case3a")

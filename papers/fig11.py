@@ -15,8 +15,8 @@ from pathlib import Path
 
 from series import scenes
 
-from .fig9 import groups, pyplot, read_csv, save, write_csv
-from .figdata import figure_main
+from .fig9 import groups
+from .figdata import figure_main, pyplot, read_csv, save, write_csv
 
 SCENES = Path(__file__).with_name("scenes")
 CASES = (("case3a", "table4"), ("case3b", None), ("case3c", None))

@@ -10,7 +10,6 @@ Runtime: --quick about 30 s (the three case values of S_f*); full about 2-3 min
 (16 values of S_f* in [2, 5], one underdamped avalanche each).
 """
 
-import csv
 import dataclasses
 from pathlib import Path
 
@@ -21,7 +20,7 @@ from series import scenes
 from series.avalanche import Avalanche
 from symbolic import generated as gen
 
-from .figdata import figure_main
+from .figdata import figure_main, pyplot, read_csv, save, write_csv
 
 SCENES = Path(__file__).with_name("scenes")
 CASES = ("case1", "case2", "case3a")
@@ -47,18 +46,6 @@ def _data_row(case):
             "t_a": float(p["avalanche_duration"].value / T.value)}
 
 
-def write_csv(path, rows):
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-
-
-def read_csv(path):
-    with open(path, newline="", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
-
-
 def compute(out, quick):
     data = [_data_row(c) for c in CASES]
     grid = ([mpmath.mpf(d["S_f"]) for d in data] if quick
@@ -74,22 +61,6 @@ def groups(rows, key, columns):
         sel = [r for r in rows if r[key] == label]
         out[label] = {c: np.array([float(r[c]) for r in sel]) for c in columns}
     return out
-
-
-def pyplot():
-    """matplotlib.pyplot on the Agg backend (no display)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def save(fig, out, stem):
-    """Write ``stem``.png and ``stem``.pdf and close the figure."""
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(out / f"{stem}.{ext}")
-    pyplot().close(fig)
 
 
 def plot(out):

@@ -107,8 +107,10 @@ def linspace(a, b, n):
 
 
 # --- CSV ----------------------------------------------------------------------------
-def write_csv(path, rows, columns):
-    """Write dict rows with exactly ``columns`` (None -> empty cell)."""
+def write_csv(path, rows, columns=None):
+    """Write dict rows with exactly ``columns`` (default: the first row's keys; None ->
+    empty cell)."""
+    columns = list(rows[0]) if columns is None else columns
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.DictWriter(fh, fieldnames=list(columns))
         w.writeheader()

@@ -25,7 +25,6 @@ from eigen.critical import find_critical
 from eigen.errors import CheckFailed, InputError
 from eigen.float64 import FLOAT64
 from eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
-from symbolic import generated as gen
 
 from . import onset as onset_search
 from .bypass import Series
@@ -33,7 +32,7 @@ from .detrainment import DetrainmentStart, integrate
 from .detrainment import state_at as detrainment_state
 from .entrainment import Entrainment
 from .estimate import Estimate, exact
-from .pair import build_pair, digits_lost
+from .pair import build_pair
 from .projection import project
 from .shape import shape_factors, shape_from_sums
 from .state import State
@@ -197,22 +196,9 @@ class Avalanche:
         return self._projections[id(rs)].first(n - 2 if rs.pair else n)
 
     def _pair(self, dps):
-        """The confluent pair at ``dps`` digits.  Cancellation in δ² (see
-        :func:`series.pair.digits_lost`) is detected and the pair is rebuilt with that many
-        more digits (h_e* recomputed from S_f* to match), so that β and t_d* ~ π/β keep the
-        working precision (once: at S_f* = S_c to the working precision δ² stays noise,
-        which the bounded-time sums do not feel)."""
         if dps not in self._pairs:
             rs = self.rootset(MODES_START, dps)
-            pair = build_pair(rs.pair, rs.h, dps - GUARD)
-            lost = digits_lost(pair)
-            if lost > GUARD // 2 and self.ctx.isfinite(lost):
-                self._mark("pair-precision-raised")
-                wp = dps + math.ceil(lost)
-                with self.ctx.workdps(wp + GUARD):
-                    h = gen.he(self.ctx, self.sf)
-                pair = build_pair(rs.pair, h, wp)
-            self._pairs[dps] = pair
+            self._pairs[dps] = build_pair(rs.pair, self.sf, dps - GUARD)
         return self._pairs[dps]
 
     def _series_of(self, n, dps=None):
@@ -246,10 +232,22 @@ class Avalanche:
         the Laplace-domain inversion (:class:`series.transform.Transform`, mpmath path)."""
         if self.path == "float64":
             return self.series(tau, tol, dps, best_effort)
-        try:
-            return self.series(tau, tol, dps, max_modes=MODES_MAX_MPMATH)
-        except CheckFailed:
-            return self._transform(dps)
+        if not self._largest_set_fails(tau, tol):
+            try:
+                return self.series(tau, tol, dps, max_modes=MODES_MAX_MPMATH)
+            except CheckFailed:
+                pass
+        return self._transform(dps)
+
+    def _largest_set_fails(self, tau, tol):
+        """True when a MODES_MAX_MPMATH-mode set computed already (at any precision: the
+        tails hardly depend on it) has a tail above ``tol`` at ``tau``, so no smaller
+        series can serve and no new root sets are worth finding."""
+        for n, d in self._rootsets:
+            if n >= MODES_MAX_MPMATH:
+                s = self._series_of(n, d)
+                return any(s.tail(kind, tau) > tol for kind in ("S", "q", "gamma"))
+        return False
 
     def _transform(self, dps=None):
         self._mark("laplace-inversion")
@@ -287,8 +285,10 @@ class Avalanche:
             tau = onset_search.refine(s, tuple(ctx.mpf(b) for b in bracket), self.dps)
         return onset_search.Onset(tau, points, _modes_used(s))
 
-    def _onset_series(self):
-        """The series sampled at t_d*: converged (exact mode) or two-term (paper mode)."""
+    @cached_property
+    def _onset_evaluator(self):
+        """What S_d*, q_d*, φ, ψ and u_d* are sampled from at t_d*: the converged series or
+        the Laplace inversion (exact mode), the two-term series (paper mode)."""
         if self.mode == "paper":
             from .paper import PAPER_MODES
             return Series(self.modes(PAPER_MODES), truncated=True)
@@ -298,7 +298,7 @@ class Avalanche:
     def _at_onset(self, kind):
         if self.onset is None or self.onset.tau is None:
             return None
-        s, tau = self._onset_series(), self.onset.tau
+        s, tau = self._onset_evaluator, self.onset.tau
         with self._wp():
             est = s.estimate(kind, tau.value)
             rate = abs(s.value(kind, tau.value, derivative=1))
@@ -321,13 +321,13 @@ class Avalanche:
         """φ, ψ (3.35) of u_d*, with errors from a shifted onset and more modes."""
         if self.td is None:
             return None
-        s, tau = self._onset_series(), self.onset.tau
+        s, tau = self._onset_evaluator, self.onset.tau
         if isinstance(s, Transform):
             return self._transform_shape(s, tau)
         with self._wp():
             base = shape_factors(s, tau.value)
             more = shape_factors(self._more_modes(s), tau.value)
-            step = max(tau.error, abs(tau.value) * self.ctx.mpf(10) ** (-self.dps // 2))
+            step = self._onset_shift(tau)
             shifted = shape_factors(s, tau.value + step)
             coeff = 4 * self._amplitude_error(s, tau.value)
             errs = [abs(getattr(more, k) - getattr(base, k))
@@ -337,11 +337,15 @@ class Avalanche:
                     for k in ("phi", "psi")]
         return Estimate(base.phi, errs[0]), Estimate(base.psi, errs[1])
 
+    def _onset_shift(self, tau):
+        """The shift of t_d* whose effect, scaled by τ_d's error, bounds that error's effect."""
+        return max(tau.error, abs(tau.value) * self.ctx.mpf(10) ** (-self.dps // 2))
+
     def _transform_shape(self, transform, tau):
         """φ, ψ from the Laplace-domain sums, plus the effect of the onset's error."""
         with self._wp():
             base = shape_from_sums(self.ctx, transform.h, *transform.sums(tau.value))
-            step = max(tau.error, abs(tau.value) * self.ctx.mpf(10) ** (-self.dps // 2))
+            step = self._onset_shift(tau)
             shifted = shape_from_sums(self.ctx, transform.h, *transform.sums(tau.value + step))
             return tuple(Estimate(b.value, b.error + abs(m.value - b.value) * tau.error / step)
                          for b, m in zip((base.phi, base.psi), (shifted.phi, shifted.psi)))
@@ -473,7 +477,7 @@ class Avalanche:
         traj = self.detrainment[0]
         S, h, ub = detrainment_state(traj, t, self.ctx)
         err = self.ta.error
-        s = self._onset_series()
+        s = self._onset_evaluator
         u_top = s.profile(0, self.onset.tau.value) / (self.qd.value / self.he.value)
         zero = exact(self.ctx.mpf(0), self.ctx, self.dps)
         return State(t=t, stage="detrainment", S=Estimate(S, err), q=Estimate(h * ub, err),

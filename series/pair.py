@@ -20,12 +20,11 @@ from dataclasses import dataclass
 
 import mpmath
 
-from eigen.errors import CheckFailed
+from eigen.kfunc import KFunction
+from eigen.roots import pair_moments
 from symbolic import generated as gen
 
 GUARD = 10
-_POINTS = 32
-_MAX_POINTS = 4096
 
 
 @dataclass(frozen=True)
@@ -75,54 +74,56 @@ class PairContour:
         return ctx.re(ctx.exp(-c * T) * (m0 * shape_c - m1 * shape_s))
 
 
-def _trapezoid(kf_h, centre, radius, points):
-    """Nodes, E'/E-moments p_0..p_2 about ``centre`` and weights (λ - centre)/(M E)."""
-    ctx = mpmath.mp
-    nodes, weights, p = [], [], [0, 0, 0]
+def _nodes(h, centre, radius, points):
+    """Trapezoidal nodes on |λ - centre| = radius and weights (λ - centre)/(M E(λ))."""
+    ctx, nodes, weights = mpmath.mp, [], []
     for j in range(points):
         lam = centre + radius * ctx.expjpi(ctx.mpf(2 * j + 1) / points)
-        E = gen.E(ctx, lam, kf_h)
-        ratio = gen.dE(ctx, lam, kf_h) / E * (lam - centre) / points
-        for k in range(3):
-            p[k] += ratio * (lam - centre) ** k
         nodes.append(lam)
-        weights.append((lam - centre) / (points * E))
-    return nodes, weights, p
+        weights.append((lam - centre) / (points * gen.E(ctx, lam, h)))
+    return tuple(nodes), tuple(weights)
 
 
-def build_pair(region, h, dps):
-    """The converged :class:`PairContour` for ``region`` at ``dps`` digits."""
-    tol = mpmath.mpf(10) ** (-(dps + GUARD // 2))
-    radius = mpmath.mpf(region.radius)
-    with mpmath.workdps(dps + GUARD):
-        centre, points, previous = mpmath.mpf(region.centre), _POINTS, None
-        for _ in range(2):  # second pass re-centred on the computed midpoint
-            while True:
-                nodes, weights, p = _trapezoid(h, centre, radius, points)
-                if previous is not None and all(abs(a - b) < tol for a, b in zip(p, previous)):
-                    break
-                previous, points = p, 2 * points
-                if points > _MAX_POINTS:
-                    raise CheckFailed("pair contour did not converge; raise dps")
-            if abs(p[0] - 2) > mpmath.mpf(10) ** -6:
-                raise CheckFailed(f"pair disc holds {mpmath.nstr(p[0], 8)} roots, not 2")
-            shift = mpmath.re(p[1]) / 2
-            delta2 = mpmath.re(p[2]) / 2 - shift**2
-            centre, previous = centre + shift, None
-        return PairContour(h=h, centre=centre, delta2=delta2, nodes=tuple(nodes),
-                           weights=tuple(weights))
+def _numerator_points(centre, radius, digits):
+    """Nodes for ``digits`` digits in the numerator sums: the residue numerators have a
+    pole at λ = 0 (the factor 1/λ of C_numerator), so the trapezoidal rule on the circle
+    converges like (centre/radius)^-M, slower than the moments of E'/E."""
+    need = digits * mpmath.log(10) / mpmath.log(centre / radius)
+    return 2 ** int(mpmath.ceil(mpmath.log(need, 2)))
 
 
-def digits_lost(pair):
-    """Digits of δ² lost to cancellation: the trapezoidal sums work on the scale radius²
-    of the disc, so near S_c (δ² ≈ -a²(S_f* - S_c)) about log10(radius²/|δ²|) of the
-    working digits are gone from δ², and β = |δ²|^{1/2} (hence t_d* ~ π/β) keeps only the
-    rest.  Infinite for δ² = 0."""
-    ctx = pair.ctx
-    radius2 = abs(pair.nodes[0] - pair.centre) ** 2
-    if pair.delta2 == 0:
-        return ctx.inf
-    return max(0, ctx.log10(radius2 / abs(pair.delta2)))
+def _lost(moments, radius):
+    """Digits of δ² lost to cancellation: the moments are sums on the scale radius² of
+    the disc, so near S_c (δ² ≈ -a²(S_f* - S_c)) about log10(radius²/|δ²|) working
+    digits are gone from δ², and β = |δ²|^{1/2} (hence t_d* ~ π/β) keeps only the rest."""
+    if moments.delta2 == 0:
+        return mpmath.inf
+    return max(0, mpmath.log10(radius**2 / abs(moments.delta2)))
+
+
+def build_pair(region, sf, dps):
+    """The converged :class:`PairContour` for ``region`` at ``dps`` digits.
+
+    c and δ² come from :func:`eigen.roots.pair_moments`.  When δ² has lost more than
+    GUARD/2 digits to cancellation (:func:`_lost`) they are computed again with that many
+    more digits (h_e* recomputed from S_f* to match), so that β and t_d* ~ π/β keep the
+    working precision; once only: at S_f* = S_c to the working precision δ² stays noise,
+    which the bounded-time sums do not feel.
+    """
+    centre, radius = mpmath.mpf(region.centre), mpmath.mpf(region.radius)
+    wp = dps
+    for _ in range(2):
+        with mpmath.workdps(wp + GUARD):
+            h = gen.he(mpmath.mp, sf)
+            moments = pair_moments(KFunction(h), centre, radius,
+                                   tol=mpmath.mpf(10) ** (-(wp + GUARD // 2)))
+            lost = _lost(moments, radius)
+            if wp > dps or not GUARD // 2 < lost < mpmath.inf:
+                points = max(moments.points, _numerator_points(centre, radius, wp + GUARD))
+                nodes, weights = _nodes(h, centre, radius, points)
+                return PairContour(h=h, centre=moments.centre, delta2=moments.delta2,
+                                   nodes=nodes, weights=weights)
+        wp = dps + int(mpmath.ceil(lost))
 
 
 def numerator(kind, pair, derivative=0):
