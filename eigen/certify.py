@@ -27,7 +27,7 @@ import flint
 import mpmath
 from flint import acb, arb
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .errors import CheckFailed
 

@@ -66,7 +66,7 @@ from dataclasses import dataclass
 import mpmath
 import numpy as np
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .critical import find_critical
 from .errors import CheckFailed, InputError

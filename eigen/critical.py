@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import mpmath
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .errors import CheckFailed
 from .validate import check_dps

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import mpmath
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 
 @dataclass

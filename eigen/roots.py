@@ -35,7 +35,7 @@ import numpy as np
 import scipy.optimize as so
 import scipy.special as sc
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import mpmath
 
-from series.projection import project
+from slump.series.projection import project
 
 from .certify import certify_roots
 from .continuation import track

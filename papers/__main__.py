@@ -1,4 +1,4 @@
-"""Regenerate every table and figure: ``python -m papers [--out DIR] [--quick]``.
+"""Regenerate every table and figure: ``python -m slump.papers [--out DIR] [--quick]``.
 
 Each module of MODULES that is present is run as ``main(["--out", DIR])``, with
 ``--quick`` added for the modules whose command line accepts it (a module may say so
@@ -43,9 +43,9 @@ def run(name, out, quick):
     """Run one module; return (status, seconds) with status "ok", "missing" or "FAILED"."""
     start = time.perf_counter()
     try:
-        module = importlib.import_module(f"papers.{name}")
+        module = importlib.import_module(f"slump.papers.{name}")
     except ModuleNotFoundError as exc:
-        if exc.name != f"papers.{name}":
+        if exc.name != f"slump.papers.{name}":
             raise
         return "missing", 0.0
     extra = ["--quick"] if quick and accepts_quick(module) else []

@@ -15,7 +15,7 @@ Writes ``DIR/bench_continuation.csv`` with one row per measurement:
 * ``critical``: S_c and λ_c at D and 2D digits for D = 50, 200, 1000, the number
   of agreeing digits and the seconds of each solve.
 
-Command:  ``python -m papers.bench_continuation --out DIR [--quick]``
+Command:  ``python -m slump.papers.bench_continuation --out DIR [--quick]``
 Runtime: about 1 min (``--quick``: M = 9, D ≤ 200 for ``critical``, about 25 s) on one
 core.  Timings are wall-clock and machine dependent; evaluation counts are not.
 """
@@ -27,9 +27,9 @@ from pathlib import Path
 
 import mpmath
 
-from eigen import critical
-from eigen.continuation import track
-from eigen.roots import find_roots
+from slump.eigen import critical
+from slump.eigen.continuation import track
+from slump.eigen.roots import find_roots
 
 FIELDS = ("kind", "dps", "n", "points", "seconds_continuation", "seconds_cold",
           "evaluations_continuation", "evaluations_cold",

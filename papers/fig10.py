@@ -6,7 +6,7 @@ curve data are shipped, so only the model lines are drawn); (d-f) dimensional θ
 dθ/dt and orbit for the two events of Fischer et al. (2008) with θ_f = 25.64 and
 24.70 deg (case 1 parameters otherwise).  Computation writes fig10.csv; plotting reads it.
 
-Command: ``python -m papers.fig10 --out DIR [--quick]``.
+Command: ``python -m slump.papers.fig10 --out DIR [--quick]``.
 Runtime: --quick about 20 s (9 samples per stage); full about 1-2 min (41 per stage).
 """
 
@@ -16,7 +16,7 @@ from pathlib import Path
 import mpmath
 import numpy as np
 
-from series import scenes
+from slump.series import scenes
 
 from .fig9 import groups
 from .figdata import figure_main, pyplot, read_csv, save, write_csv

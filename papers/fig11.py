@@ -6,14 +6,14 @@ profiles normalised, u/u_surface vs y/h_e, which collapse onto one Bagnold curve
 scaling (2.29) test of §5.2).  No DEM points are shipped; only the model is drawn.
 Computation writes fig11.csv; plotting reads it.
 
-Command: ``python -m papers.fig11 --out DIR [--quick]``.
+Command: ``python -m slump.papers.fig11 --out DIR [--quick]``.
 Runtime: under a second (closed forms only).
 """
 
 import dataclasses
 from pathlib import Path
 
-from series import scenes
+from slump.series import scenes
 
 from .fig9 import groups
 from .figdata import figure_main, pyplot, read_csv, save, write_csv

@@ -8,7 +8,7 @@ T_END, with the locus γ* = 0 of the detrainment onsets (S_d*, q_d*), (t_d*, q_d
 short-dashed; (e,f) the complete solutions, entrainment (blue), bypass (green) and
 detrainment (magenta) to arrest.
 
-Command: ``python -m papers.fig3 --out DIR [--quick]``; writes fig3.csv, fig3.png, fig3.pdf.
+Command: ``python -m slump.papers.fig3 --out DIR [--quick]``; writes fig3.csv, fig3.png, fig3.pdf.
 Runtime: about 13-15 s (``--quick``: about 5 s) on one core.
 
 fig3.csv columns:
@@ -21,8 +21,8 @@ fig3.csv columns:
 
 import mpmath
 
-from series.avalanche import critical_point
-from symbolic import generated as gen
+from slump.series.avalanche import critical_point
+from slump.symbolic import generated as gen
 
 from .figdata import (
     COLOURS,

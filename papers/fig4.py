@@ -8,7 +8,7 @@ avalanche S_f* = 3; (d) close-up of the detrainment profiles of (c).  Depth y* i
 measured down from the free surface; h_e* (3.7) and u_e* = (2/3) h_e*^{3/2} (§4) are the
 maximum thickness and surface velocity.
 
-Command: ``python -m papers.fig4 --out DIR [--quick]``; writes fig4.csv, fig4.png, fig4.pdf.
+Command: ``python -m slump.papers.fig4 --out DIR [--quick]``; writes fig4.csv, fig4.png, fig4.pdf.
 Runtime: about 3-4 s (``--quick``: about 2 s) on one core.
 
 fig4.csv columns:
@@ -23,7 +23,7 @@ fig4.csv columns:
 
 import mpmath
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .figdata import (
     COLOURS,

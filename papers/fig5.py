@@ -7,7 +7,7 @@ detrainment to arrest at t_a*, then rest at S_a*.  Short blue dashes: the respon
 a channel of frozen inclination S* = S_f* (Capart 2023), h* = (3(S_f*-1)t*/2)^{2/3},
 γ* = h*^{1/2}, ũ* = (S_f*-1) t*, from (3.2) and (3.4) with S* held at S_f*.
 
-Command: ``python -m papers.fig5 --out DIR [--quick]``; writes fig5.csv, fig5.png, fig5.pdf.
+Command: ``python -m slump.papers.fig5 --out DIR [--quick]``; writes fig5.csv, fig5.png, fig5.pdf.
 Runtime: about 3 s (``--quick``: about 1 s) on one core.
 
 fig5.csv columns:

@@ -10,7 +10,7 @@ goes to within 1e-4 of S_c (where the series sums the pair λ_1,2 in confluent f
 1e-5 the library's dps = 15 detrainment integrator overflows, see the report); --quick
 stays more than 1e-3 away.  S_f* = 3 is always sampled.
 
-Command: ``python -m papers.fig6 --out DIR [--quick]``; writes fig6.csv, fig6.png, fig6.pdf.
+Command: ``python -m slump.papers.fig6 --out DIR [--quick]``; writes fig6.csv, fig6.png, fig6.pdf.
 Runtime: about 15 s (``--quick``: about 4-5 s) on one core.
 
 fig6.csv columns:
@@ -23,8 +23,8 @@ fig6.csv columns:
 
 import mpmath
 
-from series.avalanche import critical_point
-from symbolic import generated as gen
+from slump.series.avalanche import critical_point
+from slump.symbolic import generated as gen
 
 from .figdata import column, figure_main, pyplot, read_csv, save, solution, write_csv
 

@@ -5,7 +5,7 @@ form, see symbolic.scaling); (b) Θ_a = S_a*(S_f*)/S_f* (5.8); (c) t_e* and t_a*
 with the printed durations divided by T (2.30).  Computation writes fig9.csv (model) and
 fig9_data.csv (paper points); plotting reads them only.
 
-Command: ``python -m papers.fig9 --out DIR [--quick]``.
+Command: ``python -m slump.papers.fig9 --out DIR [--quick]``.
 Runtime: --quick about 30 s (the three case values of S_f*); full about 2-3 min
 (16 values of S_f* in [2, 5], one underdamped avalanche each).
 """
@@ -16,9 +16,9 @@ from pathlib import Path
 import mpmath
 import numpy as np
 
-from series import scenes
-from series.avalanche import Avalanche
-from symbolic import generated as gen
+from slump.series import scenes
+from slump.series.avalanche import Avalanche
+from slump.symbolic import generated as gen
 
 from .figdata import figure_main, pyplot, read_csv, save, write_csv
 

@@ -8,7 +8,7 @@ largest closure - direct differences of q* and h* over t_d* < t < t_d* + 0.8 (t_
 with the direct error bars; t_d* - t_d*(direct) is in the CSV as a check (it must vanish within
 the error bar, bypass being exact).
 
-Command:  python -m papers.fig_closure_error --out DIR [--quick]
+Command:  python -m slump.papers.fig_closure_error --out DIR [--quick]
 Runtime:  about 1.5 minutes on 2 cores (``--quick``: 4 values of S_f*, about 35 s).
 Computation writes ``DIR/closure_error.csv``; plotting only reads it (``DIR/closure_error.png``).
 """
@@ -22,11 +22,11 @@ import matplotlib
 import mpmath
 import numpy as np
 
-from series.avalanche import Avalanche
-from series.direct.compare import against_semianalytic
-from series.direct.reference import sample_levels
-from series.direct.solver import Resolution
-from series.direct.summary import ladder, milestones, solve_levels
+from slump.series.avalanche import Avalanche
+from slump.series.direct.compare import against_semianalytic
+from slump.series.direct.reference import sample_levels
+from slump.series.direct.solver import Resolution
+from slump.series.direct.summary import ladder, milestones, solve_levels
 
 SF_FULL = (1.52, 1.55, 1.6, 1.8, 2.2, 3.0, 3.8, 4.6, 6.0, 8.0, 10.0)
 SF_QUICK = (1.6, 2.2, 4.6, 10.0)

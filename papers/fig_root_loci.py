@@ -6,7 +6,7 @@ root (λ_c, S_c) and leave as the conjugate pair α ± iβ.  Panel (a): loci of 
 λ_2 in the complex plane; (b) Re λ_n and (c) Im λ_n against S_f*, n = 1, 2, 3;
 the collision (from :func:`eigen.critical.find_critical`) is marked.
 
-Command:  ``python -m papers.fig_root_loci --out DIR [--quick]``
+Command:  ``python -m slump.papers.fig_root_loci --out DIR [--quick]``
 Writes ``DIR/root_loci.csv`` (computation, by :func:`eigen.continuation.track`)
 and ``DIR/root_loci.png`` (plotting reads only the CSV).
 Runtime: about 10 s (``--quick``: about 3 s) on one core.
@@ -18,8 +18,8 @@ from pathlib import Path
 
 import mpmath
 
-from eigen.continuation import track
-from eigen.critical import find_critical
+from slump.eigen.continuation import track
+from slump.eigen.critical import find_critical
 
 DPS = 15
 

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import mpmath
 
-from series.avalanche import Avalanche
-from series.detrainment import state_at as detrainment_state
-from symbolic import generated as gen
+from slump.series.avalanche import Avalanche
+from slump.series.detrainment import state_at as detrainment_state
+from slump.symbolic import generated as gen
 
 #: the paper's five failure slopes (Tables 1-2, Fig. 3).
 SF_PAPER = ("1.4", "2.2", "3.0", "3.8", "4.6")

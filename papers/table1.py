@@ -1,6 +1,6 @@
 """Table 1 of the paper: the first roots λ_n and coefficients C_n of the bypass series.
 
-Command: ``python -m papers.table1 [--out DIR] [--dps D]`` (default ``out/``, 20 digits);
+Command: ``python -m slump.papers.table1 [--out DIR] [--dps D]`` (default ``out/``, 20 digits);
 runtime about 5 s.  Writes ``table1.csv`` and ``table1.md`` with our value, our value
 rounded as printed, the printed value and the difference.  Roots and coefficients have
 no shortcut to reproduce, so there is a single (exact) mode.
@@ -8,8 +8,8 @@ no shortcut to reproduce, so there is a single (exact) mode.
 
 import mpmath
 
-from eigen import find_roots
-from series.projection import project
+from slump.eigen import find_roots
+from slump.series.projection import project
 
 from .compare import entry, table_main
 from .printed import SF, TABLE1

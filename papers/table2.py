@@ -1,11 +1,11 @@
 """Table 2 of the paper: solution properties t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a*.
 
-Command: ``python -m papers.table2 [--out DIR] [--dps D]`` (default ``out/``, 15 digits);
+Command: ``python -m slump.papers.table2 [--out DIR] [--dps D]`` (default ``out/``, 15 digits);
 runtime about 2 minutes.  Each row is computed in both modes: ``exact`` (first zero of
 the full series, converged modes) and ``paper`` (the shortcuts of :mod:`series.paper`).
 """
 
-from series.avalanche import Avalanche
+from slump.series.avalanche import Avalanche
 
 from .compare import entry, table_main
 from .printed import SF, TABLE2, TABLE2_COLUMNS

@@ -5,7 +5,7 @@ from the inputs of the same table (L, D, θ_c, Θ_e, mean θ_f; χ = 1, g = 9.81
 the (5.7) group (dθ/dt)_e (t_e - t_f)/(θ_f - θ_c) for the printed data against the
 corrected right-hand side -t̂_e (S_f* - 1)/S_f* and the one printed in (5.7).
 
-Command: ``python -m papers.table3 --out DIR`` (writes table3.csv and table3.md).
+Command: ``python -m slump.papers.table3 --out DIR`` (writes table3.csv and table3.md).
 Runtime: about 30 s (three underdamped avalanches at 15 digits; less when cached).
 """
 
@@ -15,8 +15,8 @@ from pathlib import Path
 
 import mpmath
 
-from series import scenes
-from symbolic import generated as gen
+from slump.series import scenes
+from slump.symbolic import generated as gen
 
 SCENES = Path(__file__).with_name("scenes")
 CASES = ("case1", "case2", "case3a")

@@ -5,13 +5,13 @@ scaled with U·H (2.29), (2.31); the paper matched θ_f to the simulated q_e, so
 tests the scales and the inversion of (2.37).  Also lists the peak thickness h_e (mm) and
 surface velocity (mm/s) of Fig. 11 (no printed values).
 
-Command: ``python -m papers.table4 --out DIR`` (writes table4.csv and table4.md).
+Command: ``python -m slump.papers.table4 --out DIR`` (writes table4.csv and table4.md).
 Runtime: under a second (closed forms only: no root finding, no integration).
 """
 
 from pathlib import Path
 
-from series import scenes
+from slump.series import scenes
 
 from .table3 import rows_for, table_main
 

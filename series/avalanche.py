@@ -20,11 +20,11 @@ from functools import cached_property, lru_cache
 
 import mpmath
 
-from eigen import find_roots
-from eigen.critical import find_critical
-from eigen.errors import CheckFailed, InputError
-from eigen.float64 import FLOAT64
-from eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
+from slump.eigen import find_roots
+from slump.eigen.critical import find_critical
+from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.float64 import FLOAT64
+from slump.eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
 
 from . import onset as onset_search
 from .bypass import Series

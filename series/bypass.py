@@ -9,7 +9,7 @@ also measured on the last two computed modes and the slower of the two is used.
 from dataclasses import dataclass
 from functools import lru_cache
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from . import pair as confluent
 from .estimate import Estimate

@@ -19,9 +19,9 @@ from dataclasses import dataclass, replace
 import mpmath
 from scipy.integrate import solve_ivp
 
-from eigen.errors import CheckFailed
-from eigen.float64 import FLOAT64
-from symbolic import generated as gen
+from slump.eigen.errors import CheckFailed
+from slump.eigen.float64 import FLOAT64
+from slump.symbolic import generated as gen
 
 from .estimate import Estimate
 from .ode import integrate as integrate_ode

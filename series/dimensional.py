@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import mpmath
 
-from eigen.errors import InputError
-from symbolic import generated as gen
+from slump.eigen.errors import InputError
+from slump.symbolic import generated as gen
 
 from .estimate import Estimate
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import mpmath
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .estimate import Estimate, exact, rounding
 from .state import State

@@ -17,8 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import savgol_filter
 
-from eigen.errors import InputError
-from symbolic import generated as gen
+from slump.eigen.errors import InputError
+from slump.symbolic import generated as gen
 
 from .dimensional import Quantity
 from .scenes import NUMPY_CTX, Table

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import mpmath
 
-from eigen.errors import CheckFailed
+from slump.eigen.errors import CheckFailed
 
 _SEQUENCE = (2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32)
 #: step-size factor after a step that converged in column k (deeper columns at high

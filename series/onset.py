@@ -17,7 +17,7 @@ derivative bounds from τ_1 on.  Where the certified step would shrink
 
 from dataclasses import dataclass
 
-from eigen.errors import CheckFailed
+from slump.eigen.errors import CheckFailed
 
 from .bypass import pair_numerator
 from .estimate import Estimate

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 
 import mpmath
 
-from eigen.kfunc import KFunction
-from eigen.roots import pair_moments
-from symbolic import generated as gen
+from slump.eigen.kfunc import KFunction
+from slump.eigen.roots import pair_moments
+from slump.symbolic import generated as gen
 
 GUARD = 10
 

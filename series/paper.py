@@ -10,7 +10,7 @@ same two terms (3.29) — not the N = 8 of (3.23) — reproduces the printed S_d
 3.291 with N = 2).
 """
 
-from eigen.errors import CheckFailed
+from slump.eigen.errors import CheckFailed
 
 from . import onset as onset_search
 from .bypass import Series

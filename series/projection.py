@@ -18,8 +18,8 @@ from dataclasses import dataclass, replace
 
 import mpmath
 
-from eigen.roots import CHECK_DPS
-from symbolic import generated as gen
+from slump.eigen.roots import CHECK_DPS
+from slump.symbolic import generated as gen
 
 GUARD = 10
 

@@ -36,8 +36,8 @@ import mpmath
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-from eigen.errors import CheckFailed, InputError
-from symbolic import generated as gen
+from slump.eigen.errors import CheckFailed, InputError
+from slump.symbolic import generated as gen
 
 from . import dimensional as dim
 from .avalanche import Avalanche

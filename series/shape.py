@@ -6,7 +6,7 @@ closed-form Gram entries derived in :mod:`symbolic.bypass` (no quadrature).
 
 from dataclasses import dataclass
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 from .estimate import Estimate
 

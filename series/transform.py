@@ -30,8 +30,8 @@ from functools import lru_cache
 
 import mpmath
 
-from eigen.errors import CheckFailed
-from symbolic import generated as gen
+from slump.eigen.errors import CheckFailed
+from slump.symbolic import generated as gen
 
 from .estimate import Estimate
 

@@ -11,10 +11,10 @@ avalanche takes 7 s); the ``slow`` test repeats the grid for the other Table 2 r
 import mpmath
 import pytest
 
-from eigen import find_roots
-from papers.bench.baseline import quadrature_C
-from series.avalanche import FLOAT64_RTOL, Avalanche, solve
-from series.projection import project
+from slump.eigen import find_roots
+from slump.papers.bench.baseline import quadrature_C
+from slump.series.avalanche import FLOAT64_RTOL, Avalanche, solve
+from slump.series.projection import project
 
 SF = "3.0"
 REF_DPS = 40

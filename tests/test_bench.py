@@ -12,10 +12,10 @@ import importlib
 import mpmath
 import pytest
 
-import papers.bench as bench
-from papers.bench import common, startup
-from series.cli import main
-from symbolic import generated as gen
+import slump.papers.bench as bench
+from slump.papers.bench import common, startup
+from slump.series.cli import main
+from slump.symbolic import generated as gen
 
 
 @pytest.fixture(scope="module")

@@ -12,9 +12,9 @@ import functools
 import mpmath
 import pytest
 
-from eigen import find_roots
-from eigen.errors import CheckFailed
-from series.avalanche import Avalanche
+from slump.eigen import find_roots
+from slump.eigen.errors import CheckFailed
+from slump.series.avalanche import Avalanche
 
 QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 LIMIT = (15 * mpmath.sqrt(mpmath.pi) / 64) ** (mpmath.mpf(2) / 3)

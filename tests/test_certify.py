@@ -9,12 +9,12 @@ import mpmath
 import pytest
 from flint import acb, arb
 
-from eigen.certify import ARB, certify_critical, certify_root, certify_roots
-from eigen.continuation import track
-from eigen.critical import find_critical
-from eigen.errors import CheckFailed
-from eigen.roots import find_roots
-from symbolic import generated as gen
+from slump.eigen.certify import ARB, certify_critical, certify_root, certify_roots
+from slump.eigen.continuation import track
+from slump.eigen.critical import find_critical
+from slump.eigen.errors import CheckFailed
+from slump.eigen.roots import find_roots
+from slump.symbolic import generated as gen
 
 
 def test_arb_context_matches_mpmath():

@@ -13,16 +13,16 @@ import sys
 import mpmath
 import pytest
 
-from eigen import find_roots
-from series.projection import project
+from slump.eigen import find_roots
+from slump.series.projection import project
 
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 STAGES = {"entrainment", "bypass", "detrainment", "rest"}
 
 
 def slump(*args, timeout=240):
-    """Run ``python -m series.cli ARGS`` from a neutral directory; return the result."""
-    return subprocess.run([sys.executable, "-m", "series.cli", *args], capture_output=True,
+    """Run ``python -m slump.series.cli ARGS`` from a neutral directory; return the result."""
+    return subprocess.run([sys.executable, "-m", "slump", *args], capture_output=True,
                           text=True, timeout=timeout, cwd="/")
 
 

@@ -16,8 +16,8 @@ import mpmath
 import pytest
 import sympy as sp
 
-from symbolic import codegen
-from symbolic import generated as gen
+from slump.symbolic import codegen
+from slump.symbolic import generated as gen
 
 TEXT = codegen.TARGET.read_text(encoding="utf-8")
 
@@ -37,7 +37,7 @@ def _code_only(text):
 
 def test_render_matches_file():
     """Regenerating gives the committed file byte for byte (source: codegen.render();
-    tolerance: exact string equality).  Fix: run ``python -m symbolic.codegen``."""
+    tolerance: exact string equality).  Fix: run ``python -m slump.symbolic.codegen``."""
     rendered = codegen.render()
     if rendered != TEXT:
         a, b = rendered.splitlines(), TEXT.splitlines()
@@ -49,7 +49,7 @@ def test_render_matches_file():
 def test_banner_says_generated():
     """The file states it is generated and must not be edited (STYLE.md); exact substrings."""
     head = TEXT[:600]
-    assert "python -m symbolic.codegen" in head and "do not edit" in head
+    assert "python -m slump.symbolic.codegen" in head and "do not edit" in head
 
 
 def test_every_function_generated():

@@ -9,10 +9,10 @@ method: bracketing + argument-principle moments), the Puiseux expansion of
 import mpmath
 import pytest
 
-from eigen.continuation import track
-from eigen.critical import find_critical, puiseux_pair
-from eigen.errors import InputError
-from eigen.roots import find_roots
+from slump.eigen.continuation import track
+from slump.eigen.critical import find_critical, puiseux_pair
+from slump.eigen.errors import InputError
+from slump.eigen.roots import find_roots
 
 
 def _is_conjugate(a, b):

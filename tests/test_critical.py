@@ -10,9 +10,9 @@ iterations on the printed Bessel form (3.25), not the entire form E).
 import mpmath
 import pytest
 
-from eigen.critical import find_critical, puiseux_pair
-from eigen.errors import InputError
-from symbolic import generated as gen
+from slump.eigen.critical import find_critical, puiseux_pair
+from slump.eigen.errors import InputError
+from slump.symbolic import generated as gen
 
 SF_CRIT_100 = "1.497600574614936714507032936349729867918593324975436930826"
 LAMBDA_CRIT_100 = "1.983766836829031869894884169522184027949280017368495218474"

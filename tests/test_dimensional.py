@@ -11,10 +11,10 @@ import math
 import mpmath
 import pytest
 
-from eigen.errors import InputError
-from series import dimensional as dim
-from series.estimate import Estimate
-from symbolic import scaling
+from slump.eigen.errors import InputError
+from slump.series import dimensional as dim
+from slump.series.estimate import Estimate
+from slump.symbolic import scaling
 
 DRUM = dim.Drum(L=mpmath.mpf(500), D=mpmath.mpf(1), chi=mpmath.mpf(1), g=mpmath.mpf(9810),
                 theta_c=mpmath.mpf("23.7"))

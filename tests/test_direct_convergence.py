@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from eigen.errors import CheckFailed, InputError
-from series.direct import solver as solver_module
-from series.direct.grid import make_grid
-from series.direct.richardson import observed_order, richardson, richardson_array
-from series.direct.solver import Controls, Resolution, solve
-from series.direct.summary import ladder, milestones, solve_levels
+from slump.eigen.errors import CheckFailed, InputError
+from slump.series.direct import solver as solver_module
+from slump.series.direct.grid import make_grid
+from slump.series.direct.richardson import observed_order, richardson, richardson_array
+from slump.series.direct.solver import Controls, Resolution, solve
+from slump.series.direct.summary import ladder, milestones, solve_levels
 
 BAND = (1.7, 2.3)
 

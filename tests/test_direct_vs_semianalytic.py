@@ -11,12 +11,12 @@ import mpmath
 import numpy as np
 import pytest
 
-from series.avalanche import Avalanche
-from series.direct.compare import against_semianalytic
-from series.direct.reference import sample_levels
-from series.direct.solver import Controls, Resolution
-from series.direct.summary import ladder, milestones, solve_levels
-from symbolic import generated as gen
+from slump.series.avalanche import Avalanche
+from slump.series.direct.compare import against_semianalytic
+from slump.series.direct.reference import sample_levels
+from slump.series.direct.solver import Controls, Resolution
+from slump.series.direct.summary import ladder, milestones, solve_levels
+from slump.symbolic import generated as gen
 
 LADDER = ladder(Resolution(20, 0.04), 4)
 

@@ -10,8 +10,8 @@ import random
 import mpmath
 import pytest
 
-from eigen import find_roots
-from symbolic import generated as gen
+from slump.eigen import find_roots
+from slump.symbolic import generated as gen
 
 CTX = mpmath.mp
 SFS = ("1.4", "2.2", "3.0", "3.8", "4.6")

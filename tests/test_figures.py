@@ -7,7 +7,7 @@ import math
 import mpmath
 import pytest
 
-from papers import fig3, fig4, fig5, fig6
+from slump.papers import fig3, fig4, fig5, fig6
 
 FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6}
 #: the columns each module's docstring documents.

@@ -29,15 +29,15 @@ from decimal import Decimal, getcontext
 import mpmath
 import pytest
 
-from eigen import find_roots
-from eigen.critical import find_critical, puiseux_pair
-from eigen.errors import InputError
-from eigen.validate import N_MAX
-from series.avalanche import Avalanche
-from series.bypass import Series, pair_numerator
-from series.detrainment import DetrainmentStart, integrate
-from series.projection import project
-from series.shape import shape_factors
+from slump.eigen import find_roots
+from slump.eigen.critical import find_critical, puiseux_pair
+from slump.eigen.errors import InputError
+from slump.eigen.validate import N_MAX
+from slump.series.avalanche import Avalanche
+from slump.series.bypass import Series, pair_numerator
+from slump.series.detrainment import DetrainmentStart, integrate
+from slump.series.projection import project
+from slump.series.shape import shape_factors
 
 getcontext().prec = 80
 
@@ -599,7 +599,7 @@ def test_no_avalanche_is_not_an_error(sf):
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "series.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "slump", *args], capture_output=True,
                           text=True, timeout=120)
 
 

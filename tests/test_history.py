@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from eigen.errors import InputError
-from series import history, scenes
-from series.cli import main
+from slump.eigen.errors import InputError
+from slump.series import history, scenes
+from slump.series.cli import main
 
 SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
 TRUE_THETA_C, TRUE_THETA_E = 26.2, 0.37

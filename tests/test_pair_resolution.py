@@ -20,9 +20,9 @@ from decimal import Decimal, getcontext
 import mpmath
 import pytest
 
-from eigen import find_roots
-from eigen.critical import find_critical, puiseux_pair
-from eigen.errors import CheckFailed
+from slump.eigen import find_roots
+from slump.eigen.critical import find_critical, puiseux_pair
+from slump.eigen.errors import CheckFailed
 
 getcontext().prec = 80
 

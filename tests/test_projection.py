@@ -22,11 +22,11 @@ Discrepancies with Table 1 (recorded; our values are asserted, the printed ones 
 import mpmath
 import pytest
 
-from eigen import find_roots
-from series.bypass import Series
-from series.projection import project
-from series.shape import shape_factors
-from symbolic import generated as gen
+from slump.eigen import find_roots
+from slump.series.bypass import Series
+from slump.series.projection import project
+from slump.series.shape import shape_factors
+from slump.symbolic import generated as gen
 
 CTX = mpmath.mp
 SFS = ("1.4", "2.2", "3.0", "3.8", "4.6")

@@ -13,10 +13,10 @@ import mpmath
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from eigen import find_roots
-from series.avalanche import Avalanche
-from series.projection import project
-from symbolic import generated as gen
+from slump.eigen import find_roots
+from slump.series.avalanche import Avalanche
+from slump.series.projection import project
+from slump.symbolic import generated as gen
 
 #: fixed seed, no example database, no shrinking (a failing S_f* is reported as drawn:
 #: shrinking re-solves avalanches for minutes).

@@ -10,10 +10,10 @@ import mpmath
 import numpy as np
 import pytest
 
-from series import dimensional as dim
-from series import scenes
-from series.cli import main
-from series.direct.dimensional_output import PROFILE_HEADER, SERIES_HEADER
+from slump.series import dimensional as dim
+from slump.series import scenes
+from slump.series.cli import main
+from slump.series.direct.dimensional_output import PROFILE_HEADER, SERIES_HEADER
 
 CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
 CLI_LADDER = ["--n", "16", "--levels", "3", "--no-progress", "--times", "41"]

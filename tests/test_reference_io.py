@@ -7,12 +7,12 @@ import json
 import numpy as np
 import pytest
 
-from eigen.errors import InputError
-from series.cli import main
-from series.direct.compare import compare_series
-from series.direct.reference import compute_reference, read_series, write_reference
-from series.direct.solver import Resolution
-from series.direct.summary import ladder
+from slump.eigen.errors import InputError
+from slump.series.cli import main
+from slump.series.direct.compare import compare_series
+from slump.series.direct.reference import compute_reference, read_series, write_reference
+from slump.series.direct.solver import Resolution
+from slump.series.direct.summary import ladder
 
 LADDER = ladder(Resolution(16, 0.04), 3)
 CLI_LADDER = ["--n", "16", "--levels", "3", "--no-progress"]

@@ -16,9 +16,9 @@ import math
 import mpmath
 import pytest
 
-from eigen import find_roots
-from eigen.errors import InputError
-from symbolic import generated as gen
+from slump.eigen import find_roots
+from slump.eigen.errors import InputError
+from slump.symbolic import generated as gen
 
 SFS = ("1.4", "2.2", "3.0", "3.8", "4.6")
 N = 6

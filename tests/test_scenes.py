@@ -15,11 +15,11 @@ import mpmath
 import numpy as np
 import pytest
 
-import series.avalanche as avalanche_module
-from eigen.errors import InputError
-from series import dimensional as dim
-from series import scenes
-from series.cli import main
+import slump.series.avalanche as avalanche_module
+from slump.eigen.errors import InputError
+from slump.series import dimensional as dim
+from slump.series import scenes
+from slump.series.cli import main
 
 SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
 BAD = Path(__file__).resolve().parent / "data" / "bad_scenes"
@@ -104,7 +104,7 @@ def test_table3_peak_rate_group(table3):
     """(5.7), corrected: (dθ/dt)_e (t_e - t_f)/(θ_f - θ_c) = -t̂_e (S_f* - 1)/S_f*.  Our
     model values satisfy it within 2 % (the tangent vs angle linearisation); the printed
     data within 0.25 (largest deviation, case 3a: 0.21)."""
-    from symbolic import generated as gen
+    from slump.symbolic import generated as gen
     for case, r in table3.items():
         scene = scenes.load(SCENES / f"{case}.toml")
         sf = 1 / scene.brittleness.value
@@ -214,18 +214,18 @@ def test_quantity_units_of_every_output(table3):
 def test_figure_quick_mode_writes_files(module, tmp_path):
     """Each figure module's --quick run exits 0 and writes its CSV, PNG and PDF."""
     import importlib
-    mod = importlib.import_module(f"papers.{module}")
+    mod = importlib.import_module(f"slump.papers.{module}")
     assert mod.main(["--out", str(tmp_path), "--quick"]) == 0
     for ext in ("csv", "png", "pdf"):
         assert (tmp_path / f"{module}.{ext}").stat().st_size > 0
 
 
 def test_table_modules_write_csv_and_markdown(tmp_path):
-    """papers.table3 / table4 write CSV + Markdown with our value, the printed value and
+    """slump.papers.table3 / table4 write CSV + Markdown with our value, the printed value and
     their difference (the difference column equals ours - paper to 1e-5)."""
     import csv as csvmod
 
-    from papers import table3, table4
+    from slump.papers import table3, table4
     assert table3.main(["--out", str(tmp_path)]) == 0
     assert table4.main(["--out", str(tmp_path)]) == 0
     for stem in ("table3", "table4"):

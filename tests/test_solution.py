@@ -17,10 +17,10 @@ Discrepancies with Table 2 in exact mode (recorded; ours asserted, printed value
 import mpmath
 import pytest
 
-from eigen.errors import InputError
-from series.avalanche import Avalanche
-from series.bypass import Series
-from symbolic import generated as gen
+from slump.eigen.errors import InputError
+from slump.series.avalanche import Avalanche
+from slump.series.bypass import Series
+from slump.symbolic import generated as gen
 
 DELTA = mpmath.mpf("1e-3")
 

@@ -14,14 +14,14 @@ from decimal import Decimal, getcontext
 import mpmath
 import pytest
 
-from eigen import find_roots
-from eigen.errors import CheckFailed
-from series.avalanche import FLOAT64_RTOL, PAIR_WINDOW, Avalanche, solve
-from series.bypass import Series
-from series.detrainment import DetrainmentStart, integrate
-from series.ode import Solution
-from series.projection import project
-from symbolic import generated as gen
+from slump.eigen import find_roots
+from slump.eigen.errors import CheckFailed
+from slump.series.avalanche import FLOAT64_RTOL, PAIR_WINDOW, Avalanche, solve
+from slump.series.bypass import Series
+from slump.series.detrainment import DetrainmentStart, integrate
+from slump.series.ode import Solution
+from slump.series.projection import project
+from slump.symbolic import generated as gen
 
 getcontext().prec = 80
 

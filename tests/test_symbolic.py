@@ -13,23 +13,23 @@ import mpmath
 import pytest
 import sympy as sp
 
-from symbolic import bypass, detrainment, entrainment
-from symbolic.symbols import eta, h, lam
+from slump.symbolic import bypass, detrainment, entrainment
+from slump.symbolic.symbols import eta, h, lam
 
 MODULES = (entrainment, bypass, detrainment)
 
 #: the checks the derivation modules are expected to provide (a deleted check fails here).
 EXPECTED = {
-    "symbolic.entrainment": {"check_bagnold_bcs", "check_orbit", "check_time",
+    "slump.symbolic.entrainment": {"check_bagnold_bcs", "check_orbit", "check_time",
                              "check_arcsine_derivative", "check_arcsine_near_one",
                              "check_peak_forms"},
-    "symbolic.bypass": {"check_series_recurrence", "check_integral_of_g", "check_contiguous",
+    "slump.symbolic.bypass": {"check_series_recurrence", "check_integral_of_g", "check_contiguous",
                         "check_root_condition", "check_bilinear_symmetry",
                         "check_projection_numerator", "check_f_boundary",
                         "check_transform_slope", "check_transform_green",
                         "check_transform_weights",
                         "check_projection_formula"},
-    "symbolic.detrainment": {"check_printed_forms", "check_energy_decay", "check_arrest"},
+    "slump.symbolic.detrainment": {"check_printed_forms", "check_energy_decay", "check_arrest"},
 }
 
 NUMERIC = {"check_arcsine_derivative", "check_arcsine_near_one"}

@@ -12,8 +12,8 @@ import json
 import mpmath
 import pytest
 
-from eigen.table import COLUMNS, TableSpec, build_table, compute_chunk, read_rows
-from series.cli import main
+from slump.eigen.table import COLUMNS, TableSpec, build_table, compute_chunk, read_rows
+from slump.series.cli import main
 
 VALUE_COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "C_re", "C_im", "Cprime_re", "Cprime_im")
 #: crosses S_c ≈ 1.4976 between the 2nd and 3rd point.

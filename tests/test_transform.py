@@ -12,12 +12,12 @@ import functools
 import mpmath
 import pytest
 
-from eigen.errors import CheckFailed
-from series import avalanche as avalanche_module
-from series import onset as onset_module
-from series.avalanche import Avalanche
-from series.transform import Transform, talbot_nodes
-from symbolic import generated as gen
+from slump.eigen.errors import CheckFailed
+from slump.series import avalanche as avalanche_module
+from slump.series import onset as onset_module
+from slump.series.avalanche import Avalanche
+from slump.series.transform import Transform, talbot_nodes
+from slump.symbolic import generated as gen
 
 
 def talbot(F, tau, M):

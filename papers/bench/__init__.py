@@ -44,12 +44,12 @@ Plots (:mod:`~papers.bench.plots`): ``precision.png``, ``modes.png``, ``integrat
 
 #: CSV files and their columns, as documented above (checked by tests/test_bench.py).
 FILES = {
-    "precision.csv": "papers.bench.precision",
-    "modes.csv": "papers.bench.modes",
-    "integrator.csv": "papers.bench.integrator",
-    "roots.csv": "papers.bench.roots_compare",
-    "avalanche.csv": "papers.bench.avalanche_cost",
-    "startup.csv": "papers.bench.startup",
-    "targets.csv": "papers.bench.targets",
+    "precision.csv": "slump.papers.bench.precision",
+    "modes.csv": "slump.papers.bench.modes",
+    "integrator.csv": "slump.papers.bench.integrator",
+    "roots.csv": "slump.papers.bench.roots_compare",
+    "avalanche.csv": "slump.papers.bench.avalanche_cost",
+    "startup.csv": "slump.papers.bench.startup",
+    "targets.csv": "slump.papers.bench.targets",
 }
 PLOTS = ("precision.png", "modes.png", "integrator.png", "comparisons.png")

@@ -20,7 +20,7 @@ estimate (None for the baseline).  Runtime: about 8 s (full: about 8 min more).
 
 import mpmath
 
-from series.avalanche import Avalanche, solve
+from slump.series.avalanche import Avalanche, solve
 
 from . import baseline
 from .common import measure, reference_avalanche, rel_error, seconds_per_E, write_csv

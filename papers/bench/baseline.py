@@ -29,9 +29,9 @@ import mpmath
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from eigen.float64 import FLOAT64
-from eigen.roots import bessel_zeros, kappa_to_lambda
-from symbolic import generated as gen
+from slump.eigen.float64 import FLOAT64
+from slump.eigen.roots import bessel_zeros, kappa_to_lambda
+from slump.symbolic import generated as gen
 
 MODES = 10
 SCAN_STEP = mpmath.mpf("0.01")

@@ -17,7 +17,7 @@ from pathlib import Path
 import mpmath
 import numpy as np
 
-from symbolic import generated as gen
+from slump.symbolic import generated as gen
 
 #: generated functions counted as "E evaluations" (E itself and its λ-derivative).
 E_FAMILY = ("E", "dE")
@@ -117,7 +117,7 @@ def seconds_per_E(dps, lam="26.3155150636", h="1.25743342968294"):
 def reference_avalanche(sf, dps):
     """A fully evaluated Avalanche at ``dps`` digits, computed once per process (references
     only: timed runs always start from a fresh object)."""
-    from series.avalanche import Avalanche
+    from slump.series.avalanche import Avalanche
 
     av = Avalanche(sf, dps=dps)
     av.errors()

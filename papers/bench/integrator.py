@@ -19,7 +19,7 @@ import warnings
 
 import mpmath
 
-from series import detrainment
+from slump.series import detrainment
 
 from .common import Counted, best_of, reference_avalanche, rel_error, write_csv
 

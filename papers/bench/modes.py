@@ -11,8 +11,8 @@ truncated γ* has no zero before 2τ_d the error is left empty.  Runtime: about 
 
 import mpmath
 
-from series.avalanche import Avalanche
-from series.bypass import Series
+from slump.series.avalanche import Avalanche
+from slump.series.bypass import Series
 
 from .common import rel_error, write_csv
 

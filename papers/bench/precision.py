@@ -21,9 +21,9 @@ about 8 s) on one core.
 
 import mpmath
 
-from eigen import critical, find_roots
-from series.avalanche import Avalanche
-from series.projection import project
+from slump.eigen import critical, find_roots
+from slump.series.avalanche import Avalanche
+from slump.series.projection import project
 
 from .common import (
     fit_exponent,

@@ -31,11 +31,11 @@ import warnings
 import mpmath
 from cxroots import Circle
 
-from eigen import find_roots
-from eigen.continuation import track
-from eigen.float64 import FLOAT64
-from eigen.roots import bessel_zeros, kappa_to_lambda
-from symbolic import generated as gen
+from slump.eigen import find_roots
+from slump.eigen.continuation import track
+from slump.eigen.float64 import FLOAT64
+from slump.eigen.roots import bessel_zeros, kappa_to_lambda
+from slump.symbolic import generated as gen
 
 from .baseline import cold_roots
 from .common import measure, write_csv

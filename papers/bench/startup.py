@@ -3,7 +3,7 @@
 Commands (each run :data:`REPEAT` times, quick: once; the smallest wall-clock time is kept):
 
 * ``bare``:  ``python -c "import numpy, scipy.special, mpmath"``;
-* ``solve``: ``python -m series.cli solve --sf 3 --rtol 1e-10`` (what the ``slump``
+* ``solve``: ``python -m slump.series.cli solve --sf 3 --rtol 1e-10`` (what the ``slump``
   script runs; the console-script wrapper adds nothing measurable).
 
 ``startup.csv`` has one row per command (``ratio`` = seconds / bare seconds).
@@ -23,7 +23,7 @@ from .common import write_csv
 REPEAT = 5
 GOAL = 3.0
 BARE = ("-c", "import numpy, scipy.special, mpmath")
-SOLVE = ("-m", "series.cli", "solve", "--sf", "3", "--rtol", "1e-10")
+SOLVE = ("-m", "slump", "solve", "--sf", "3", "--rtol", "1e-10")
 TOP = 12
 
 COLUMNS = ("command", "seconds", "runs", "ratio")

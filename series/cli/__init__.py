@@ -10,7 +10,7 @@ import argparse
 import importlib
 import sys
 
-from eigen.errors import SlumpError
+from slump.eigen.errors import SlumpError
 
 #: command modules, in the order ``slump --help`` lists them.
 COMMANDS = ["roots", "solve", "critical", "table", "reference", "compare", "verify"]

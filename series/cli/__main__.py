@@ -1,4 +1,4 @@
-"""Run the ``slump`` script as ``python -m series.cli``."""
+"""Run the ``slump`` script as ``python -m slump.series.cli``."""
 
 import sys
 

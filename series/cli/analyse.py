@@ -8,7 +8,7 @@ correlation (5.5), master curve (5.1)-(5.2), θ_c = θ_n and S_f* = 1/Θ_e.
 import json
 from pathlib import Path
 
-from series import history
+from slump.series import history
 
 NAME = "analyse"
 HELP = "infer θ_c and S_f* from an inclination history θ(t) (paper §5.1)"

@@ -13,7 +13,7 @@ def add_arguments(parser):
 
 
 def run(args):
-    from papers.bench import suite  # heavy (cxroots, matplotlib): only for this command
+    from slump.papers.bench import suite  # heavy (cxroots, matplotlib): only for this command
 
     found = suite.run(args.out, quick=args.quick, log=lambda m: print(m, file=sys.stderr))
     width = max(len(t.target) for t in found)

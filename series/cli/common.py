@@ -5,8 +5,8 @@ import math
 
 import mpmath
 
-from eigen.errors import InputError
-from eigen.validate import DPS_MAX, DPS_MIN
+from slump.eigen.errors import InputError
+from slump.eigen.validate import DPS_MAX, DPS_MIN
 
 
 def add_sf(parser):

@@ -1,7 +1,7 @@
 """``slump compare FILE --sf X``: error norms of a series CSV against the direct reference."""
 
-from series.direct.compare import compare_series
-from series.direct.options import add_solver_arguments, controls_from, resolutions_from
+from slump.series.direct.compare import compare_series
+from slump.series.direct.options import add_solver_arguments, controls_from, resolutions_from
 
 NAME = "compare"
 HELP = "compare another solver's time series (reference CSV format) with the direct solution"

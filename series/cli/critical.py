@@ -2,8 +2,8 @@
 
 import mpmath
 
-from eigen.certify import certify_critical
-from eigen.critical import find_critical
+from slump.eigen.certify import certify_critical
+from slump.eigen.critical import find_critical
 
 from .common import add_dps, emit, num
 

@@ -11,11 +11,11 @@ anything is solved or written.
 import argparse
 import math
 
-from eigen.errors import InputError
-from series import scenes
-from series.direct.dimensional_output import scene_scales, write_dimensional
-from series.direct.options import add_solver_arguments, run_ladder
-from series.direct.reference import build_reference, default_times, write_reference
+from slump.eigen.errors import InputError
+from slump.series import scenes
+from slump.series.direct.dimensional_output import scene_scales, write_dimensional
+from slump.series.direct.options import add_solver_arguments, run_ladder
+from slump.series.direct.reference import build_reference, default_times, write_reference
 
 NAME = "reference"
 HELP = "write reference time series and velocity profiles from the direct solver"

@@ -2,10 +2,10 @@
 
 import mpmath
 
-from eigen import find_roots
-from eigen.certify import certify_roots
-from eigen.roots import roots_to_tolerance
-from series.projection import project
+from slump.eigen import find_roots
+from slump.eigen.certify import certify_roots
+from slump.eigen.roots import roots_to_tolerance
+from slump.series.projection import project
 
 from .common import add_dps, add_sf, cnum, digits, emit, num, table
 

@@ -7,7 +7,7 @@ JSON file and one CSV per sampled output are written (nothing is written on erro
 
 import json
 
-from series import scenes
+from slump.series import scenes
 
 NAME = "scene"
 HELP = "compute the outputs of a TOML scene (drum, grains, angles) in physical units"

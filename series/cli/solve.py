@@ -1,6 +1,6 @@
 """``slump solve``: one avalanche from failure to arrest."""
 
-from series.avalanche import QUANTITIES, Avalanche, solve
+from slump.series.avalanche import QUANTITIES, Avalanche, solve
 
 from .common import add_dps, add_sf, digits, emit, err, num, parse_times, table
 

@@ -4,8 +4,8 @@ import json
 import sys
 from pathlib import Path
 
-from eigen.errors import InputError
-from eigen.table import TableSpec, build_table, write_csv
+from slump.eigen.errors import InputError
+from slump.eigen.table import TableSpec, build_table, write_csv
 
 from .common import add_dps
 

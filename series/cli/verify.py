@@ -2,10 +2,10 @@
 
 import json
 
-from series.avalanche import Avalanche
-from series.direct.compare import against_semianalytic
-from series.direct.options import add_solver_arguments, run_ladder
-from series.direct.summary import MILESTONES
+from slump.series.avalanche import Avalanche
+from slump.series.direct.compare import against_semianalytic
+from slump.series.direct.options import add_solver_arguments, run_ladder
+from slump.series.direct.summary import MILESTONES
 
 NAME = "verify"
 HELP = "solve the full moving-boundary problem directly and compare with the semi-analytic one"

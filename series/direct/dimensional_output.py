@@ -16,9 +16,9 @@ from pathlib import Path
 import mpmath
 import numpy as np
 
-from series import dimensional as dim
-from series import scenes
-from series.estimate import Estimate
+from slump.series import dimensional as dim
+from slump.series import scenes
+from slump.series.estimate import Estimate
 
 from .reference import FIELD_OF, reference_stem
 

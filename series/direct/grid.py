@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eigen.errors import InputError
+from slump.eigen.errors import InputError
 
 
 @dataclass(frozen=True)

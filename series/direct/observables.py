@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from eigen.errors import InputError
+from slump.eigen.errors import InputError
 
 from .solver import ENTRAINMENT, basal_ratio
 

@@ -2,7 +2,7 @@
 
 import math
 
-from eigen.errors import CheckFailed, InputError
+from slump.eigen.errors import CheckFailed, InputError
 
 from .solver import Controls, Resolution
 from .summary import DEFAULT_BASE, DEFAULT_LEVELS, ladder, milestones, solve_levels

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from eigen.errors import InputError
+from slump.eigen.errors import InputError
 
 from .observables import Observables, profile, sample
 from .richardson import richardson_array

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eigen.errors import CheckFailed, InputError
+from slump.eigen.errors import CheckFailed, InputError
 
 #: observed orders accepted for a design order of 2 (coupled space-time refinement).  The upper
 #: end admits quantities whose δ^2 coefficient nearly vanishes (S_d at S_f = 6 shows 2.8-2.9);

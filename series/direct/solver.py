@@ -36,7 +36,7 @@ import numpy as np
 from scipy.linalg import solve_banded
 from scipy.optimize import brentq
 
-from eigen.errors import CheckFailed, InputError
+from slump.eigen.errors import CheckFailed, InputError
 
 from .grid import Grid, make_grid
 

@@ -7,7 +7,7 @@ arrest t_a, S_a (h → 0, extrapolated by the solver).  Every level must see the
 
 from dataclasses import dataclass
 
-from eigen.errors import CheckFailed, InputError
+from slump.eigen.errors import CheckFailed, InputError
 
 from .observables import quantities
 from .richardson import Estimate, richardson
