@@ -19,12 +19,14 @@ import math
 from functools import cached_property, lru_cache
 
 import mpmath
+import numpy as np
 
 from slump.eigen import find_roots
 from slump.eigen.critical import find_critical
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.float64 import FLOAT64
 from slump.eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
+from slump.symbolic import generated as gen
 
 from . import onset as onset_search
 from .bypass import Series
@@ -34,8 +36,10 @@ from .entrainment import Entrainment
 from .estimate import Estimate, exact
 from .pair import build_pair
 from .projection import project
+from .samples import ProfileSample, Samples
 from .shape import shape_factors, shape_from_sums
 from .state import State
+from .text_table import table_text
 from .transform import Transform
 
 GUARD = 10
@@ -483,10 +487,76 @@ class Avalanche:
         return State(t=t, stage="detrainment", S=Estimate(S, err), q=Estimate(h * ub, err),
                      h=Estimate(h, err), gamma=zero, u_surface=Estimate(u_top * ub, err))
 
+    def sample(self, times):
+        """The states at an array of times t* (arrays in, arrays out).
+
+        Returns
+        -------
+        Samples
+            ``t``, ``stage`` and, each with an ``*_error`` array, ``S``, ``q``, ``h``,
+            ``gamma`` (basal shear rate γ*) and ``u_surface`` as float64 arrays;
+            ``states`` keeps the full-precision :class:`~slump.series.state.State` objects.
+        """
+        return Samples.of([self.state_at(t) for t in np.atleast_1d(np.asarray(times))])
+
+    def profile(self, eta, t):
+        """The velocity profile u*(η, t*) at depths η = y*/h* ∈ [0, 1] (an array).
+
+        Entrainment: the Bagnold profile (3.2); bypass: the modal series (3.23) (or its
+        Laplace-domain inversion); detrainment: the self-similar profile (3.31)
+        u*(η, t*) = u_d*(η) ū*/ū_d*; at rest 0.  Returns a :class:`ProfileSample`.
+        """
+        etas = [float(e) for e in np.atleast_1d(np.asarray(eta, dtype=float))]
+        if any(not 0 <= e <= 1 for e in etas):
+            raise InputError("η must lie in [0, 1]")
+        state = self.state_at(t)
+        with self._wp():
+            ctx = self.ctx
+            if state.stage == "entrainment":
+                h = state.h.value
+                u = [gen.bagnold_u(ctx, ctx.mpf(e), h) for e in etas]
+                err = [3 * state.h.error * ctx.sqrt(h) for _ in etas]
+            elif state.stage == "bypass":
+                tau = ctx.mpf(t) - self.te.value
+                s = self.bypass_at(tau, self._tol(), best_effort=True) if tau > 0 else None
+                if s is None:
+                    u = [gen.u0(ctx, ctx.mpf(e), self.he.value) for e in etas]
+                else:
+                    u = [s.profile(ctx.mpf(e), tau) for e in etas]
+                err = [state.u_surface.error for _ in etas]
+            elif state.stage == "detrainment":
+                s, tau_d = self._onset_evaluator, self.onset.tau.value
+                ratio = state.u_surface.value / s.profile(0, tau_d)
+                u = [s.profile(ctx.mpf(e), tau_d) * ratio for e in etas]
+                err = [state.u_surface.error for _ in etas]
+            else:
+                u, err = [ctx.mpf(0) for _ in etas], [ctx.mpf(0) for _ in etas]
+        return ProfileSample(t=float(t), stage=state.stage, eta=np.array(etas),
+                             u=np.array([float(v) for v in u]),
+                             u_error=np.array([float(e) for e in err]))
+
+    def __repr__(self):
+        """The quantities computed so far (asking for the others would run their stages)."""
+        rows = [[k, _shown(getattr(self, k)) if self._computed(k) else "(not computed)"]
+                for k in QUANTITIES]
+        head = (f"Avalanche(S_f*={self._sf_input}, {self.path}, dps={self.dps}, "
+                f"variant={self.mode!r}, regime={self.regime!r})")
+        return head + "\n" + table_text(rows, ["quantity", "value ± error"])
+
+    def _computed(self, name):
+        """Whether ``name`` is available without running a stage that has not run."""
+        needs = {"td": "onset", "Sd": "_onset_evaluator", "qd": "_onset_evaluator",
+                 "phi": "shape", "psi": "shape", "ta": "detrainment", "Sa": "detrainment"}
+        return name not in needs or needs[name] in self.__dict__
+
     def _rest_state(self, t):
         zero = Estimate(self.ctx.mpf(0), self.ctx.mpf(0))
         S = self.Sa if self.regime == "underdamped" else Estimate(self.sf, 0)
         return State(t=t, stage="rest", S=S, q=zero, h=zero, gamma=zero, u_surface=zero)
+
+
+def _shown(est):
+    return "-" if est is None else str(est)
 
 
 def _modes_used(evaluator):

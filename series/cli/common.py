@@ -7,6 +7,7 @@ import mpmath
 
 from slump.eigen.errors import InputError
 from slump.eigen.validate import DPS_MAX, DPS_MIN
+from slump.series.text_table import table_text
 
 
 def add_sf(parser):
@@ -68,10 +69,5 @@ def emit(obj):
 
 
 def table(rows, header):
-    """A plain aligned text table."""
-    rows = [[("" if c is None else str(c)) for c in r] for r in rows]
-    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h)
-              for i, h in enumerate(header)]
-    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths))]
-    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
-    print("\n".join(lines))
+    """Print a plain aligned text table."""
+    print(table_text(rows, header))

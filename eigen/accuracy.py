@@ -1,0 +1,128 @@
+"""One accuracy object: what precision a computation runs at, decided once.
+
+Every entry point (the facade :mod:`slump`, the ``slump`` commands, the stage
+objects) builds one :class:`Accuracy` from ``dps`` or ``rtol`` and passes it down;
+below it nothing chooses digits of its own.  It decides
+
+* the **backend**: ``"float64"`` (NumPy/SciPy on the generated closed forms) for
+  ``rtol ≥ 1e-12`` where the inputs allow it, ``"mpmath"`` otherwise;
+* the **digits**: ``dps`` significant digits are asked for; the work runs at
+  ``working_dps = dps + guard`` and every check at ``check_dps = dps + 2·guard``
+  (a second precision); an ``rtol`` asks for ``ceil(-log10 rtol) + RTOL_DIGITS`` digits;
+* the **check threshold**: a value whose estimated relative error exceeds
+  :attr:`Accuracy.target` has failed;
+* the **context**: :meth:`Accuracy.context` makes a private ``mpmath.MPContext`` at
+  the working precision.  Library code raises precision on that context
+  (``ctx.workdps``) and never reads or changes the global ``mpmath.mp``, so threads
+  and dask workers each compute with their own precision.
+
+Inputs are read by :class:`~slump.eigen.numbers.ExactReal`, which keeps all the
+digits the user gave, however many more than ``dps`` they are.
+"""
+
+import math
+from dataclasses import dataclass, replace
+
+import mpmath
+
+from .errors import InputError
+from .float64 import FLOAT64
+
+#: guard digits: the work runs at dps + GUARD, the checks at dps + 2·GUARD.
+GUARD = 10
+#: the one default precision of the library and of every command.
+DEFAULT_DPS = 20
+#: accepted range of decimal digits.
+DPS_MIN, DPS_MAX = 5, 5000
+#: an rtol asks for ceil(-log10 rtol) + RTOL_DIGITS digits on the mpmath backend.
+RTOL_DIGITS = 3
+#: largest accepted rtol, and the smallest rtol the float64 backend is trusted with.
+RTOL_MAX = 1e-2
+FLOAT64_RTOL = 1e-12
+BACKENDS = ("float64", "mpmath")
+
+
+@dataclass(frozen=True)
+class Accuracy:
+    """Digits asked for, the relative tolerance they came from, and the backend.
+
+    Build it with :meth:`Accuracy.of`; it is immutable and cheap to pass around.
+    """
+
+    dps: int
+    rtol: float | None = None
+    backend: str = "mpmath"
+    guard: int = GUARD
+
+    @classmethod
+    def of(cls, dps=None, rtol=None, *, backend=None):
+        """The accuracy for ``dps`` digits or relative tolerance ``rtol`` (not both;
+        neither means :data:`DEFAULT_DPS` digits).  ``backend=None`` picks float64 for
+        ``rtol ≥ 1e-12`` and mpmath otherwise.  Raises InputError on bad values."""
+        if dps is not None and rtol is not None:
+            raise InputError("give either dps or rtol, not both")
+        if rtol is not None:
+            rtol = check_rtol(rtol)
+            dps = max(DPS_MIN, math.ceil(-math.log10(rtol)) + RTOL_DIGITS)
+            chosen = "float64" if rtol >= FLOAT64_RTOL else "mpmath"
+        else:
+            dps = DEFAULT_DPS if dps is None else dps
+            chosen = "mpmath"
+        if backend is not None and backend not in BACKENDS:
+            raise InputError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+        return cls(dps=check_dps(dps), rtol=rtol, backend=backend or chosen)
+
+    def __repr__(self):
+        asked = f"rtol={self.rtol:g}" if self.rtol is not None else f"dps={self.dps}"
+        return f"Accuracy({asked}, backend={self.backend!r})"
+
+    @property
+    def working_dps(self):
+        """Digits of the working precision."""
+        return self.dps + self.guard
+
+    @property
+    def check_dps(self):
+        """Digits of the second precision every check runs at."""
+        return self.dps + 2 * self.guard
+
+    @property
+    def target(self):
+        """The relative accuracy promised: rtol, or 10^-dps."""
+        return self.rtol if self.rtol is not None else 10.0 ** (-self.dps)
+
+    def context(self, dps=None):
+        """A new private context at ``dps`` (default :attr:`working_dps`) digits; the
+        float64 context on the float64 backend."""
+        if self.backend == "float64":
+            return FLOAT64
+        ctx = mpmath.MPContext()
+        ctx.dps = self.working_dps if dps is None else dps
+        return ctx
+
+    def on_mpmath(self, extra=0):
+        """The same request on the mpmath backend with ``extra`` more digits (the next
+        attempt when the float64 backend cannot meet it)."""
+        return replace(self, backend="mpmath", dps=check_dps(self.dps + extra))
+
+
+def check_dps(dps):
+    """``dps`` as an int in [DPS_MIN, DPS_MAX], or InputError."""
+    if isinstance(dps, bool) or not isinstance(dps, int):
+        raise InputError(f"dps must be an integer, got {dps!r}")
+    if not DPS_MIN <= dps <= DPS_MAX:
+        raise InputError(f"dps must be between {DPS_MIN} and {DPS_MAX}, got {dps}")
+    return dps
+
+
+def check_rtol(rtol):
+    """``rtol`` as a float in (0, 1e-2], or InputError."""
+    if isinstance(rtol, bool):
+        raise InputError(f"rtol must be a number, got {rtol!r}")
+    try:
+        value = float(rtol)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
+    if not (math.isfinite(value) and 0 < value <= RTOL_MAX):
+        raise InputError(f"rtol must be in (0, {RTOL_MAX:g}], got {rtol!r}")
+    return value

@@ -1,0 +1,174 @@
+"""Real inputs read exactly, as the user gave them.
+
+A number reaches the library as a string, an int, a :class:`fractions.Fraction`, a
+:class:`decimal.Decimal`, an mpmath ``mpf`` or a Python float.  :func:`read_real`
+turns any of them into an :class:`ExactReal`, which keeps the exact value and the
+number of significant digits given, and hands out mpmath numbers that carry *all*
+of them on top of the working precision: ``1.00000000000000000000000001`` read for
+20 digits carries 47, so S_f* − 1 = 1e-26 keeps 20.
+
+What a value means:
+
+* a string is a plain ASCII decimal or scientific number (``3``, ``-2.5``, ``.5``,
+  ``1e-26``, ``2.2E+3``), of any length up to :data:`MAX_LENGTH` characters, with a
+  decimal exponent of at most :data:`MAX_EXPONENT` in magnitude; no blanks, signs
+  of other scripts, underscores, fractions such as ``3/1``, ``inf`` or ``nan``;
+* int, Fraction, Decimal and mpf are exact (an mpf is its binary value);
+* a float stands for its shortest repr, the decimal the user typed: ``2.2`` is
+  2.2, not 2.20000000000000017763568394002504646778106689453125.
+"""
+
+import math
+import re
+from dataclasses import dataclass
+from decimal import Decimal
+from fractions import Fraction
+
+import mpmath
+
+from .errors import InputError
+
+#: longest number string accepted (a 5000-digit S_c printed by ``slump critical`` fits).
+MAX_LENGTH = 100_000
+#: largest decimal exponent accepted in a number string.
+MAX_EXPONENT = 100_000
+_NUMBER = re.compile(r"([+-]?)(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?", re.ASCII)
+
+
+@dataclass(frozen=True)
+class ExactReal:
+    """An exact real input: ``numerator / denominator · 10**exponent``.
+
+    ``digits`` is the number of significant decimal digits given (None for a value
+    that is exact at every precision, such as an int, a Fraction or an mpf);
+    ``text`` is the input as given (floats by their shortest repr).
+    """
+
+    numerator: int
+    denominator: int
+    exponent: int
+    digits: int | None
+    text: str
+
+    def __repr__(self):
+        return f"ExactReal({self.text!r})"
+
+    def __str__(self):
+        return self.text
+
+    @property
+    def sign(self):
+        """-1, 0 or 1."""
+        return (self.numerator > 0) - (self.numerator < 0)
+
+    @property
+    def magnitude(self):
+        """floor(log10 |x|) within one (an integer; 0 for x = 0)."""
+        if self.numerator == 0:
+            return 0
+        return (self.exponent + _decimal_length(abs(self.numerator))
+                - _decimal_length(self.denominator))
+
+    def reading_dps(self, dps):
+        """Digits at which the value is read for a computation at ``dps`` digits: ``dps``
+        plus all the digits given.  A difference such as S_f* − 1 or S_f* − S_c loses at
+        most that many digits to cancellation (a decimal with k significant digits differs
+        from 1 by a multiple of its last digit), so it keeps ``dps`` of them."""
+        return dps + (self.digits or 0)
+
+    def at(self, dps):
+        """The value as an mpf carrying :meth:`reading_dps` digits (correctly rounded).
+
+        The number is made in a private context, so its precision is its own: arithmetic
+        with it in any other context keeps the digits it carries until the result is
+        rounded there (S_f* − 1 in a 20-digit context is exact to 20 digits).
+        """
+        ctx = mpmath.MPContext()
+        ctx.dps = self.reading_dps(dps)
+        value = ctx.mpf(self.numerator) / self.denominator
+        if self.exponent:
+            value = value * ctx.mpf(10) ** self.exponent
+        return value
+
+    def __float__(self):
+        return float(Fraction(self.numerator, self.denominator) * Fraction(10) ** self.exponent)
+
+    def compare(self, other):
+        """-1, 0 or 1 as this value is below, equal to or above the int ``other``."""
+        lhs = Fraction(self.numerator, self.denominator)
+        rhs = Fraction(other) / Fraction(10) ** self.exponent
+        return (lhs > rhs) - (lhs < rhs)
+
+
+def _decimal_length(n):
+    """Number of decimal digits of the positive int ``n`` (no int-to-str conversion, so
+    no limit on the length)."""
+    guess = int(n.bit_length() * 0.30102999566398120) + 1
+    return guess if n >= 10 ** (guess - 1) else guess - 1
+
+
+def parse_decimal(text, name="value"):
+    """An :class:`ExactReal` from a decimal string, or InputError naming ``name``."""
+    if not isinstance(text, str):
+        raise InputError(f"{name} must be a decimal string, got {type(text).__name__}")
+    if len(text) > MAX_LENGTH:
+        raise InputError(f"{name} has {len(text)} characters; at most {MAX_LENGTH} are accepted")
+    match = _NUMBER.fullmatch(text)
+    if match is None or not (match.group(2) or match.group(3)):
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise InputError(f"{name} must be a plain decimal number such as 2.2 or 1e-26 "
+                         f"(ASCII digits, optional sign, point and exponent), got {shown!r}")
+    sign, whole, frac, exp = match.groups()
+    frac = frac or ""
+    exponent = int(exp) if exp else 0
+    if abs(exponent) > MAX_EXPONENT:
+        raise InputError(f"{name} has the decimal exponent {exponent}; at most "
+                         f"{MAX_EXPONENT} in magnitude is accepted")
+    digits = (whole + frac).lstrip("0")
+    coefficient = int(digits) if digits else 0
+    numerator = -coefficient if sign == "-" else coefficient
+    return ExactReal(numerator, 1, exponent - len(frac), max(len(digits), 1), text)
+
+
+def read_real(x, name="value"):
+    """Any accepted input (module docstring) as an :class:`ExactReal`, or InputError.
+
+    NaN, infinities, complex numbers and bools are refused.
+    """
+    if isinstance(x, ExactReal):
+        return x
+    if isinstance(x, bool) or x is None:
+        raise InputError(f"{name} must be a real number, got {x!r}")
+    if isinstance(x, str):
+        return parse_decimal(x, name)
+    if isinstance(x, int):
+        return ExactReal(x, 1, 0, None, _int_text(x))
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            raise InputError(f"{name} must be finite, got {x!r}")
+        return parse_decimal(repr(x), name)
+    if isinstance(x, Fraction):
+        return ExactReal(x.numerator, x.denominator, 0, None, str(x))
+    if isinstance(x, Decimal):
+        if not x.is_finite():
+            raise InputError(f"{name} must be finite, got {x!r}")
+        return parse_decimal(str(x), name)
+    if isinstance(x, (complex, mpmath.mpc)):
+        raise InputError(f"{name} must be real, got the complex number {x!r}")
+    if isinstance(x, mpmath.mpf):
+        if not mpmath.isfinite(x):
+            raise InputError(f"{name} must be finite, got {x!r}")
+        sign, man, exp, _ = x._mpf_  # (``man_exp`` drops the sign)
+        if not man:
+            return ExactReal(0, 1, 0, None, "0")
+        man, exp = (-1) ** sign * int(man), int(exp)
+        num, den = (man << exp, 1) if exp >= 0 else (man, 1 << -exp)
+        return ExactReal(num, den, 0, None, mpmath.nstr(x, 20))
+    raise InputError(f"{name} must be a real number, got {type(x).__name__} {x!r}")
+
+
+def _int_text(n):
+    try:
+        return str(n)
+    except ValueError:  # longer than Python's int-to-str limit
+        return f"<int of {_decimal_length(abs(n))} digits>"
