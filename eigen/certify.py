@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import flint
 import mpmath
 from flint import acb, arb
-
 from slump.symbolic import generated as gen
 
 from .errors import CheckFailed

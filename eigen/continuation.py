@@ -65,7 +65,6 @@ from dataclasses import dataclass
 
 import mpmath
 import numpy as np
-
 from slump.symbolic import generated as gen
 
 from .critical import find_critical

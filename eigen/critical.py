@@ -35,7 +35,6 @@ import functools
 from dataclasses import dataclass, field
 
 import mpmath
-
 from slump.symbolic import generated as gen
 
 from .errors import CheckFailed

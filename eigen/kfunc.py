@@ -8,7 +8,6 @@ branch-free form of the paper's K(λ) (3.25): ``λ^{1/6} K(λ) = c(h) λ E(λ)``
 from dataclasses import dataclass, field
 
 import mpmath
-
 from slump.symbolic import generated as gen
 
 

@@ -34,7 +34,6 @@ import mpmath
 import numpy as np
 import scipy.optimize as so
 import scipy.special as sc
-
 from slump.symbolic import generated as gen
 
 from .errors import CheckFailed, InputError

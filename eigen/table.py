@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mpmath
-
 from slump.series.projection import project
 
 from .certify import certify_roots

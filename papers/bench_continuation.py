@@ -26,7 +26,6 @@ import time
 from pathlib import Path
 
 import mpmath
-
 from slump.eigen import critical
 from slump.eigen.continuation import track
 from slump.eigen.roots import find_roots

@@ -20,7 +20,6 @@ fig3.csv columns:
 """
 
 import mpmath
-
 from slump.series.avalanche import critical_point
 from slump.symbolic import generated as gen
 

@@ -22,7 +22,6 @@ fig4.csv columns:
 """
 
 import mpmath
-
 from slump.symbolic import generated as gen
 
 from .figdata import (

@@ -22,7 +22,6 @@ fig6.csv columns:
 """
 
 import mpmath
-
 from slump.series.avalanche import critical_point
 from slump.symbolic import generated as gen
 

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import mpmath
 import numpy as np
-
 from slump.series import scenes
 from slump.series.avalanche import Avalanche
 from slump.symbolic import generated as gen

@@ -21,7 +21,6 @@ from pathlib import Path
 import matplotlib
 import mpmath
 import numpy as np
-
 from slump.series.avalanche import Avalanche
 from slump.series.direct.compare import against_semianalytic
 from slump.series.direct.reference import sample_levels

@@ -17,7 +17,6 @@ import csv
 from pathlib import Path
 
 import mpmath
-
 from slump.eigen.continuation import track
 from slump.eigen.critical import find_critical
 

@@ -16,7 +16,6 @@ from functools import lru_cache
 from pathlib import Path
 
 import mpmath
-
 from slump.series.avalanche import Avalanche
 from slump.series.detrainment import state_at as detrainment_state
 from slump.symbolic import generated as gen

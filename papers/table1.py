@@ -7,7 +7,6 @@ no shortcut to reproduce, so there is a single (exact) mode.
 """
 
 import mpmath
-
 from slump.eigen import find_roots
 from slump.series.projection import project
 

@@ -14,7 +14,6 @@ import csv
 from pathlib import Path
 
 import mpmath
-
 from slump.series import scenes
 from slump.symbolic import generated as gen
 

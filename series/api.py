@@ -297,8 +297,13 @@ def verify(sf, *, dps=None):
     """
     from slump.series.avalanche import Avalanche
     from slump.series.direct.compare import against_semianalytic
-    from slump.series.direct.summary import DEFAULT_BASE, DEFAULT_LEVELS, ladder, milestones
-    from slump.series.direct.summary import solve_levels
+    from slump.series.direct.summary import (
+        DEFAULT_BASE,
+        DEFAULT_LEVELS,
+        ladder,
+        milestones,
+        solve_levels,
+    )
 
     value = read_real(sf, "S_f*")
     trajs = solve_levels(float(value), ladder(DEFAULT_BASE, DEFAULT_LEVELS))

@@ -20,7 +20,6 @@ from functools import cached_property, lru_cache
 
 import mpmath
 import numpy as np
-
 from slump.eigen import find_roots
 from slump.eigen.critical import find_critical
 from slump.eigen.errors import CheckFailed, InputError

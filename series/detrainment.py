@@ -18,7 +18,6 @@ from dataclasses import dataclass, replace
 
 import mpmath
 from scipy.integrate import solve_ivp
-
 from slump.eigen.errors import CheckFailed
 from slump.eigen.float64 import FLOAT64
 from slump.symbolic import generated as gen

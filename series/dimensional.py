@@ -10,7 +10,6 @@ only converts units and carries errors.
 from dataclasses import dataclass
 
 import mpmath
-
 from slump.eigen.errors import InputError
 from slump.symbolic import generated as gen
 

@@ -8,7 +8,6 @@ similarity solution and its time is the generalised arcsine G_{5/4}
 from dataclasses import dataclass
 
 import mpmath
-
 from slump.symbolic import generated as gen
 
 from .estimate import Estimate, exact, rounding

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import savgol_filter
-
 from slump.eigen.errors import InputError
 from slump.symbolic import generated as gen
 

@@ -13,7 +13,6 @@ from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import mpmath
-
 from slump.eigen.errors import CheckFailed
 
 _SEQUENCE = (2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32)

@@ -19,7 +19,6 @@ converged; the difference from the rule on half the nodes is the error estimate.
 from dataclasses import dataclass
 
 import mpmath
-
 from slump.eigen.kfunc import KFunction
 from slump.eigen.roots import pair_moments
 from slump.symbolic import generated as gen

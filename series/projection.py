@@ -17,7 +17,6 @@ the propagated root error (|dC/dλ| times the root's error).
 from dataclasses import dataclass, replace
 
 import mpmath
-
 from slump.eigen.roots import CHECK_DPS
 from slump.symbolic import generated as gen
 

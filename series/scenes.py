@@ -35,7 +35,6 @@ from types import SimpleNamespace
 import mpmath
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
-
 from slump.eigen.errors import CheckFailed, InputError
 from slump.symbolic import generated as gen
 

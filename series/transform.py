@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import mpmath
-
 from slump.eigen.errors import CheckFailed
 from slump.symbolic import generated as gen
 

@@ -10,7 +10,6 @@ avalanche takes 7 s); the ``slow`` test repeats the grid for the other Table 2 r
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.papers.bench.baseline import quadrature_C
 from slump.series.avalanche import FLOAT64_RTOL, Avalanche, solve

@@ -11,7 +11,6 @@ import importlib
 
 import mpmath
 import pytest
-
 import slump.papers.bench as bench
 from slump.papers.bench import common, startup
 from slump.series.cli import main

@@ -11,7 +11,6 @@ import functools
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.eigen.errors import CheckFailed
 from slump.series.avalanche import Avalanche

@@ -8,7 +8,6 @@ Expected values: roots from :func:`eigen.roots.find_roots` at a higher precision
 import mpmath
 import pytest
 from flint import acb, arb
-
 from slump.eigen.certify import ARB, certify_critical, certify_root, certify_roots
 from slump.eigen.continuation import track
 from slump.eigen.critical import find_critical

@@ -12,7 +12,6 @@ import sys
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.series.projection import project
 

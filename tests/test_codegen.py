@@ -15,7 +15,6 @@ import zlib
 import mpmath
 import pytest
 import sympy as sp
-
 from slump.symbolic import codegen
 from slump.symbolic import generated as gen
 

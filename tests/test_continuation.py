@@ -8,7 +8,6 @@ method: bracketing + argument-principle moments), the Puiseux expansion of
 
 import mpmath
 import pytest
-
 from slump.eigen.continuation import track
 from slump.eigen.critical import find_critical, puiseux_pair
 from slump.eigen.errors import InputError

@@ -9,7 +9,6 @@ iterations on the printed Bessel form (3.25), not the entire form E).
 
 import mpmath
 import pytest
-
 from slump.eigen.critical import find_critical, puiseux_pair
 from slump.eigen.errors import InputError
 from slump.symbolic import generated as gen

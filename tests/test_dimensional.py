@@ -10,7 +10,6 @@ import math
 
 import mpmath
 import pytest
-
 from slump.eigen.errors import InputError
 from slump.series import dimensional as dim
 from slump.series.estimate import Estimate

@@ -11,7 +11,6 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import quad
-
 from slump.eigen.errors import CheckFailed, InputError
 from slump.series.direct import solver as solver_module
 from slump.series.direct.grid import make_grid

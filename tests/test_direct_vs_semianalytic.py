@@ -10,7 +10,6 @@ is the closure error, which the direct solver resolves (measured at S_f = 2.2:
 import mpmath
 import numpy as np
 import pytest
-
 from slump.series.avalanche import Avalanche
 from slump.series.direct.compare import against_semianalytic
 from slump.series.direct.reference import sample_levels

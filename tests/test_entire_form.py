@@ -9,7 +9,6 @@ import random
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.symbolic import generated as gen
 

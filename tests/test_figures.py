@@ -6,7 +6,6 @@ import math
 
 import mpmath
 import pytest
-
 from slump.papers import fig3, fig4, fig5, fig6
 
 FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6}

@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from slump.eigen.errors import InputError
 from slump.series import history, scenes
 from slump.series.cli import main

@@ -19,7 +19,6 @@ from decimal import Decimal, getcontext
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.eigen.critical import find_critical, puiseux_pair
 from slump.eigen.errors import CheckFailed

@@ -21,7 +21,6 @@ Discrepancies with Table 1 (recorded; our values are asserted, the printed ones 
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.series.bypass import Series
 from slump.series.projection import project

@@ -12,7 +12,6 @@ import functools
 import mpmath
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
-
 from slump.eigen import find_roots
 from slump.series.avalanche import Avalanche
 from slump.series.projection import project

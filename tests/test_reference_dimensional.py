@@ -9,7 +9,6 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
-
 from slump.series import dimensional as dim
 from slump.series import scenes
 from slump.series.cli import main

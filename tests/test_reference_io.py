@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 import pytest
-
 from slump.eigen.errors import InputError
 from slump.series.cli import main
 from slump.series.direct.compare import compare_series

@@ -15,7 +15,6 @@ import math
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.eigen.errors import InputError
 from slump.symbolic import generated as gen

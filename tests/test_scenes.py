@@ -14,7 +14,6 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
-
 import slump.series.avalanche as avalanche_module
 from slump.eigen.errors import InputError
 from slump.series import dimensional as dim

@@ -16,7 +16,6 @@ Discrepancies with Table 2 in exact mode (recorded; ours asserted, printed value
 
 import mpmath
 import pytest
-
 from slump.eigen.errors import InputError
 from slump.series.avalanche import Avalanche
 from slump.series.bypass import Series

@@ -13,7 +13,6 @@ from decimal import Decimal, getcontext
 
 import mpmath
 import pytest
-
 from slump.eigen import find_roots
 from slump.eigen.errors import CheckFailed
 from slump.series.avalanche import FLOAT64_RTOL, PAIR_WINDOW, Avalanche, solve

@@ -12,7 +12,6 @@ import random
 import mpmath
 import pytest
 import sympy as sp
-
 from slump.symbolic import bypass, detrainment, entrainment
 from slump.symbolic.symbols import eta, h, lam
 

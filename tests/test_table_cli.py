@@ -11,7 +11,6 @@ import json
 
 import mpmath
 import pytest
-
 from slump.eigen.table import COLUMNS, TableSpec, build_table, compute_chunk, read_rows
 from slump.series.cli import main
 

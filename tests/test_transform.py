@@ -11,7 +11,6 @@ import functools
 
 import mpmath
 import pytest
-
 from slump.eigen.errors import CheckFailed
 from slump.series import avalanche as avalanche_module
 from slump.series import onset as onset_module

@@ -19,7 +19,6 @@ estimate (None for the baseline).  Runtime: about 8 s (full: about 8 min more).
 """
 
 import mpmath
-
 from slump.series.avalanche import Avalanche, solve
 
 from . import baseline

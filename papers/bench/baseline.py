@@ -28,7 +28,6 @@ from dataclasses import dataclass
 import mpmath
 import numpy as np
 from scipy.integrate import solve_ivp
-
 from slump.eigen.float64 import FLOAT64
 from slump.eigen.roots import bessel_zeros, kappa_to_lambda
 from slump.symbolic import generated as gen

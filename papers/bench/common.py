@@ -16,7 +16,6 @@ from pathlib import Path
 
 import mpmath
 import numpy as np
-
 from slump.symbolic import generated as gen
 
 #: generated functions counted as "E evaluations" (E itself and its λ-derivative).

@@ -18,7 +18,6 @@ arrest_dt_dxi).  Runtime: about 4 s (quick: three tolerances, about 2 s) plus th
 import warnings
 
 import mpmath
-
 from slump.series import detrainment
 
 from .common import Counted, best_of, reference_avalanche, rel_error, write_csv

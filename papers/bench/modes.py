@@ -10,7 +10,6 @@ truncated γ* has no zero before 2τ_d the error is left empty.  Runtime: about 
 """
 
 import mpmath
-
 from slump.series.avalanche import Avalanche
 from slump.series.bypass import Series
 

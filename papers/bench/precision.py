@@ -20,7 +20,6 @@ about 8 s) on one core.
 """
 
 import mpmath
-
 from slump.eigen import critical, find_roots
 from slump.series.avalanche import Avalanche
 from slump.series.projection import project

@@ -30,7 +30,6 @@ import warnings
 
 import mpmath
 from cxroots import Circle
-
 from slump.eigen import find_roots
 from slump.eigen.continuation import track
 from slump.eigen.float64 import FLOAT64

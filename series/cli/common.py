@@ -4,7 +4,6 @@ import json
 import math
 
 import mpmath
-
 from slump.eigen.errors import InputError
 from slump.eigen.validate import DPS_MAX, DPS_MIN
 from slump.series.text_table import table_text

@@ -1,7 +1,6 @@
 """``slump critical``: S_f,crit*, λ_c, h_e*(S_c) and the Puiseux coefficients (§3.2)."""
 
 import mpmath
-
 from slump.eigen.certify import certify_critical
 from slump.eigen.critical import find_critical
 

@@ -1,7 +1,6 @@
 """``slump roots``: the first N roots λ_n with C_n and C'_n."""
 
 import mpmath
-
 from slump.eigen import find_roots
 from slump.eigen.certify import certify_roots
 from slump.eigen.roots import roots_to_tolerance

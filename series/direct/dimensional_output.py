@@ -15,7 +15,6 @@ from pathlib import Path
 
 import mpmath
 import numpy as np
-
 from slump.series import dimensional as dim
 from slump.series import scenes
 from slump.series.estimate import Estimate

@@ -18,7 +18,6 @@ basal-derivative stencils (checked in the tests).
 from dataclasses import dataclass
 
 import numpy as np
-
 from slump.eigen.errors import InputError
 
 

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
-
 from slump.eigen.errors import InputError
 
 from .solver import ENTRAINMENT, basal_ratio

@@ -16,7 +16,6 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-
 from slump.eigen.errors import InputError
 
 from .observables import Observables, profile, sample

@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
 from slump.eigen.errors import CheckFailed, InputError
 
 #: observed orders accepted for a design order of 2 (coupled space-time refinement).  The upper

@@ -35,7 +35,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solve_banded
 from scipy.optimize import brentq
-
 from slump.eigen.errors import CheckFailed, InputError
 
 from .grid import Grid, make_grid
