@@ -103,6 +103,23 @@ class Avalanche:
         self._projections = {}
         self._pairs = {}
 
+    @property
+    def backend(self):
+        """"float64" or "mpmath": what computes the numbers."""
+        return self.path
+
+    @property
+    def variant(self):
+        """"exact" or "paper" (the shortcuts behind the paper's Table 2)."""
+        return self.mode
+
+    @property
+    def accuracy(self):
+        """The :class:`~slump.eigen.accuracy.Accuracy` this avalanche is computed to."""
+        from slump.eigen.accuracy import Accuracy
+
+        return Accuracy(dps=self.dps, rtol=self.rtol, backend=self.path)
+
     def _mark(self, stage):
         if stage not in self.ran:
             self.ran.append(stage)
