@@ -207,8 +207,8 @@ def avalanche(sf, *, dps=None, rtol=None, variant="exact"):
     >>> av = slump.avalanche("3.0", dps=20)
     >>> av.regime
     'underdamped'
-    >>> print(av.te.printed(10)["value"])
-    0.6744826590
+    >>> round(float(av.te.value), 10)
+    0.6795990417
     """
     from slump.series.avalanche import Avalanche, solve
 

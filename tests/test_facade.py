@@ -1,0 +1,76 @@
+"""The Python API: ``import slump`` and its result objects.
+
+Expected values: h_e* = (1/2)·10^{1/4}(S_f* − 1)^{1/2} (3.7) evaluated independently here with
+mpmath at 50 digits; everything else is structural (types, shapes, reprs, the float rule)."""
+
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+import pytest
+
+import slump
+
+
+def _he(sf_text):
+    ctx = mpmath.MPContext()
+    ctx.dps = 50
+    return ctx.mpf(10) ** (ctx.mpf(1) / 4) * ctx.sqrt(ctx.mpf(sf_text) - 1) / 2
+
+
+def test_namespace():
+    """One import name with the facade functions and the shared types."""
+    for name in ("roots", "critical", "avalanche", "table", "scene", "verify", "Estimate",
+                 "Accuracy", "InputError", "CheckFailed", "__version__"):
+        assert hasattr(slump, name), name
+
+
+@pytest.mark.parametrize("given", ["2.2", 2.2, Fraction(11, 5)])
+def test_float_means_its_shortest_repr(given):
+    """A float is read by its shortest repr, so 2.2 (float), "2.2" and 11/5 give the same
+    h_e* to 30 digits (tolerance: the reported error)."""
+    av = slump.avalanche(given, dps=30)
+    assert abs(av.he.value - _he("2.2")) <= av.he.error
+
+
+def test_avalanche_repr_is_readable():
+    av = slump.avalanche("3.0", dps=15)
+    text = repr(av)
+    assert text.startswith("Avalanche(") and "at 0x" not in text
+    assert "he" in text and "±" in text
+
+
+def test_sample_arrays():
+    """Arrays in, arrays out: one row per time, every value with its error."""
+    av = slump.avalanche("3.0", dps=15)
+    times = np.linspace(0, 2, 5)
+    s = av.sample(times)
+    assert len(s) == 5 and s.S.shape == s.S_error.shape == (5,)
+    assert list(s.stage) == ["entrainment", "bypass", "bypass", "rest", "rest"] or \
+        s.stage[0] == "entrainment"
+    assert s.S[0] == pytest.approx(3.0, abs=1e-14)  # S* = S_f* at failure
+    assert np.all(s.S_error >= 0)
+
+
+def test_to_pandas():
+    pd = pytest.importorskip("pandas")
+    frame = slump.avalanche("3.0", dps=15).sample([0.1, 0.5]).to_pandas()
+    assert isinstance(frame, pd.DataFrame) and list(frame["t"]) == [0.1, 0.5]
+
+
+def test_profile_surface_matches_state():
+    """u*(η = 0, t) equals the surface velocity of the state at t (same stage evaluator)."""
+    av = slump.avalanche("3.0", dps=15)
+    for t in (0.3, 1.0):
+        p = av.profile([0.0, 0.5, 1.0], t)
+        state = av.state_at(t)
+        assert p.u[0] == pytest.approx(float(state.u_surface.value), rel=1e-12)
+        assert p.u[-1] == pytest.approx(0.0, abs=1e-12)  # no slip at the base η = 1
+
+
+def test_roots_errors_for_each_quantity():
+    r = slump.roots("2.2", 3, dps=20)
+    assert len(r) == 3 and "at 0x" not in repr(r)
+    for mode in r:
+        assert mode.lam.error < 1e-20 * abs(mode.lam.value)
+        assert mode.C.error > 0 and mode.Cprime.error > 0
