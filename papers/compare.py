@@ -1,22 +1,36 @@
-"""Rounding a computed value the way the paper printed it, and writing the tables."""
+"""A computed value against the value the paper printed, one table cell at a time.
+
+Each cell (:class:`Entry`) holds our value with its error estimate, our value rounded
+the way the paper printed it, the printed value, the difference and whether they agree
+to the printed digits.  Rounding is exact (half-even on the binary value) and must be
+decided by the error: a value whose error interval straddles a rounding boundary raises
+:class:`~slump.eigen.errors.CheckFailed` instead of claiming an agreement.
+"""
 
 import argparse
 import csv
 from dataclasses import asdict, dataclass
+from fractions import Fraction
 from pathlib import Path
 
-import mpmath
+from slump.eigen.enclose import enclose, format_error, to_fraction
+from slump.eigen.errors import CheckFailed
+
+#: significant digits of the "ours" column.
+DIGITS = 10
 
 
 @dataclass(frozen=True)
 class Entry:
-    """One table cell: our value rounded as printed, the printed value and the difference."""
+    """One table cell: ours (with its error), ours rounded as printed, printed, difference."""
 
     table: str
-    sf: str
+    case: str
     quantity: str
-    mode: str
+    variant: str
+    unit: str
     ours: str
+    error: str
     ours_rounded: str
     printed: str
     difference: str
@@ -24,33 +38,63 @@ class Entry:
 
 
 def decimals(printed):
+    """Decimal places of a printed number ("-0.0000" -> 4, "2670" -> 0)."""
     return len(printed.split(".")[1]) if "." in printed else 0
 
 
-def rounded(value, printed):
-    """``value`` rounded to the number of decimals of ``printed`` ("-0.0000" style kept)."""
+def _is_inf(value):
+    try:
+        return value == float("inf")
+    except TypeError:
+        return False
+
+
+def round_as(value, places):
+    """The exact binary ``value`` rounded half-even to ``places`` decimals, as text."""
+    q = round(to_fraction(value) * 10**places)
+    sign = "-" if q < 0 else ""
+    digits = str(abs(q)).rjust(places + 1, "0")
+    return sign + (digits[:-places] + "." + digits[-places:] if places else digits)
+
+
+def rounded(value, printed, error=0):
+    """``value`` rounded to the decimals of ``printed`` ("-0.0000" style kept).
+
+    Raises CheckFailed when ``value - error`` and ``value + error`` round differently
+    (the agreement would not be decided by the computation)."""
     if printed == "inf":
-        return "inf" if value == mpmath.inf else mpmath.nstr(value, 8)
+        return "inf" if _is_inf(value) else enclose(value, 0, DIGITS)["value"]
     places = decimals(printed)
-    text = f"{float(mpmath.nint(value * 10**places)) / 10**places:.{places}f}"
+    text = round_as(value, places)
+    if error:
+        x, e = to_fraction(value), to_fraction(error)
+        if {round_as(x - e, places), round_as(x + e, places)} != {text}:
+            raise CheckFailed(f"{text} (value {enclose(value, error, DIGITS)}) is not decided "
+                              f"to {places} decimals by its error")
     if printed.startswith("-") and text.lstrip("-") == printed.lstrip("-"):
         return printed
     return text
 
 
-def entry(table, sf, quantity, mode, value, printed):
+def entry(table, case, quantity, variant, estimate, printed, unit=""):
+    """The cell for ``estimate`` (an Estimate, a bare number or None) against ``printed``."""
+    value = getattr(estimate, "value", estimate)
+    error = getattr(estimate, "error", 0)
     if value is None or printed is None:
-        shown = "—" if value is None else mpmath.nstr(value, 10)
-        return Entry(table, sf, quantity, mode, shown, shown, printed or "—", "",
+        shown = "—" if value is None else enclose(value, 0, DIGITS)["value"]
+        return Entry(table, case, quantity, variant, unit, shown, "", shown, printed or "—", "",
                      value is None and printed is None)
-    r = rounded(value, printed)
-    diff = "" if printed == "inf" else mpmath.nstr(value - mpmath.mpf(printed), 3)
-    return Entry(table, sf, quantity, mode, mpmath.nstr(value, 10), r, printed, diff,
-                 r == printed)
+    r = rounded(value, printed, error)
+    if _is_inf(value):
+        return Entry(table, case, quantity, variant, unit, "inf", "0", r, printed, "",
+                     r == printed)
+    diff = float(to_fraction(value) - Fraction(printed))
+    return Entry(table, case, quantity, variant, unit, enclose(value, 0, DIGITS)["value"],
+                 format_error(error), r, printed, f"{diff:.3g}", r == printed)
 
 
-def write(entries, out_dir, stem, title):
-    """CSV and Markdown versions of ``entries`` in ``out_dir``."""
+def write(entries, out_dir, stem, title, case_label="S_f*"):
+    """CSV and Markdown versions of ``entries`` in ``out_dir``; returns both paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rows = [asdict(e) for e in entries]
@@ -58,25 +102,42 @@ def write(entries, out_dir, stem, title):
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    head = "| S_f* | quantity | mode | ours | ours (rounded) | printed | difference | agrees |"
-    lines = [f"# {title}", "", head, "|" + "---|" * 8]
-    lines += [f"| {e.sf} | {e.quantity} | {e.mode} | {e.ours} | {e.ours_rounded} | {e.printed} "
-              f"| {e.difference} | {'yes' if e.agrees else '**no**'} |" for e in entries]
+    head = (f"| {case_label} | quantity | variant | unit | ours | error | ours (rounded) "
+            "| printed | difference | agrees |")
+    lines = [f"# {title}", "", head, "|" + "---|" * 10]
+    lines += [f"| {e.case} | {e.quantity} | {e.variant} | {e.unit} | {e.ours} | {e.error} "
+              f"| {e.ours_rounded} | {e.printed} | {e.difference} "
+              f"| {'yes' if e.agrees else '**no**'} |" for e in entries]
     (out / f"{stem}.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
-    return out / f"{stem}.csv"
+    return out / f"{stem}.csv", out / f"{stem}.md"
 
 
-def table_main(argv, doc, stem, title, entries, default_dps):
-    """Command line of a table module: ``--out DIR --dps D``; writes and summarises."""
+def agreement(rows):
+    """"a/b" agreeing cells per variant of CSV rows (dicts of strings), in first-seen order."""
+    counts = {}
+    for r in rows:
+        good, total = counts.get(r["variant"], (0, 0))
+        counts[r["variant"]] = (good + (r["agrees"] == "True"), total + 1)
+    return {v: f"{g}/{t}" for v, (g, t) in counts.items()}
+
+
+def summary(out_dir, stem):
+    """One line: the agreeing cells of ``stem``.csv per variant."""
+    with open(Path(out_dir) / f"{stem}.csv", newline="", encoding="utf-8") as fh:
+        counts = agreement(list(csv.DictReader(fh)))
+    return ", ".join(f"{v} {c}" for v, c in counts.items()) + " cells agree to the printed digits"
+
+
+def table_main(argv, doc, stem, title, entries, default_dps=None, case_label="S_f*"):
+    """Command line of a table module: ``--out DIR [--dps D]``; writes and summarises."""
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
-    parser.add_argument("--out", default="out")
-    parser.add_argument("--dps", type=int, default=default_dps)
+    parser.add_argument("--out", default="out", help="output folder (default ./out)")
+    if default_dps is not None:
+        parser.add_argument("--dps", type=int, default=default_dps,
+                            help=f"digits (default {default_dps})")
     args = parser.parse_args(argv)
-    rows = entries(args.dps)
-    path = write(rows, args.out, stem, title)
-    for mode in sorted({e.mode for e in rows}):
-        sub = [e for e in rows if e.mode == mode]
-        print(f"{stem} ({mode}): {sum(e.agrees for e in sub)}/{len(sub)} entries agree "
-              "to the printed digits")
-    print(f"wrote {path}")
+    rows = entries(args.dps) if default_dps is not None else entries()
+    for path in write(rows, args.out, stem, title, case_label):
+        print(path)
+    print(f"{stem}: {summary(args.out, stem)}")
     return 0

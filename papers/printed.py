@@ -1,9 +1,12 @@
-"""Values printed in the paper's Tables 1 and 2 (as strings, digits as printed).
+"""Values printed in the paper (as strings, digits as printed).
 
-Source: the paper in ``shared/paper``, Table 1 ("First calculated roots λ_n and
-coefficients C_n of the bypass series solution") and Table 2 ("Calculated
-solution properties for selected values of S_f*").  A complex entry "a ± bi"
-is stored as (a, b); for λ_{1,2} the + sign belongs to λ_1.
+Source: the paper in ``shared/paper``: Table 1 ("First calculated roots λ_n and
+coefficients C_n of the bypass series solution"), Table 2 ("Calculated solution
+properties for selected values of S_f*"), Table 3 ("Test conditions and model
+parameters determined from inclination history data"), Table 4 ("Test conditions and
+avalanche event parameters for the velocity profiles obtained by Kasper et al. (2021)")
+and the statements of §5.2.  A complex entry "a ± bi" is stored as (a, b); for λ_{1,2}
+the + sign belongs to λ_1.  Units: mm, deg, deg/s, s, mm²/s.
 """
 
 SF = ("1.4", "2.2", "3.0", "3.8", "4.6")
@@ -34,3 +37,43 @@ TABLE2 = {
     "4.6": dict(zip(TABLE2_COLUMNS, ("0.587", "1.479", "0.935", "-2.279", "0.659", "1.49", "3.29",
                                      "1.169", "-2.777"))),
 }
+
+#: Table 3: the three test cases of §5 (θ_f is the mean of "mean ± std").  Sources:
+#: Fischer et al. (2008) (case 1), Balmforth & McElwaine (2018) (case 2), Kasper et
+#: al. (2021) (case 3a).  ``colour`` is the paper's colour of each source (figs 9, 10).
+TABLE3 = {
+    "case1": {"L": "500", "W": "50", "D": "1", "Omega": "0.018", "theta_f": "25.1",
+              "theta_f_std": "0.3", "theta_c": "23.7", "Theta_e": "0.45", "te_tf": "0.83",
+              "rate_e": "-1.8", "Theta_a": "-0.22", "ta_tf": "1.96",
+              "source": "Fischer et al. (2008)", "colour": "tab:blue"},
+    "case2": {"L": "287", "W": "110", "D": "3", "Omega": "0.23", "theta_f": "27.6",
+              "theta_f_std": "0.4", "theta_c": "26.4", "Theta_e": "0.27", "te_tf": "0.92",
+              "rate_e": "-1.9", "Theta_a": "-0.53", "ta_tf": "1.91",
+              "source": "Balmforth & McElwaine (2018)", "colour": "m"},
+    "case3a": {"L": "118", "W": "22", "D": "2.5", "Omega": "3.0", "theta_f": "29.3",
+               "theta_f_std": "1.4", "theta_c": "26.2", "Theta_e": "0.37", "te_tf": "0.37",
+               "rate_e": "-8.4", "Theta_a": "-0.31", "ta_tf": "0.77",
+               "source": "Kasper et al. (2021)", "colour": "tab:green"},
+}
+#: χ of §5.1 for Table 3 (the reference value χ ≈ 1).
+TABLE3_CHI = "1"
+
+#: Table 4: Kasper et al. (2021) velocity-profile runs; S_f* = 2.70 and χ = 0.95 (§5.2).
+#: ``colour``: the paper's Fig. 11 colour of each grain diameter.
+TABLE4 = {
+    "case3a": {"L": "118", "W": "22", "D": "2.5", "Omega": "3.0", "theta_c": "26.2",
+               "qe": "1525", "theta_f": "33.9", "colour": "m"},
+    "case3b": {"L": "118", "W": "22", "D": "4", "Omega": "3.0", "theta_c": "27.9",
+               "qe": "2670", "theta_f": "39.3", "colour": "tab:blue"},
+    "case3c": {"L": "118", "W": "22", "D": "6", "Omega": "3.0", "theta_c": "29.9",
+               "qe": "4280", "theta_f": "45.2", "colour": "tab:green"},
+}
+TABLE4_SF = "2.70"
+TABLE4_CHI = "0.95"
+
+#: §5.2: "the drum rotation rate Ω is only approximately 1% of the peak slope relaxation
+#: rate -(dθ/dt)_e ... the corresponding ratios are, respectively, 12% and 36%".
+ROTATION_RATIO_PERCENT = {"case1": "1", "case2": "12", "case3a": "36"}
+
+#: §5.2, Fig. 10(d-f): the failure angles of the two events of Fischer et al. (2008).
+FISCHER_EVENTS = ("25.64", "24.70")

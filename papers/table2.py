@@ -1,30 +1,39 @@
 """Table 2 of the paper: solution properties t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a*.
 
 Command: ``python -m slump.papers.table2 [--out DIR] [--dps D]`` (default ``out/``, 15 digits);
-runtime about 2 minutes.  Each row is computed in both modes: ``exact`` (first zero of
-the full series, converged modes) and ``paper`` (the shortcuts of :mod:`series.paper`).
+runtime about 5 s.  Each row is computed in both variants of ``slump.avalanche``:
+``exact`` (t_d* the first zero of the converged γ* series) and ``paper`` (the
+shortcuts behind the printed table: t_d* from (3.30) and the two-term series (3.29) at
+t_d*).  Writes ``table2.csv`` and ``table2.md`` (value, error, rounded, printed,
+difference per cell).
 """
 
-from slump.series.avalanche import Avalanche
+import slump
 
-from .compare import entry, table_main
+from .compare import entry, summary, table_main
 from .printed import SF, TABLE2, TABLE2_COLUMNS
 
+VARIANTS = ("exact", "paper")
 
-def entries(dps=15, modes=("exact", "paper")):
+
+def entries(dps=15, variants=VARIANTS):
     out = []
-    for mode in modes:
+    for variant in variants:
         for sf in SF:
-            av = Avalanche(sf, dps=dps, mode=mode)
+            av = slump.avalanche(sf, dps=dps, variant=variant)
             for quantity in TABLE2_COLUMNS:
-                est = getattr(av, quantity)
-                out.append(entry("2", sf, quantity, mode, None if est is None else est.value,
+                out.append(entry("2", sf, quantity, variant, getattr(av, quantity),
                                  TABLE2[sf][quantity]))
     return out
 
 
 def main(argv=None):
     return table_main(argv, __doc__, "table2", "Table 2: solution properties", entries, 15)
+
+
+def status(out):
+    """The one-line summary of the main job."""
+    return summary(out, "table2")
 
 
 if __name__ == "__main__":
