@@ -1,75 +1,108 @@
 """Paper Fig. 10: predicted evolution curves of test cases 1, 2, 3a and of two events.
 
 (a-c) the normalised inclination Φ = (θ - θ_a)/(θ_f - θ_a), the normalised rate
-(dθ/dt)/|dθ/dt|_e, and their orbit, against (t - t_f)/(t_e - t_f) as in §5.2 (no master
+(dθ/dt)/|dθ/dt|_e and their orbit, against (t - t_f)/(t_e - t_f) as in §5.2 (no master
 curve data are shipped, so only the model lines are drawn); (d-f) dimensional θ(t),
 dθ/dt and orbit for the two events of Fischer et al. (2008) with θ_f = 25.64 and
-24.70 deg (case 1 parameters otherwise).  Computation writes fig10.csv; plotting reads it.
+24.70 deg (case 1 parameters otherwise).  Colours as in the paper: Fischer et al. blue
+(events blue and cyan), Balmforth & McElwaine magenta, Kasper et al. green.  Exact variant.
+
+Sources: S*(t*), q*(t*) from ``slump.avalanche(sf).sample(times)`` (S_f* = 1/Θ_e); θ from
+tan θ = tan θ_c + S_e S* ((2.22), (2.32d)) with S_e from θ_f ((2.37) inverted) and
+t - t_f = T t* with T of (2.30) (``series.dimensional``); the rate is the analytic
+derivative of that θ(t) through (2.33), dθ/dt = cos²θ S_e (−8 q*)/T, so it is 0 at
+failure and extremal at t_e.  Computation writes fig10.csv; plotting reads it.
 
 Command: ``python -m slump.papers.fig10 --out DIR [--quick]``.
-Runtime: --quick about 20 s (9 samples per stage); full about 1-2 min (41 per stage).
+Runtime: --quick about 5 s (9 samples per stage); full about 15 s (41 per stage).
+
+fig10.csv columns: curve, colour, t (s), theta (deg), rate (deg/s), t_norm
+((t - t_f)/(t_e - t_f)), Phi, rate_norm ((dθ/dt)/|dθ/dt|_e).
 """
 
-import dataclasses
-from pathlib import Path
+import math
+from fractions import Fraction
 
-import mpmath
 import numpy as np
-from slump.series import scenes
 
-from .fig9 import groups
-from .figdata import figure_main, pyplot, read_csv, save, write_csv
+from . import drums
+from . import figdata as fd
+from .printed import FISCHER_EVENTS, TABLE3, TABLE3_CHI
 
-SCENES = Path(__file__).with_name("scenes")
-CASES = ("case1", "case2", "case3a")
-EVENTS = ("25.64", "24.70")
+#: colours of the two events of Fischer et al. (2008) in panels (d-f).
+EVENT_COLOURS = ("tab:blue", "c")
 
 
-def _rows(label, scene, samples):
-    s = dataclasses.replace(scene, outputs=("theta_history", "entrainment_duration"),
-                            samples=samples)
-    r = scenes.run(s)
-    h = r["theta_history"]
-    t, th = h.column("t"), h.column("theta")
-    rate = np.gradient(th, t)
-    te = float(r["entrainment_duration"].value)
-    phi = (th - th[-1]) / (th[0] - th[-1])
-    return [{"curve": label, "t": a, "theta": b, "rate": c, "t_norm": a / te, "Phi": d,
-             "rate_norm": c / abs(rate).max()} for a, b, c, d in zip(t, th, rate, phi,
-                                                                     strict=True)]
+def history(case, theta_f, n):
+    """Rows (t, θ, dθ/dt and the normalised forms) of one avalanche of a Table 3 case
+    failing at ``theta_f`` (deg, a string)."""
+    row = TABLE3[case]
+    sf = 1 / Fraction(row["Theta_e"])
+    av = fd.avalanche(sf)
+    Se = drums.slope_scale(row, theta_f, sf)
+    T, Se = float(drums.scales(row, TABLE3_CHI, Se).T.value), float(Se)
+    s = av.sample(fd.times(av, n) + [fd.value(av.ta)])
+    theta = np.arctan(math.tan(math.radians(float(row["theta_c"]))) + Se * s.S)
+    rate = np.degrees(np.cos(theta) ** 2 * Se * (-8 * s.q) / T)
+    theta = np.degrees(theta)
+    t = s.t * T
+    te = fd.value(av.te) * T
+    theta_a, theta_0 = theta[-1], theta[0]
+    rate_e = abs(rate.min())
+    return [{"t": a, "theta": b, "rate": c, "t_norm": a / te,
+             "Phi": (b - theta_a) / (theta_0 - theta_a), "rate_norm": c / rate_e}
+            for a, b, c in zip(t, theta, rate, strict=True)]
 
 
 def compute(out, quick):
     n = 9 if quick else 41
     rows = []
-    for case in CASES:
-        rows += _rows(case, scenes.load(SCENES / f"{case}.toml"), n)
-    base = scenes.load(SCENES / "case1.toml")
-    for tf in EVENTS:
-        ev = dataclasses.replace(base, failure=scenes.Failure(mean=mpmath.mpf(tf)))
-        rows += _rows(f"case1 θ_f={tf}", ev, n)
-    write_csv(out / "fig10.csv", rows)
+    for case, row in TABLE3.items():
+        rows += [{"curve": f"{case}: {row['source']}", "colour": row["colour"], **r}
+                 for r in history(case, row["theta_f"], n)]
+    for theta_f, colour in zip(FISCHER_EVENTS, EVENT_COLOURS, strict=True):
+        rows += [{"curve": rf"case1 event, $\theta_f$ = {theta_f}°", "colour": colour, **r}
+                 for r in history("case1", theta_f, n)]
+    return fd.write_csv(out / "fig10.csv", rows)
 
 
 def plot(out):
-    rows = read_csv(out / "fig10.csv")
-    fig, ax = pyplot().subplots(2, 3, figsize=(12, 6.5))
+    rows = fd.read_csv(out / "fig10.csv")
+    fig, ax = fd.pyplot().subplots(2, 3, figsize=(13, 8))
     cols = ("t", "theta", "rate", "t_norm", "Phi", "rate_norm")
-    for label, c in groups(rows, "curve", cols).items():
-        row = 1 if "θ_f" in label else 0
-        x = c["t"] if row else c["t_norm"]
-        y1, y2 = (c["theta"], c["rate"]) if row else (c["Phi"], c["rate_norm"])
-        ax[row, 0].plot(x, y1, label=label)
-        ax[row, 1].plot(x, y2)
-        ax[row, 2].plot(y1, y2)
+    colour = {r["curve"]: r["colour"] for r in rows}
+    for label, c in fd.groups(rows, "curve", cols).items():
+        event = "event" in label
+        x = c["t"] if event else c["t_norm"]
+        y1, y2 = (c["theta"], c["rate"]) if event else (c["Phi"], c["rate_norm"])
+        r = 1 if event else 0
+        ax[r, 0].plot(x, y1, color=colour[label], label=label)
+        ax[r, 1].plot(x, y2, color=colour[label])
+        ax[r, 2].plot(y1, y2, color=colour[label])
+    t_norm, rate_norm = r"$(t-t_f)/(t_e-t_f)$", r"$(d\theta/dt)\,/\,|d\theta/dt|_e$"
+    t_s, theta, rate = r"$t-t_f$ (s)", r"$\theta$ (deg)", r"$d\theta/dt$ (deg/s)"
+    labels = (((t_norm, r"$\Phi = (\theta-\theta_a)/(\theta_f-\theta_a)$"), (t_norm, rate_norm),
+               (r"$\Phi$", rate_norm)),
+              ((t_s, theta), (t_s, rate), (theta, rate)))
+    for axes, row in zip(ax, labels, strict=True):
+        for a, (xlabel, ylabel) in zip(axes, row, strict=True):
+            a.set_xlabel(xlabel)
+            a.set_ylabel(ylabel)
     ax[0, 0].legend(fontsize=7)
-    ax[1, 0].legend([lbl for lbl in dict.fromkeys(r["curve"] for r in rows) if "θ_f" in lbl],
-                    fontsize=7)
-    save(fig, out, "fig10")
+    ax[1, 0].legend(fontsize=7)
+    fd.letters(ax.flat)
+    fd.title(fig, "Fig. 10: predicted evolution curves, (a-c) normalised by the entrainment "
+             "duration, (d-f) the two events of Fischer et al. (2008), dimensional")
+    return fd.save(fig, out, "fig10")
 
 
 def main(argv=None):
-    return figure_main("Fig. 10", compute, plot, argv)
+    return fd.figure_main("Fig. 10", compute, plot, argv)
+
+
+def status(out):
+    """The one-line summary of the main job."""
+    return fd.figure_status("fig10")
 
 
 if __name__ == "__main__":

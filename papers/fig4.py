@@ -5,11 +5,14 @@
 t_e* + TAU_B[-1]; (c) bypass (green, t_e* ≤ t* ≤ t_d*) and detrainment (magenta,
 t_d* ≤ t* ≤ t_a*, self-similar profile (3.31) of thickness h*(t*)) of the underdamped
 avalanche S_f* = 3; (d) close-up of the detrainment profiles of (c).  Depth y* is
-measured down from the free surface; h_e* (3.7) and u_e* = (2/3) h_e*^{3/2} (§4) are the
-maximum thickness and surface velocity.
+measured down from the free surface; h_e* (3.7) and u_e* (the surface velocity at t_e*,
+(2/3) h_e*^{3/2}, §4) are the maximum thickness and surface velocity.  Exact variant.
+
+Source: ``slump.avalanche(...).profile(eta, t)`` (u*(η, t*), η = y*/h*) and
+``.state_at(t).h`` (h*(t*)) only.
 
 Command: ``python -m slump.papers.fig4 --out DIR [--quick]``; writes fig4.csv, fig4.png, fig4.pdf.
-Runtime: about 3-4 s (``--quick``: about 2 s) on one core.
+Runtime: about 5 s (``--quick``: about 3 s) on one core.
 
 fig4.csv columns:
   panel       a | b | c  (panel d replots the detrainment curves of c)
@@ -21,100 +24,73 @@ fig4.csv columns:
   u_over_ue   u*/u_e*
 """
 
-import mpmath
-from slump.symbolic import generated as gen
+import numpy as np
 
-from .figdata import (
-    COLOURS,
-    column,
-    figure_main,
-    linspace,
-    pyplot,
-    read_csv,
-    save,
-    select,
-    solution,
-    write_csv,
-)
+from . import figdata as fd
 
 COLUMNS = ("panel", "S_f", "stage", "curve", "t", "y_over_he", "u_over_ue")
 #: times τ = t* - t_e* of the bypass profiles of panel (b) (S_f* = 1.4).
-TAU_B = ("0", "0.25", "0.5", "0.75", "1", "1.5", "2", "3", "4")
+TAU_B = (0, 0.25, 0.5, 0.75, 1, 1.5, 2, 3, 4)
 
 
-def _rows(panel, sol, stage, curve, t, ys, us):
-    return [{"panel": panel, "S_f": sol.sf, "stage": stage, "curve": curve, "t": float(t),
-             "y_over_he": float(y), "u_over_ue": float(u / sol.ue)}
-            for y, u in zip(ys, us, strict=True)]
-
-
-def entrainment_rows(sol, etas, n):
-    rows = []
-    for k in range(1, n + 1):
-        t = sol.te * k / n
-        h = sol.av.state_at(t).h.value
-        rows += _rows("a", sol, "entrainment", k, t, [eta * h / sol.he for eta in etas],
-                      [gen.bagnold_u(mpmath.mp, eta, h) for eta in etas])
-    return rows
-
-
-def bypass_rows(panel, sol, etas, taus):
-    rows = []
-    for k, tau in enumerate(taus):
-        rows += _rows(panel, sol, "bypass", k, sol.te + tau, etas, sol.profile(etas, tau))
-    return rows
-
-
-def detrainment_rows(sol, etas, n):
-    """u*(η, t*) = u_d*(η) ū*(t*)/ū_d* over y* = η h*(t*), t_d* ≤ t* < t_a*."""
-    ud = sol.profile(etas, sol.taud)
-    rows = []
-    for k, t in enumerate(sol.detrainment_times(n)[:-1]):
-        _, h, ub, _ = sol.detrainment(t)
-        rows += _rows("c", sol, "detrainment", k, t, [eta * h / sol.he for eta in etas],
-                      [u * ub / sol.ubd for u in ud])
-    return rows
+def _profile_rows(panel, sf, stage, curve, t, etas):
+    """u*(η, t*)/u_e* against y*/h_e* = η h*(t*)/h_e*."""
+    av = fd.avalanche(sf)
+    he, ue = fd.value(av.he), fd.value(av.state_at(av.te.value).u_surface)
+    h = fd.value(av.state_at(t).h) if stage != "bypass" else he
+    u = av.profile(etas, t).u
+    return [{"panel": panel, "S_f": sf, "stage": stage, "curve": curve, "t": float(t),
+             "y_over_he": float(eta * h / he), "u_over_ue": float(v / ue)}
+            for eta, v in zip(etas, u, strict=True)]
 
 
 def compute(out, quick):
-    etas = linspace(0, 1, 40)
+    etas = np.linspace(0, 1, 41)
     n = 4 if quick else 8
-    under, over = solution("3.0"), solution("1.4")
-    taus_b = [mpmath.mpf(tau) for tau in (TAU_B[::2] if quick else TAU_B)]
-    rows = (entrainment_rows(under, etas, n) + bypass_rows("b", over, etas, taus_b)
-            + bypass_rows("c", under, etas, linspace(0, under.taud, n))
-            + detrainment_rows(under, etas, n + 2))
-    return write_csv(out / "fig4.csv", rows, COLUMNS)
+    under, over = fd.avalanche("3.0"), fd.avalanche("1.4")
+    te, td = fd.value(under.te), fd.value(under.td)
+    rows = []
+    for k in range(1, n + 1):
+        rows += _profile_rows("a", "3.0", "entrainment", k, te * k / n, etas)
+    te_o = fd.value(over.te)
+    for k, tau in enumerate(TAU_B[::2] if quick else TAU_B):
+        rows += _profile_rows("b", "1.4", "bypass", k, te_o + tau, etas)
+    for k, t in enumerate(np.linspace(te, td, n + 1)):
+        rows += _profile_rows("c", "3.0", "bypass", k, t, etas)
+    detrainment = [t for t in fd.times(under, n + 2) if t > td]
+    for k, t in enumerate([td, *detrainment]):
+        rows += _profile_rows("c", "3.0", "detrainment", k, t, etas)
+    return fd.write_csv(out / "fig4.csv", rows, COLUMNS)
 
 
 def _panel(ax, rows, stage):
     for c in dict.fromkeys(r["curve"] for r in rows):
         sel = [r for r in rows if r["curve"] == c]
-        u, y = column(sel, "u_over_ue"), column(sel, "y_over_he")
-        ax.plot(u + [0], y + [1], color=COLOURS[stage], lw=1.1)  # u* = 0 below the layer
+        u, y = fd.column(sel, "u_over_ue"), fd.column(sel, "y_over_he")
+        ax.plot(u + [0], y + [1], color=fd.COLOURS[stage], lw=1.1)  # u* = 0 below the layer
 
 
 def plot(out):
-    rows = read_csv(out / "fig4.csv")
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 4, figsize=(13, 4))
-    _panel(ax[0], select(rows, panel="a"), "entrainment")
-    _panel(ax[1], select(rows, panel="b"), "bypass")
-    detr = select(rows, panel="c", stage="detrainment")
-    _panel(ax[2], select(rows, panel="c", stage="bypass"), "bypass")
+    rows = fd.read_csv(out / "fig4.csv")
+    plt = fd.pyplot()
+    fig, ax = plt.subplots(1, 4, figsize=(13, 4.4))
+    _panel(ax[0], fd.select(rows, panel="a"), "entrainment")
+    _panel(ax[1], fd.select(rows, panel="b"), "bypass")
+    detr = fd.select(rows, panel="c", stage="detrainment")
+    _panel(ax[2], fd.select(rows, panel="c", stage="bypass"), "bypass")
     for a in (ax[2], ax[3]):
         _panel(a, detr, "detrainment")
-    ax[3].set_xlim(0, 1.1 * max(column(detr, "u_over_ue")))
+    ax[3].set_xlim(0, 1.1 * max(fd.column(detr, "u_over_ue")))
     ax[3].set_ylim(1.02, 0)
-    titles = ("(a) entrainment", "(b) bypass, S_f* = 1.4",
-              "(c) bypass + detrainment, S_f* = 3", "(d) detrainment, S_f* = 3 (close-up)")
-    for a, title in zip(ax, titles, strict=True):
-        a.set_title(title, loc="left", fontsize=9)
-        a.set_xlabel("u*/u_e*")
+    titles = ("(a) entrainment", r"(b) bypass, $S_f^*$ = 1.4",
+              r"(c) bypass + detrainment, $S_f^*$ = 3", r"(d) detrainment, $S_f^*$ = 3 (close-up)")
+    for a, text in zip(ax, titles, strict=True):
+        a.set_title(text, loc="left", fontsize=9)
+        a.set_xlabel(r"$u^*/u_e^*$")
         if a is not ax[3]:
             a.set_xlim(0, 1.05)
             a.set_ylim(1.02, 0)
-    ax[0].set_ylabel("y*/h_e*")
+    ax[0].set_ylabel(r"$y^*/h_e^*$")
     for a, (x0, y0, x1, y1), text in ((ax[0], (0.5, 0.93, 0.8, 0.93), "accelerate"),
                                       (ax[0], (0.12, 0.6, 0.12, 0.3), "entrain"),
                                       (ax[1], (0.85, 0.93, 0.55, 0.93), "decelerate"),
@@ -123,11 +99,17 @@ def plot(out):
         a.annotate(text, xy=(x1, y1), xytext=(x0, y0), xycoords="axes fraction",
                    textcoords="axes fraction", fontsize=8, va="center",
                    arrowprops=dict(arrowstyle="->", lw=0.8))
-    return save(fig, out, "fig4")
+    fd.title(fig, "Fig. 4: normalised velocity profiles at the centreline")
+    return fd.save(fig, out, "fig4")
 
 
 def main(argv=None):
-    return figure_main("Fig. 4", compute, plot, argv)
+    return fd.figure_main("Fig. 4", compute, plot, argv)
+
+
+def status(out):
+    """The one-line summary of the main job."""
+    return fd.figure_status("fig4")
 
 
 if __name__ == "__main__":

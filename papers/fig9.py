@@ -1,88 +1,105 @@
-"""Paper Fig. 9: predicted relations vs slope brittleness S_f*, with Table 3's data.
+"""Paper Fig. 9: predicted relations against slope brittleness S_f*, with Table 3's data.
 
-(a) the (5.7) group (dθ/dt)_e (t_e - t_f)/(θ_f - θ_c) = -t̂_e (S_f* - 1)/S_f* (corrected
-form, see symbolic.scaling); (b) Θ_a = S_a*(S_f*)/S_f* (5.8); (c) t_e* and t_a* (5.9)
-with the printed durations divided by T (2.30).  Computation writes fig9.csv (model) and
-fig9_data.csv (paper points); plotting reads them only.
+(a) the (5.7) group (dθ̄/dt)_e (t_e - t_f)/(θ̄_f - θ_c) = -t̂_e (S_f* - 1)/S_f* (the corrected
+form, see docs/reproduction.md §2); (b) Θ_a = S_a*(S_f*)/S_f* (5.8); (c) t_e* (dashed,
+circles) and t_a* (solid, plus signs) (5.9), with the printed durations divided by T
+(2.30).  Data points: Table 3 (papers.printed), S_f* = 1/Θ_e, coloured by source as in the
+paper: Fischer et al. (2008) blue, Balmforth & McElwaine (2018) magenta, Kasper et al.
+(2021) green.  Exact variant.  Computation writes fig9.csv (model) and fig9_data.csv
+(paper points); plotting reads them only.
+
+Source: ``slump.avalanche(sf).te, .ta, .Sa``; T from ``series.dimensional.scales``.
 
 Command: ``python -m slump.papers.fig9 --out DIR [--quick]``.
-Runtime: --quick about 30 s (the three case values of S_f*); full about 2-3 min
-(16 values of S_f* in [2, 5], one underdamped avalanche each).
+Runtime: --quick about 5 s (the three case values of S_f*); full about 20 s (31 values of
+S_f* in [2, 5]).
+
+fig9.csv columns: S_f, rate_group ((5.7) corrected), Theta_a, t_e, t_a.
+fig9_data.csv columns: case, source, colour, S_f, rate_group, Theta_a, t_e, t_a.
 """
 
-import dataclasses
-from pathlib import Path
+from fractions import Fraction
 
-import mpmath
 import numpy as np
-from slump.series import scenes
-from slump.series.avalanche import Avalanche
-from slump.symbolic import generated as gen
 
-from .figdata import figure_main, pyplot, read_csv, save, write_csv
-
-SCENES = Path(__file__).with_name("scenes")
-CASES = ("case1", "case2", "case3a")
+from . import drums
+from . import figdata as fd
+from .printed import TABLE3, TABLE3_CHI
+from .table3 import rate_group
 
 
 def _model_row(sf):
-    av = Avalanche(mpmath.nstr(sf, 25), dps=15)
-    return {"S_f": float(sf), "rate_group": float(gen.rate_group_f(mpmath.mp, sf)),
-            "Theta_a": float(av.Sa.value / sf), "t_e": float(av.te.value),
-            "t_a": float(av.ta.value)}
+    av = fd.avalanche(sf)
+    return {"S_f": float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
+            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), "t_e": fd.value(av.te),
+            "t_a": fd.value(av.ta)}
+
+
+def time_scale(row):
+    """T (s) of (2.30) for a Table 3 row (T does not depend on S_e)."""
+    return float(drums.scales(row, TABLE3_CHI, 1).T.value)
 
 
 def _data_row(case):
-    scene = scenes.load(SCENES / f"{case}.toml")
-    sf = 1 / scene.brittleness.value
-    p = scene.paper
-    T = scenes.run(dataclasses.replace(scene, outputs=("scales",)))["scales"]["T"]
-    dtheta = scene.failure.mean - scene.drum.theta_c
-    return {"case": case, "S_f": float(sf),
-            "rate_group": float(p["peak_rate"].value * p["entrainment_duration"].value / dtheta),
-            "Theta_a": float(p["arrest_correlation"].value),
-            "t_e": float(p["entrainment_duration"].value / T.value),
-            "t_a": float(p["avalanche_duration"].value / T.value)}
+    row = TABLE3[case]
+    T = time_scale(row)
+    dtheta = float(row["theta_f"]) - float(row["theta_c"])
+    return {"case": case, "source": row["source"], "colour": row["colour"],
+            "S_f": 1 / float(row["Theta_e"]),
+            "rate_group": float(row["rate_e"]) * float(row["te_tf"]) / dtheta,
+            "Theta_a": float(row["Theta_a"]), "t_e": float(row["te_tf"]) / T,
+            "t_a": float(row["ta_tf"]) / T}
+
+
+def _case_slope(case):
+    """S_f* = 1/Θ_e, exactly (a Fraction)."""
+    return 1 / Fraction(TABLE3[case]["Theta_e"])
 
 
 def compute(out, quick):
-    data = [_data_row(c) for c in CASES]
-    grid = ([mpmath.mpf(d["S_f"]) for d in data] if quick
-            else [mpmath.mpf(2) + mpmath.mpf(k) / 5 for k in range(16)])
-    write_csv(out / "fig9.csv", [_model_row(sf) for sf in sorted(grid)])
-    write_csv(out / "fig9_data.csv", data)
-
-
-def groups(rows, key, columns):
-    """{value of ``key``: {column: float array}} of CSV rows, in first-seen order."""
-    out = {}
-    for label in dict.fromkeys(r[key] for r in rows):
-        sel = [r for r in rows if r[key] == label]
-        out[label] = {c: np.array([float(r[c]) for r in sel]) for c in columns}
-    return out
+    data = [_data_row(c) for c in TABLE3]
+    grid = ([_case_slope(c) for c in TABLE3] if quick
+            else [f"{2 + k / 10:.1f}" for k in range(31)])
+    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r["S_f"])
+    return (fd.write_csv(out / "fig9.csv", model), fd.write_csv(out / "fig9_data.csv", data))
 
 
 def plot(out):
-    plt = pyplot()
-    model, data = read_csv(out / "fig9.csv"), read_csv(out / "fig9_data.csv")
-    col = lambda rows, k: [float(r[k]) for r in rows]  # noqa: E731
-    fig, ax = plt.subplots(1, 3, figsize=(12, 3.6))
-    for a, key, label in ((ax[0], "rate_group", "(dθ/dt)_e (t_e−t_f)/(θ_f−θ_c)"),
-                          (ax[1], "Theta_a", "Θ_a")):
-        a.plot(col(model, "S_f"), col(model, key), "k-")
-        a.plot(col(data, "S_f"), col(data, key), "o")
-        a.set_xlabel("S_f*")
+    plt = fd.pyplot()
+    model, data = fd.read_csv(out / "fig9.csv"), fd.read_csv(out / "fig9_data.csv")
+    col = lambda rows, k: np.array([float(r[k]) for r in rows])  # noqa: E731
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4.3))
+    panels = ((ax[0], "rate_group",
+               r"$(d\bar\theta/dt)_e\,(t_e-t_f)\,/\,(\bar\theta_f-\theta_c)$"),
+              (ax[1], "Theta_a", r"$\Theta_a$"))
+    for a, key, label in panels:
+        a.plot(col(model, "S_f"), col(model, key), "k-", lw=1.2, label="model")
+        for d in data:
+            a.plot(float(d["S_f"]), float(d[key]), "o", color=d["colour"], label=d["source"])
+        a.set_xlabel(fd.LABELS["S_f"])
         a.set_ylabel(label)
-    ax[2].plot(col(model, "S_f"), col(model, "t_e"), "k--", label="t_e*")
-    ax[2].plot(col(model, "S_f"), col(model, "t_a"), "k-", label="t_a*")
-    ax[2].plot(col(data, "S_f"), col(data, "t_e"), "o", col(data, "S_f"), col(data, "t_a"), "+")
-    ax[2].set_xlabel("S_f*")
-    ax[2].legend()
-    save(fig, out, "fig9")
+    ax[2].plot(col(model, "S_f"), col(model, "t_e"), "k--", lw=1.2, label=r"model $t_e^*$")
+    ax[2].plot(col(model, "S_f"), col(model, "t_a"), "k-", lw=1.2, label=r"model $t_a^*$")
+    for d in data:
+        ax[2].plot(float(d["S_f"]), float(d["t_e"]), "o", color=d["colour"], mfc="none")
+        ax[2].plot(float(d["S_f"]), float(d["t_a"]), "+", color=d["colour"], ms=9, mew=1.5)
+    ax[2].set_xlabel(fd.LABELS["S_f"])
+    ax[2].set_ylabel(r"$t^*$:  $(t_e-t_f)/T$ (circles),  $(t_a-t_f)/T$ (plus)")
+    ax[0].legend(fontsize=7, loc="upper right")
+    ax[2].legend(fontsize=7)
+    fd.letters(ax)
+    fd.title(fig, "Fig. 9: predicted relations against slope brittleness with the data of "
+             "Table 3 (points, coloured by source)")
+    return fd.save(fig, out, "fig9")
 
 
 def main(argv=None):
-    return figure_main("Fig. 9", compute, plot, argv)
+    return fd.figure_main("Fig. 9", compute, plot, argv)
+
+
+def status(out):
+    """The one-line summary of the main job."""
+    return fd.figure_status("fig9", data=("fig9_data.csv",))
 
 
 if __name__ == "__main__":

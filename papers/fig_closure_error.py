@@ -2,8 +2,10 @@
 
 Reproduces nothing printed in the paper: it is the new result of issue 6.  For each S_f* the
 direct solver (``series.direct``, 4 resolutions n = 40..320, Richardson error bars) is compared
-with the semi-analytic solution (``series.avalanche.Avalanche``, mode "exact", 15 digits, whose
-t_d* comes from the full bypass series).  Plotted are closure - direct for t_a*, S_a* and the
+with the semi-analytic solution (``slump.avalanche``, exact variant, 15 digits, whose t_d*
+comes from the full bypass series).  The public API has no access to the direct solver's
+trajectories (``slump.verify`` gives its milestones only), so this module still calls
+``series.direct`` for them.  Plotted are closure - direct for t_a*, S_a* and the
 largest closure - direct differences of q* and h* over t_d* < t < t_d* + 0.8 (t_a* - t_d*),
 with the direct error bars; t_d* - t_d*(direct) is in the CSV as a check (it must vanish within
 the error bar, bypass being exact).
@@ -19,9 +21,8 @@ import sys
 from pathlib import Path
 
 import matplotlib
-import mpmath
 import numpy as np
-from slump.series.avalanche import Avalanche
+import slump
 from slump.series.direct.compare import against_semianalytic
 from slump.series.direct.reference import sample_levels
 from slump.series.direct.solver import Resolution
@@ -41,7 +42,7 @@ def _max_difference(trajs, av, td, ta, field, semi_field):
     """max_t |closure - direct| of one observable in detrainment, with the direct error there."""
     times = td + PROFILE_FRACTIONS * (ta - td)
     ref = sample_levels(trajs, times)
-    semi = np.array([float(getattr(av.state_at(mpmath.mpf(t)), semi_field).value)
+    semi = np.array([float(getattr(av.state_at(float(t)), semi_field).value)
                      for t in times])
     diff = np.abs(semi - getattr(ref.values, field))
     k = int(np.argmax(diff))
@@ -52,7 +53,7 @@ def closure_row(sf):
     """One CSV row: direct milestones, semi-analytic ones and their differences."""
     trajs = solve_levels(sf, LADDER)
     m = milestones(trajs)
-    av = Avalanche(sf, dps=15)
+    av = slump.avalanche(sf, dps=15)
     a = {x.name: x for x in against_semianalytic(m, av)}
     td, ta = m.td.value, m.ta.value
     dq = _max_difference(trajs, av, td, ta, "q", "q")
@@ -90,20 +91,24 @@ def plot(csv_path):
         rows = list(csv.DictReader(fh))
     col = {c: np.array([float(r[c]) for r in rows]) for c in COLUMNS}
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.4), constrained_layout=True)
-    panels = (("dta", r"$t_a^*$ closure $-$ direct"), ("dSa", r"$S_a^*$ closure $-$ direct"),
-              ("max_dq", r"max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment"))
+    panels = (("dta", r"(a) $t_a^*$ closure $-$ direct"),
+              ("dSa", r"(b) $S_a^*$ closure $-$ direct"),
+              ("max_dq", r"(c) max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment"))
     for ax, (name, title) in zip(axes, panels, strict=True):
         ax.errorbar(col["sf"], col[name], yerr=col[name + "_err"], fmt="o-", ms=3, capsize=2,
-                    label=name)
+                    label=r"$\max|\Delta q^*|$" if name == "max_dq" else None)
         if name == "max_dq":
             ax.errorbar(col["sf"], col["max_dh"], yerr=col["max_dh_err"], fmt="s--", ms=3,
-                        capsize=2, label="max_dh")
+                        capsize=2, label=r"$\max|\Delta h^*|$")
             ax.legend(frameon=False)
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_xlabel(r"$S_f^*$")
         ax.set_title(title, fontsize=10)
+    fig.suptitle("Closure error of (3.31): semi-analytic (slump, exact variant) minus the direct "
+                 "solver, with the direct error bars", fontsize=9)
     png = Path(csv_path).with_suffix(".png")
     fig.savefig(png, dpi=150)
+    plt.close(fig)
     return png
 
 
@@ -116,6 +121,11 @@ def main(argv=None):
     print(csv_path)
     print(plot(csv_path))
     return 0
+
+
+def status(out):
+    """The one-line summary of the main job."""
+    return "exact variant; wrote closure_error.csv, closure_error.png"
 
 
 if __name__ == "__main__":

@@ -4,11 +4,11 @@ Reproduces the statement of §3.2 and table 1 as a figure: for 1 < S_f* < S_f,cr
 ≈ 1.4976 the first two roots are real, 0 < λ_1 < λ_2; they collide at the double
 root (λ_c, S_c) and leave as the conjugate pair α ± iβ.  Panel (a): loci of λ_1,
 λ_2 in the complex plane; (b) Re λ_n and (c) Im λ_n against S_f*, n = 1, 2, 3;
-the collision (from :func:`eigen.critical.find_critical`) is marked.
+the collision (``slump.critical``) is marked.  Roots only: no variant is involved.
 
 Command:  ``python -m slump.papers.fig_root_loci --out DIR [--quick]``
-Writes ``DIR/root_loci.csv`` (computation, by :func:`eigen.continuation.track`)
-and ``DIR/root_loci.png`` (plotting reads only the CSV).
+Writes ``DIR/root_loci.csv`` (computation: ``slump.table``, continuation in S_f* through
+critical damping) and ``DIR/root_loci.png`` (plotting reads only the CSV).
 Runtime: about 10 s (``--quick``: about 3 s) on one core.
 """
 
@@ -16,9 +16,7 @@ import argparse
 import csv
 from pathlib import Path
 
-import mpmath
-from slump.eigen.continuation import track
-from slump.eigen.critical import find_critical
+import slump
 
 DPS = 15
 
@@ -26,20 +24,16 @@ DPS = 15
 def compute(out_csv, quick=False):
     """Continuation on S_f* ∈ [1.05, 4.6]; rows (sf, n, re, im) and the collision."""
     points = 36 if quick else 143
-    with mpmath.workdps(30):
-        grid = [mpmath.mpf("1.05") + (mpmath.mpf("3.55") * k) / (points - 1)
-                for k in range(points)]
-    path = track(grid, 3, DPS)
-    cp = find_critical(DPS)
+    rows = slump.table("1.05", "4.6", points, 3, dps=DPS)
+    cp = slump.critical(dps=DPS)
     with open(out_csv, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(["sf", "n", "re", "im"])
-        w.writerow([mpmath.nstr(cp.sf_crit, DPS), "c", mpmath.nstr(cp.lambda_crit, DPS), "0"])
-        for point in path.points:
-            for root in point.roots:
-                w.writerow([mpmath.nstr(point.sf, DPS), root.n,
-                            mpmath.nstr(mpmath.re(root.value), DPS),
-                            mpmath.nstr(mpmath.im(root.value), DPS)])
+        w.writerow([cp.sf_crit.printed(DPS)["value"], "c",
+                    cp.lambda_crit.printed(DPS)["value"], "0"])
+        for r in rows:
+            w.writerow([r["sf"], r["n"], r["lambda_re"], r["lambda_im"]])
+    return out_csv
 
 
 def plot(in_csv, out_png):
@@ -59,22 +53,27 @@ def plot(in_csv, out_png):
         sf = [float(r["sf"]) for r in sel]
         re, im = [float(r["re"]) for r in sel], [float(r["im"]) for r in sel]
         if n != "3":
-            ax_c.plot(re, im, ".-", color=colour, ms=3, label=f"λ_{n}")
-        ax_re.semilogy(sf, re, ".-", color=colour, ms=3, label=f"Re λ_{n}")
-        ax_im.plot(sf, im, ".-", color=colour, ms=3, label=f"Im λ_{n}")
-    ax_c.plot([lc], [0], "k*", ms=10, label=f"collision λ_c = {lc:.4f}")
-    ax_c.set(xlabel="Re λ", ylabel="Im λ", xlim=(0, 4),
-             title="(a) loci of λ_1, λ_2 in the complex plane")
+            ax_c.plot(re, im, ".-", color=colour, ms=3, label=rf"$\lambda_{n}$")
+        ax_re.semilogy(sf, re, ".-", color=colour, ms=3, label=rf"Re $\lambda_{n}$")
+        ax_im.plot(sf, im, ".-", color=colour, ms=3, label=rf"Im $\lambda_{n}$")
+    ax_c.plot([lc], [0], "k*", ms=10, label=rf"collision $\lambda_c$ = {lc:.4f}")
+    ax_c.set(xlabel=r"Re $\lambda$", ylabel=r"Im $\lambda$", xlim=(0, 4))
+    ax_c.set_title(r"(a) loci of $\lambda_1$, $\lambda_2$ in the complex plane", loc="left",
+                   fontsize=10)
     ax_re.plot([sc], [lc], "k*", ms=10)
     for ax in (ax_re, ax_im):
-        ax.axvline(sc, color="k", ls="--", lw=0.8, label=f"S_f,crit* = {sc:.4f}")
-        ax.set_xlabel("S_f*")
-    ax_re.set(title="(b) real parts")
-    ax_im.set(title="(c) imaginary parts")
+        ax.axvline(sc, color="k", ls="--", lw=0.8, label=rf"$S_{{f,crit}}^*$ = {sc:.4f}")
+        ax.set_xlabel(r"$S_f^*$")
+    ax_re.set_title("(b) real parts", loc="left", fontsize=10)
+    ax_im.set_title("(c) imaginary parts", loc="left", fontsize=10)
     for ax in (ax_c, ax_re, ax_im):
         ax.legend(fontsize=7)
+    fig.suptitle(r"Root loci $\lambda_n(S_f^*)$ of (3.25) through critical damping "
+                 "(slump.table, continuation; roots only, no variant)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out_png, dpi=150)
+    plt.close(fig)
+    return out_png
 
 
 def main(argv=None):
@@ -84,9 +83,15 @@ def main(argv=None):
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    compute(out / "root_loci.csv", args.quick)
-    plot(out / "root_loci.csv", out / "root_loci.png")
+    for path in (compute(out / "root_loci.csv", args.quick),
+                 plot(out / "root_loci.csv", out / "root_loci.png")):
+        print(path)
     return 0
+
+
+def status(out):
+    """The one-line summary of the main job."""
+    return "roots only; wrote root_loci.csv, root_loci.png"
 
 
 if __name__ == "__main__":

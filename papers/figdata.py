@@ -1,108 +1,93 @@
-"""Shared helpers of the solution figures 3-6: CSV I/O, the stage samplers, plotting.
+"""Shared pieces of the figure modules: sampling through the public API, CSV I/O, plotting.
 
-The bypass stage is sampled from the truncated series itself (``Avalanche.series`` at
-tolerance TOL = 1e-12, which also serves times past t_d* for the dashed continuations);
-at τ = t* - t_e* = 0 the series converges only algebraically, so that instant takes
-the exact initial condition (3.21) instead (S* = 1, q* = q_e*, γ* = h_e*^{1/2},
-Bagnold profile).  Detrainment states come from the library's solved trajectory
-(:func:`series.detrainment.state_at`, as ``Avalanche.state_at`` uses it) and the
-self-similar profile (3.31), u*(η, t*) = u_d*(η) ū*(t*)/ū_d*.
+States come from ``slump.avalanche(sf, dps=DPS, variant=...)`` only: its quantities
+(``te, td, ta, ...``), ``sample(times)`` (S*, q*, h*, γ*, surface velocity and stage at an
+array of times) and ``profile(eta, t)`` (u*(η, t*)).  Two curves the API does not give are
+written out from the paper's formulas: the entrainment closed forms continued past t_e*
+(:func:`entrainment_orbit`, Fig. 3a,b) and the bypass series continued past t_d*
+(:func:`papers.modal.continued`, Fig. 3c,d); tests check both against the API where the
+stage is valid.  Every figure says in its title which variant it draws.
 """
 
 import argparse
 import csv
+import textwrap
 import time
 from functools import lru_cache
 from pathlib import Path
 
-import mpmath
-from slump.series.avalanche import Avalanche
-from slump.series.detrainment import state_at as detrainment_state
-from slump.symbolic import generated as gen
+import numpy as np
+import slump
+from slump.eigen.accuracy import Accuracy
 
 #: the paper's five failure slopes (Tables 1-2, Fig. 3).
 SF_PAPER = ("1.4", "2.2", "3.0", "3.8", "4.6")
-#: tail tolerance of the bypass series samples.
-TOL = mpmath.mpf(10) ** -12
 DPS = 15
+#: the variant every figure draws.
+VARIANT = "exact"
+VARIANT_NOTE = {
+    "exact": r"slump, exact variant ($t_d^*$ from the converged series; the printed Table 2 "
+             "used the paper's two-term shortcut)",
+    "paper": "slump, paper variant (the two-term shortcuts (3.29)-(3.30) of Table 2)",
+}
 #: stage colours of the paper: entrainment, bypass, detrainment.
-COLOURS = {"entrainment": "tab:blue", "bypass": "tab:green", "detrainment": "m"}
+COLOURS = {"entrainment": "tab:blue", "bypass": "tab:green", "detrainment": "m",
+           "rest": "m"}
+#: mathtext names of the sampled quantities.
+LABELS = {"t": r"$t^*$", "S": r"$S^*$", "q": r"$q^*$", "h": r"$h^*$", "gamma": r"$\gamma^*$",
+          "u_surface": r"$\tilde u^*$ (surface velocity)", "S_f": r"$S_f^*$"}
 
 
-def f(x):
-    """A float, with None for an absent value (written as an empty CSV cell)."""
-    return None if x is None else float(x)
+@lru_cache(maxsize=128)
+def avalanche(sf, variant=VARIANT):
+    """``slump.avalanche(sf, dps=DPS, variant=variant)``, shared between figures."""
+    return slump.avalanche(sf, dps=DPS, variant=variant)
 
 
-class Solution:
-    """One avalanche's stages, sampled without recomputing the modal projection.
-
-    ``Avalanche.series`` projects the modes anew on every call, so the series is built
-    once for the smallest τ asked for (its tails only shrink at later τ) and reused.
-    """
-
-    def __init__(self, sf):
-        self.sf = sf
-        self.av = av = Avalanche(sf, dps=DPS)
-        self.te, self.he, self.qe = av.te.value, av.he.value, av.qe.value
-        self.ue = gen.ue(mpmath.mp, mpmath.mpf(sf))
-        td = av.td
-        self.td = None if td is None else td.value
-        self._series, self._tau = None, None
-        if td is not None:
-            self.taud = self.td - self.te
-            self.Sd, self.qd = av.Sd.value, av.qd.value
-            self.ubd = self.qd / self.he
-            self.ta, self.Sa = av.ta.value, av.Sa.value
-            self.trajectory = av.detrainment[0]
-            self.u_top = self.profile([0], self.taud)[0] / self.ubd  # u_d*(0)/ū_d*
-
-    def series(self, tau):
-        """A bypass series whose tails at ``tau`` > 0 (and later) are below TOL."""
-        tau = mpmath.mpf(tau)
-        if self._series is None or tau < self._tau:
-            self._series, self._tau = self.av.series(tau, TOL), tau
-        return self._series
-
-    def bypass(self, tau):
-        """(S*, q*, γ*, surface velocity) at τ = t* - t_e* ≥ 0 of the bypass series."""
-        tau = mpmath.mpf(tau)
-        if tau == 0:
-            return mpmath.mpf(1), self.qe, mpmath.sqrt(self.he), self.ue
-        s = self.series(tau)
-        return s.value("S", tau), s.value("q", tau), s.value("gamma", tau), s.profile(0, tau)
-
-    def profile(self, etas, tau):
-        """u*(η) of the bypass stage at τ (the Bagnold profile (3.21b) at τ = 0)."""
-        tau = mpmath.mpf(tau)
-        if tau == 0:
-            return [gen.bagnold_u(mpmath.mp, eta, self.he) for eta in etas]
-        s = self.series(tau)
-        return [s.profile(eta, tau) for eta in etas]
-
-    def detrainment(self, t):
-        """(S*, h*, ū*, surface velocity) at t* in [t_d*, t_a*] (3.32)-(3.38)."""
-        if t >= self.ta:
-            return self.Sa, mpmath.mpf(0), mpmath.mpf(0), mpmath.mpf(0)
-        S, h, ub = detrainment_state(self.trajectory, t)
-        return S, h, ub, self.u_top * ub
-
-    def detrainment_times(self, n):
-        """n + 1 times from t_d* to t_a*, closer together near the abrupt arrest."""
-        td, ta = self.td, self.ta
-        return [td + (ta - td) * (1 - (1 - mpmath.mpf(k) / n) ** 2) for k in range(n + 1)]
+def value(est):
+    """A float of an Estimate (None for an absent one)."""
+    return None if est is None else float(est.value)
 
 
-@lru_cache(maxsize=64)
-def solution(sf):
-    """The :class:`Solution` at S_f* = ``sf`` (a decimal string), shared between figures."""
-    return Solution(sf)
+def times(av, n, t_end=None):
+    """Sample times t* by stage: n + 1 uniform ones in entrainment [0, t_e*] and bypass
+    [t_e*, t_d*] (to ``t_end`` without detrainment), and n + 1 in detrainment [t_d*, t_a*)
+    clustered towards the abrupt arrest."""
+    te = value(av.te)
+    td = value(av.td)
+    out = list(np.linspace(0, te, n + 1))
+    if td is None:
+        return out + list(np.linspace(te, t_end, 2 * n + 1)[1:])
+    ta = value(av.ta)
+    out += list(np.linspace(te, td, n + 1)[1:])
+    k = np.arange(1, n + 1) / n
+    return out + list(td + (ta - td) * (1 - (1 - k) ** 2)[:-1])
 
 
-def linspace(a, b, n):
-    """n + 1 equally spaced mpf values from a to b (both included)."""
-    a, b = mpmath.mpf(a), mpmath.mpf(b)
-    return [a + (b - a) * k / n for k in range(n + 1)]
+def entrainment_orbit(sf, n):
+    """(t*, S*, q*) of the entrainment closed forms for Ŝ' = cos(πk/n), k = 0..n, i.e.
+    from failure (Ŝ' = 1) through the peak (Ŝ' = 0, t_e*) to Ŝ' = −1 (t* = 2t_e*), the
+    continuation beyond the stage: (3.8) q* = (2/5)(5/8)^{5/8}(S_f* − 1)^{5/4}(1 − Ŝ'²)^{5/8}
+    and (3.13) t* = (t̂_e − G_{5/4}(Ŝ'))/(2(8/5)^{3/8}(S_f* − 1)^{1/4}) with
+    G_φ(x) = x ₂F₁(1/2, φ/2; 3/2; x²) and Ŝ' = (S* − 1)/(S_f* − 1) (the corrected forms)."""
+    ctx = Accuracy.of(dps=DPS).context()
+    s1 = ctx.mpf(sf) - 1
+    t_hat_e = ctx.sqrt(ctx.pi) * ctx.gamma(ctx.mpf(3) / 8) / (2 * ctx.gamma(ctx.mpf(7) / 8))
+    rate = 2 * (ctx.mpf(8) / 5) ** (ctx.mpf(3) / 8) * s1 ** (ctx.mpf(1) / 4)
+    qe = ctx.mpf(2) / 5 * (ctx.mpf(5) / 8) ** (ctx.mpf(5) / 8) * s1 ** (ctx.mpf(5) / 4)
+    rows = []
+    for k in range(n + 1):
+        x = ctx.mpf(0) if 2 * k == n else ctx.cos(ctx.pi * k / n)
+        G = x * ctx.hyp2f1(ctx.mpf(1) / 2, ctx.mpf(5) / 8, ctx.mpf(3) / 2, x * x)
+        q = qe * (1 - x * x) ** (ctx.mpf(5) / 8) if abs(x) < 1 else ctx.mpf(0)
+        t = ctx.mpf(0) if k == 0 else (t_hat_e - G) / rate  # t* = 0 exactly at failure
+        rows.append((float(t), float(1 + s1 * x), float(q)))
+    return rows
+
+
+def critical_slope():
+    """S_f,crit* (``slump.critical``)."""
+    return value(slump.critical(dps=DPS).sf_crit)
 
 
 # --- CSV ----------------------------------------------------------------------------
@@ -139,6 +124,15 @@ def column(rows, key):
     return [num(r, key) for r in rows]
 
 
+def groups(rows, key, columns):
+    """{value of ``key``: {column: float array}} of CSV rows, in first-seen order."""
+    out = {}
+    for label in dict.fromkeys(r[key] for r in rows):
+        sel = [r for r in rows if r[key] == label]
+        out[label] = {c: np.array([num(r, c) for r in sel]) for c in columns}
+    return out
+
+
 # --- plotting ------------------------------------------------------------------------
 def pyplot():
     """matplotlib.pyplot on the Agg backend (no display)."""
@@ -146,6 +140,20 @@ def pyplot():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
+
+
+def title(fig, text, variant=VARIANT):
+    """The figure's caption: what it reproduces and which variant it draws (wrapped to
+    the figure's width)."""
+    width = int(fig.get_figwidth() * 15)
+    lines = textwrap.wrap(text, width) + textwrap.wrap(VARIANT_NOTE[variant], width)
+    fig.suptitle("\n".join(lines), fontsize=9)
+
+
+def letters(axes, start="a"):
+    """Panel letters (a), (b), ... at the top left of each axis."""
+    for k, a in enumerate(axes):
+        a.set_title(f"({chr(ord(start) + k)})", loc="left", fontsize=10)
 
 
 def save(fig, out, stem):
@@ -159,8 +167,9 @@ def save(fig, out, stem):
 
 
 def figure_main(name, compute_fn, plot_fn, argv=None):
-    """Command line of the figure modules: ``--out DIR [--quick]``; compute, then plot
-    from what compute wrote; prints the files and the two runtimes."""
+    """Command line of the figure modules: ``--out DIR [--quick]``; compute (writes the
+    CSV files and returns their paths), then plot from them only (returns the image
+    paths); prints every file written and the two runtimes."""
     p = argparse.ArgumentParser(description=f"paper {name}")
     p.add_argument("--out", default="out", help="output folder (default ./out)")
     p.add_argument("--quick", action="store_true", help="fewer samples (tests)")
@@ -168,10 +177,22 @@ def figure_main(name, compute_fn, plot_fn, argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    csv_path = compute_fn(out, args.quick)
+    data = compute_fn(out, args.quick)
     computed = time.perf_counter()
-    for path in [csv_path, *(plot_fn(out) or [])]:
+    images = plot_fn(out)
+    for path in [*_paths(data), *_paths(images)]:
         print(path)
     print(f"{name}: compute {computed - start:.1f} s, plot "
           f"{time.perf_counter() - computed:.1f} s")
     return 0
+
+
+def _paths(x):
+    return [x] if isinstance(x, (str, Path)) else list(x)
+
+
+def figure_status(stem, variant=VARIANT, data=()):
+    """The one-line summary of the main job for a figure module (``data``: CSV files
+    written besides ``stem``.csv)."""
+    files = [f"{stem}.csv", *data, f"{stem}.png", f"{stem}.pdf"]
+    return f"{variant} variant; wrote {', '.join(files)}"
