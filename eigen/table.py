@@ -1,22 +1,39 @@
 """Root tables λ_n, C_n, C'_n (paper table 1, (3.22)-(3.28)) on a grid of S_f*.
 
-The grid ``S_f* = A + k (B − A)/(M − 1)`` is split into chunks of consecutive
-points; each chunk is one continuation run (:func:`eigen.continuation.track`,
-cold start at its first point) and is independent of the others, so chunks can
-go to any :class:`concurrent.futures.Executor` (a local process pool by default;
-``distributed.Client.get_executor()`` works the same way).  Each finished chunk
-is appended to a CSV file at once, so an interrupted run is resumed by calling
-again with the same arguments: points whose N rows are already in the file are
-skipped.  Every number carries its error estimate (root: second precision;
-C_n, C'_n: :func:`series.projection.project`); ``certify=True`` adds the
-certified radius of :func:`eigen.certify.certify_roots`.
+The grid ``S_f* = A + k (B − A)/(M − 1)`` is split into chunks of consecutive points;
+each chunk is one continuation run (:func:`eigen.continuation.track`, cold start at
+its first point), independent of the others, so chunks can go to any
+:class:`concurrent.futures.Executor`: a local pool of worker processes by default,
+a thread pool, or ``distributed.Client(...).get_executor()`` for a dask cluster.
+
+The table file (:class:`TableFile`) is written so that it cannot be corrupted:
+
+* its first line records the settings (grid, n, dps or rtol, certify, variant, slump
+  version, format version) as JSON after ``# slump table``; a resume with other
+  settings is refused and says which differ;
+* rows are appended whole, one write and one fsync per finished chunk; a write that
+  fails (a full disk) is cut back to the last whole row, and a torn last row left by a
+  killed process is detected and dropped when the file is opened again;
+* the file is locked (``flock``) while a sweep writes it: a second writer is refused;
+* resuming computes only the grid points whose N rows are not in the file yet; the
+  file is read line by line, never whole.
+
+Rows are appended in the order chunks finish (sort by ``sf`` and ``n`` if needed).
+Every number is printed by the enclosure rule (:func:`eigen.enclose.enclose`): the
+truth lies within ``*_error`` of the printed λ, C, C' (and within ``radius`` of the
+printed λ when certified).  Ctrl-C cancels the queued chunks, stops the local
+workers and keeps every row written; the local workers also exit if the parent dies.
 """
 
 import concurrent.futures
 import csv
+import io
+import json
 import math
+import multiprocessing
 import os
-import sys
+import signal
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,17 +42,37 @@ from slump.series.projection import project
 
 from .certify import certify_roots
 from .continuation import track
+from .enclose import enclose
 from .errors import InputError
-from .validate import check_count, check_dps, check_sf
+from .files import Appender, locked
+from .inputs import read_real
+from .validate import DPS_MAX, DPS_MIN, check_count
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
            "Cprime_re", "Cprime_im", "Cprime_error", "radius", "iterations")
-GUARD = 20
+#: first characters of the settings line of a table file.
+SETTINGS_MARK = "# slump table "
+FORMAT_VERSION = 2
+#: digits of the grid values beyond the table's dps.
+GRID_GUARD = 10
+#: largest number of grid points.
+POINTS_MAX = 100_000
+#: most grid points per chunk by default (a chunk's rows are written when it ends).
+CHUNK_MAX = 64
+#: seconds between checks for finished chunks (and for Ctrl-C).
+POLL = 0.2
+
+
+def _version():
+    from slump import __version__
+
+    return __version__
 
 
 @dataclass(frozen=True)
 class TableSpec:
-    """What to compute: the grid, the number of roots, the digits, certification."""
+    """What to compute: the grid, the number of roots, the digits (``dps``; ``rtol``
+    when the digits came from a relative tolerance), certification."""
 
     sf_from: str
     sf_to: str
@@ -43,83 +80,192 @@ class TableSpec:
     n: int
     dps: int
     certify: bool = False
+    rtol: float | None = None
 
     def grid(self):
         """The grid values as decimal strings with ``dps + 10`` significant digits."""
-        dps = check_dps(self.dps)
+        if isinstance(self.dps, bool) or not isinstance(self.dps, int) or not (
+                DPS_MIN <= self.dps <= DPS_MAX):
+            raise InputError(f"dps must be an integer from {DPS_MIN} to {DPS_MAX}, "
+                             f"got {self.dps!r}")
         check_count(self.n)
-        if isinstance(self.points, bool) or not isinstance(self.points, int) or self.points < 1:
-            raise InputError(f"points must be a positive integer, got {self.points!r}")
-        with mpmath.workdps(dps + GUARD):
-            a, b = check_sf(self.sf_from, dps), check_sf(self.sf_to, dps)
-            if a <= 1 or b <= 1:
-                raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
-                                 "stage otherwise)")
-            if self.points > 1 and a == b:
-                raise InputError("--sf-from and --sf-to must differ for more than one point")
-            step = (b - a) / max(1, self.points - 1)
-            return [mpmath.nstr(a + k * step, dps + 10) for k in range(self.points)]
+        if isinstance(self.points, bool) or not isinstance(self.points, int) or not (
+                1 <= self.points <= POINTS_MAX):
+            raise InputError(f"points must be an integer from 1 to {POINTS_MAX}, "
+                             f"got {self.points!r}")
+        a, b = read_real(self.sf_from, "sf_from"), read_real(self.sf_to, "sf_to")
+        if a.compare(1) <= 0 or b.compare(1) <= 0:
+            raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
+                             "stage otherwise)")
+        ctx = mpmath.MPContext()
+        ctx.dps = self.dps + GRID_GUARD + max(a.digits or 0, b.digits or 0)
+        lo, hi = a.at(self.dps + GRID_GUARD), b.at(self.dps + GRID_GUARD)
+        if self.points > 1 and ctx.mpf(lo) == ctx.mpf(hi):
+            raise InputError("--sf-from and --sf-to must differ for more than one point")
+        step = (ctx.mpf(hi) - lo) / max(1, self.points - 1)
+        return [ctx.nstr(lo + k * step, self.dps + GRID_GUARD) for k in range(self.points)]
+
+    def settings(self):
+        """What a table file records about how it was computed."""
+        return {"format_version": FORMAT_VERSION, "slump": _version(),
+                "sf_from": str(self.sf_from), "sf_to": str(self.sf_to),
+                "points": self.points, "n": self.n, "dps": self.dps,
+                "rtol": None if self.rtol is None else repr(float(self.rtol)),
+                "certify": bool(self.certify), "variant": None}
 
 
-def _fmt(x, dps):
-    return mpmath.nstr(x, dps)
+# --- computing one chunk -----------------------------------------------------------------
+def _cells(value, error, digits):
+    """(re, im, error) strings of a real or complex number by the enclosure rule."""
+    p = enclose(value * (1 + 0j), error, digits)
+    return p["re"], p["im"], p["error"]
 
 
-def _rows(point, modes, radii, iterations, sf_text, dps):
+def _rows(point, modes, radii, sf_text, digits):
     rows = []
     for k, root in enumerate(point.roots):
-        lam, C, P = root.value, modes.C[k], modes.Cprime[k]
-        rows.append({
-            "sf": sf_text, "n": str(root.n),
-            "lambda_re": _fmt(mpmath.re(lam), dps), "lambda_im": _fmt(mpmath.im(lam), dps),
-            "lambda_error": mpmath.nstr(root.error, 3),
-            "C_re": _fmt(mpmath.re(C), dps), "C_im": _fmt(mpmath.im(C), dps),
-            "C_error": mpmath.nstr(modes.C_error[k], 3),
-            "Cprime_re": _fmt(mpmath.re(P), dps), "Cprime_im": _fmt(mpmath.im(P), dps),
-            "Cprime_error": mpmath.nstr(modes.Cprime_error[k], 3),
-            "radius": mpmath.nstr(radii[k], 3) if radii else "",
-            "iterations": str(iterations[k])})
+        radius = "" if radii is None else _cells(root.value, radii[k], digits)[2]
+        cells = (sf_text, str(root.n), *_cells(root.value, root.error, digits),
+                 *_cells(modes.C[k], modes.C_error[k], digits),
+                 *_cells(modes.Cprime[k], modes.Cprime_error[k], digits), radius,
+                 str(root.newton_steps))
+        rows.append(dict(zip(COLUMNS, cells, strict=True)))
     return rows
 
 
-def compute_chunk(sf_values, n, dps, certify=False):
-    """Rows (dicts of strings, :data:`COLUMNS`) for consecutive grid values, by one
-    continuation run; also the E evaluations it cost.  Picklable for executors."""
+def compute_chunk(sf_values, n, dps, certify=False, digits=None):
+    """Rows (dicts of strings, :data:`COLUMNS`) for consecutive grid values by one
+    continuation run, printed to ``digits`` (default ``dps``) significant digits; also
+    the E evaluations it cost.  Picklable for executors."""
     path = track(sf_values, n, dps)
     rows = []
     for sf_text, point in zip(sf_values, path.points, strict=True):
         radii = certify_roots(point) if certify else None
-        rows += _rows(point, project(point), radii,
-                      [r.newton_steps for r in point.roots], sf_text, dps)
+        rows += _rows(point, project(point), radii, sf_text, digits or dps)
     return rows, path.evaluations
 
 
+# --- the table file ----------------------------------------------------------------------
+def _csv_line(cells):
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(cells)
+    return buf.getvalue()
+
+
+def _settings_line(settings):
+    return SETTINGS_MARK + json.dumps(settings, sort_keys=True) + "\n"
+
+
+class TableFile:
+    """An open, locked table file: its settings checked, a torn tail dropped, the points
+    already complete in :attr:`done`.  Use as a context manager."""
+
+    def __init__(self, spec, path, what="--out"):
+        self.spec, self.path, self.what = spec, Path(path), what
+        self.grid = spec.grid()
+        self.done = set()
+        #: rows dropped from the tail when the file was opened (a torn or partial point).
+        self.dropped = 0
+        self._lock = self._appender = None
+
+    def __enter__(self):
+        self._lock = locked(self.path, self.what)
+        fd = self._lock.__enter__()
+        try:
+            self._appender = Appender(fd)
+            counts, end = self._scan()
+            os.ftruncate(fd, end)
+            if end == 0:
+                self._appender.append(_settings_line(self.spec.settings())
+                                      + _csv_line(COLUMNS))
+            self.done = {sf for sf, c in counts.items() if c >= self.spec.n} & set(self.grid)
+        except BaseException:
+            self._lock.__exit__(None, None, None)
+            raise
+        return self
+
+    def __exit__(self, *exc):
+        return self._lock.__exit__(*exc)
+
+    def _damaged(self, line_no):
+        return InputError(f"{self.what} {self.path}: line {line_no} is damaged (not a whole "
+                          "row) and is not at the end, so resuming cannot repair the file; "
+                          "choose another file")
+
+    def _scan(self):
+        """({sf: rows}, offset to keep): everything after the last whole row of the last
+        complete point is dropped.  InputError for a foreign or damaged file or for other
+        settings."""
+        counts, line_no, offset = {}, 0, 0
+        point_start, current, bad = 0, None, None
+        with open(self.path, "rb") as fh:
+            for raw in fh:
+                line_no += 1
+                if bad is not None:
+                    raise self._damaged(bad)
+                whole = raw.endswith(b"\n")
+                text = raw.decode("utf-8", errors="replace")
+                if line_no <= 2 and not whole:
+                    return {}, 0  # torn while the file was being created
+                if line_no == 1:
+                    self._check_settings(text)
+                elif line_no == 2:
+                    if text != _csv_line(COLUMNS):
+                        raise InputError(f"{self.what} {self.path}: line 2 is not the header "
+                                         "of a slump table")
+                else:
+                    cells = next(csv.reader([text]), [])
+                    if not whole or len(cells) != len(COLUMNS):
+                        bad = line_no
+                        continue
+                    if cells[0] != current:
+                        current, point_start = cells[0], offset
+                    counts[current] = counts.get(current, 0) + 1
+                offset += len(raw)
+        if current is not None and counts[current] < self.spec.n:
+            self.dropped = counts.pop(current)
+            offset = point_start
+        self.dropped += bad is not None
+        return counts, offset
+
+    def _check_settings(self, text):
+        if not text.startswith(SETTINGS_MARK):
+            raise InputError(f"{self.what} {self.path} exists and is not a slump table file "
+                             f"(its first line does not start with {SETTINGS_MARK.strip()!r}); "
+                             "choose another file")
+        try:
+            recorded = json.loads(text[len(SETTINGS_MARK):])
+        except json.JSONDecodeError:
+            raise InputError(f"{self.what} {self.path}: the settings line is damaged") from None
+        wanted = self.spec.settings()
+        differ = [f"{k} {json.dumps(recorded.get(k))} (now {json.dumps(v)})"
+                  for k, v in wanted.items() if recorded.get(k) != v]
+        if differ:
+            raise InputError(f"{self.what} {self.path} was computed with other settings: "
+                             f"{', '.join(differ)}; resume with the same settings or choose "
+                             "another file")
+
+    def append(self, rows):
+        """Append ``rows`` (dicts of strings) whole, synced to disk."""
+        self._appender.append("".join(_csv_line([r[c] for c in COLUMNS]) for r in rows))
+
+
 def read_rows(path):
-    """Rows of an existing table CSV (empty if the file does not exist)."""
+    """Rows of a table file as dicts of strings (empty if the file does not exist);
+    read line by line."""
     path = Path(path)
     if not path.exists():
         return []
     with path.open(newline="", encoding="utf-8") as f:
-        return list(csv.DictReader(f))
+        first = f.readline()
+        if not first.startswith(SETTINGS_MARK):
+            f.seek(0)
+        return [row for row in csv.DictReader(f) if None not in row.values()
+                and len(row) == len(COLUMNS)]
 
 
-def _done_points(rows, n):
-    counts = {}
-    for row in rows:
-        counts[row["sf"]] = counts.get(row["sf"], 0) + 1
-    return {sf for sf, c in counts.items() if c >= n}
-
-
-def _append(path, rows):
-    new = not path.exists() or path.stat().st_size == 0
-    with path.open("a", newline="", encoding="utf-8") as f:
-        writer = csv.DictWriter(f, fieldnames=COLUMNS)
-        if new:
-            writer.writeheader()
-        writer.writerows(rows)
-
-
-def _pending_chunks(grid, done, size):
+# --- the sweep ---------------------------------------------------------------------------
+def pending_chunks(grid, done, size):
     """Runs of consecutive not-yet-computed grid values, cut into chunks of ``size``."""
     chunks, run = [], []
     for sf in grid + [None]:
@@ -131,48 +277,107 @@ def _pending_chunks(grid, done, size):
     return chunks
 
 
-class _Progress:
-    def __init__(self, total, done, stream):
-        self.total, self.done, self.stream = total, done, stream
-
-    def update(self, k):
-        self.done += k
-        if self.stream is not None:
-            pct = 100 * self.done // max(1, self.total)
-            self.stream.write(f"\rslump table: {self.done}/{self.total} points ({pct}%)")
-            if self.done >= self.total:
-                self.stream.write("\n")
-            self.stream.flush()
+def default_chunk_size(points, workers=None):
+    """A few chunks per worker, each of at most :data:`CHUNK_MAX` points (at least 2:
+    a chunk's first point is a cold start)."""
+    workers = workers or os.cpu_count() or 1
+    return max(2, min(CHUNK_MAX, math.ceil(points / (4 * workers))))
 
 
-def build_table(spec, out, *, executor=None, chunk_size=None, progress=sys.stderr):
-    """Compute (or finish) the table ``spec`` into the CSV file ``out``.
+def _watch_parent(parent):
+    """In a worker: exit as soon as the parent process is gone (it was killed)."""
+    while True:
+        threading.Event().wait(0.5)
+        if os.getppid() != parent:
+            os._exit(1)
 
-    Returns (rows in grid order, E evaluations spent in this call).  With
-    ``executor=None`` a local ProcessPoolExecutor is used.
+
+def _init_worker(parent):
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+
+
+class WorkerPool(concurrent.futures.Executor):
+    """Local worker processes that ignore Ctrl-C (the parent stops them), exit when the
+    parent dies, and can be stopped at once with :meth:`terminate`."""
+
+    def __init__(self, workers=None):
+        self._pool = multiprocessing.get_context("fork").Pool(
+            workers or os.cpu_count() or 1, initializer=_init_worker, initargs=(os.getpid(),))
+
+    def submit(self, fn, /, *args, **kwargs):
+        future = concurrent.futures.Future()
+        future.set_running_or_notify_cancel()
+        self._pool.apply_async(fn, args, kwargs, callback=future.set_result,
+                               error_callback=future.set_exception)
+        return future
+
+    def terminate(self):
+        self._pool.terminate()
+        self._pool.join()
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        if cancel_futures or not wait:
+            self.terminate()
+            return
+        self._pool.close()
+        self._pool.join()
+
+
+def sweep(spec, table, *, executor=None, workers=None, chunk_size=None, progress=None,
+          digits=None):
+    """Compute the points of ``spec`` missing from the open :class:`TableFile` ``table``
+    and append them; returns the E evaluations spent.
+
+    ``executor`` runs the chunks (default: a :class:`WorkerPool` of ``workers``
+    processes, one per core by default); ``progress`` is an
+    object with ``update(points)``; ``digits`` the significant digits printed (default
+    ``spec.dps``).  An exception or Ctrl-C cancels the queued chunks (and stops the
+    local workers); the rows already appended stay.
     """
-    grid, out = spec.grid(), Path(out)
-    done = _done_points(read_rows(out), spec.n) & set(grid)
-    size = chunk_size or max(2, math.ceil(len(grid) / (os.cpu_count() or 1)))
-    chunks = _pending_chunks(grid, done, size)
-    bar = _Progress(len(grid), len(done), progress)
-    bar.update(0)
-    evaluations = 0
-    if chunks:
-        own = executor is None
-        pool = concurrent.futures.ProcessPoolExecutor() if own else executor
-        try:
-            futures = {pool.submit(compute_chunk, c, spec.n, spec.dps, spec.certify): c
-                       for c in chunks}
-            for fut in concurrent.futures.as_completed(futures):
+    chunks = pending_chunks(table.grid, table.done, chunk_size
+                            or default_chunk_size(len(table.grid), workers))
+    if not chunks:
+        return 0
+    own = executor is None
+    pool = WorkerPool(min(workers or os.cpu_count() or 1, len(chunks))) if own else executor
+    pending, evaluations = {}, 0
+    try:
+        for c in chunks:
+            pending[pool.submit(compute_chunk, c, spec.n, spec.dps, spec.certify,
+                                digits)] = c
+        while pending:
+            finished, _ = concurrent.futures.wait(
+                pending, timeout=POLL, return_when=concurrent.futures.FIRST_COMPLETED)
+            for fut in finished:
+                chunk = pending.pop(fut)
                 rows, cost = fut.result()
-                _append(out, rows)
+                table.append(rows)
                 evaluations += cost
-                bar.update(len(futures[fut]))
-        finally:
-            if own:
-                pool.shutdown()
-    return _sorted_rows(read_rows(out), grid, spec.n), evaluations
+                if progress is not None:
+                    progress.update(len(chunk))
+    except BaseException:
+        for fut in pending:
+            fut.cancel()
+        if own:
+            pool.terminate()
+        raise
+    if own:
+        pool.shutdown()
+    return evaluations
+
+
+def build_table(spec, out, *, executor=None, chunk_size=None, progress=None, collect=True):
+    """Compute (or finish) the table ``spec`` into the file ``out``.
+
+    Returns (rows of the grid in grid order, E evaluations spent in this call); with
+    ``collect=False`` the rows are not read back (an empty list is returned).
+    """
+    with TableFile(spec, out) as table:
+        evaluations = sweep(spec, table, executor=executor, chunk_size=chunk_size,
+                            progress=progress)
+        rows = _sorted_rows(read_rows(out), table.grid, spec.n) if collect else []
+    return rows, evaluations
 
 
 def _sorted_rows(rows, grid, n):
@@ -184,12 +389,10 @@ def _sorted_rows(rows, grid, n):
     return [keep[sf, k] for sf in grid for k in range(1, n + 1) if (sf, k) in keep]
 
 
-def write_csv(path, rows):
-    """Rewrite ``path`` with ``rows`` (grid order), atomically via a temporary file."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    with tmp.open("w", newline="", encoding="utf-8") as f:
-        writer = csv.DictWriter(f, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
-    tmp.replace(path)
+def iter_rows(path):
+    """The rows of a table file one by one (dicts of strings), without reading it whole."""
+    with Path(path).open(newline="", encoding="utf-8") as f:
+        first = f.readline()
+        if not first.startswith(SETTINGS_MARK):
+            f.seek(0)
+        yield from csv.DictReader(f)

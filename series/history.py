@@ -7,7 +7,13 @@ minimum after, and (t_e, θ_e, (dθ/dt)_e) at the extremal rate.  Then fit the
 arrest correlation (5.3) with its neutral angle (5.4), set θ_c = θ_n (§5.1), fit
 the erosion correlation (5.5), S_f* = 1/Θ_e, and build the master curve
 (5.1)-(5.2).  Angles in deg, times in s, rates in deg/s; errors are one standard
-error (least-squares formulas, first-order propagation).
+error (least-squares formulas, first-order propagation), each parameter an
+:class:`~slump.eigen.estimate.Estimate` with its unit.
+
+The fits are linear in the angle by default, as the paper's (5.3) and (5.5) are
+(``space="angle"``); ``space="tangent"`` fits tan θ instead, the variable the model's
+slope S* = (tan θ − tan θ_c)/S_e is linear in (2.22), which removes the bias of the
+angle-linear fit on model data (see :data:`SPACES`).
 """
 
 import csv
@@ -17,15 +23,19 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import savgol_filter
 from slump.eigen.errors import InputError
+from slump.eigen.estimate import Estimate
 from slump.symbolic import generated as gen
 
-from .dimensional import Quantity
 from .scenes import NUMPY_CTX, Table
 
 #: default Savitzky–Golay window (samples) and polynomial order.
 WINDOW, ORDER = 7, 3
 #: an event core is where dθ/dt < -THRESHOLD × (robust std of dθ/dt).
 THRESHOLD = 10
+#: the fit space of the paper's correlations (5.3), (5.5).
+DEFAULT_SPACE = "angle"
+#: most samples read from a history file.
+SAMPLES_MAX = 10_000_000
 
 
 @dataclass(frozen=True)
@@ -44,24 +54,25 @@ class Event:
 
 @dataclass(frozen=True)
 class Analysis:
-    """The §5.1 parameters of one inclination history, each a :class:`Quantity`."""
+    """The §5.1 parameters of one inclination history, each an Estimate with a unit."""
 
     events: tuple
-    theta_f_mean: Quantity
-    theta_a_mean: Quantity
-    Theta_a: Quantity
-    theta_n: Quantity
-    theta_c: Quantity
-    Theta_e: Quantity
-    S_f: Quantity
-    Theta_e_master: Quantity
-    entrainment_duration: Quantity
-    avalanche_duration: Quantity
-    peak_rate: Quantity
+    theta_f_mean: Estimate
+    theta_a_mean: Estimate
+    Theta_a: Estimate
+    theta_n: Estimate
+    theta_c: Estimate
+    Theta_e: Estimate
+    S_f: Estimate
+    Theta_e_master: Estimate
+    entrainment_duration: Estimate
+    avalanche_duration: Estimate
+    peak_rate: Estimate
     master: Table
+    space: str = DEFAULT_SPACE
 
     def parameters(self):
-        """(name, Quantity) pairs of every fitted parameter."""
+        """(name, Estimate) pairs of every fitted parameter."""
         return tuple((k, getattr(self, k)) for k in (
             "theta_f_mean", "theta_a_mean", "Theta_a", "theta_n", "theta_c", "Theta_e", "S_f",
             "Theta_e_master", "entrainment_duration", "avalanche_duration", "peak_rate"))
@@ -69,26 +80,50 @@ class Analysis:
 
 # --- input ---------------------------------------------------------------------------
 def read_csv(path):
-    """(t in s, θ in deg) arrays from a CSV with header ``t (s),theta (deg)``."""
+    """(t in s, θ in deg) arrays from a CSV with header ``t (s),theta (deg)``, read line by
+    line: every row two finite plain numbers, times strictly increasing, angles in (0, 90)
+    deg.  InputError names the file and the line."""
+    from .direct.reference import read_cell
+
+    t, theta = [], []
     try:
         with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
+            reader = csv.reader(fh)
+            header = next(reader, [])
+            _check_header(path, header)
+            for line, row in enumerate(reader, start=2):
+                if not row:
+                    continue
+                if len(row) != 2:
+                    raise InputError(f"{path}: line {line} has {len(row)} fields; expected 2 "
+                                     "(t, theta)")
+                t.append(read_cell(path, line, "t", row[0].strip()))
+                theta.append(read_cell(path, line, "theta", row[1].strip()))
+                if len(t) > SAMPLES_MAX:
+                    raise InputError(f"{path}: more than {SAMPLES_MAX} samples")
     except OSError as exc:
         raise InputError(f"{path}: cannot read history ({exc.strerror})") from exc
-    if len(rows) < 2 or len(rows[0]) < 2:
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not UTF-8 text (byte {exc.start} is invalid)") from None
+    t, theta = np.array(t, dtype=float), np.array(theta, dtype=float)
+    if t.size < 2 * WINDOW:
+        raise InputError(f"{path}: {t.size} samples; a history needs at least {2 * WINDOW}")
+    if np.any(np.diff(t) <= 0):
+        raise InputError(f"{path}: times must be strictly increasing")
+    if np.any(theta <= 0) or np.any(theta >= 90):
+        raise InputError(f"{path}: inclinations theta must lie in (0, 90) deg")
+    return t, theta
+
+
+def _check_header(path, header):
+    if len(header) < 2:
         raise InputError(f"{path}: expected a header 't (s),theta (deg)' and data rows")
     for col, (name, unit) in enumerate((("t", "s"), ("theta", "deg"))):
-        head = rows[0][col].strip()
+        head = header[col].strip()
         if head.split(" ")[0] != name or (len(head.split(" ")) > 1 and head.split(" ", 1)[1]
                                           != f"({unit})"):
-            raise InputError(f"{path}: column {col + 1} must be '{name} ({unit})', got {head!r}")
-    try:
-        data = np.array([[float(r[0]), float(r[1])] for r in rows[1:] if r], dtype=float)
-    except (ValueError, IndexError) as exc:
-        raise InputError(f"{path}: non-numeric data row ({exc})") from exc
-    if not np.all(np.isfinite(data)) or np.any(np.diff(data[:, 0]) <= 0):
-        raise InputError(f"{path}: times must be finite and strictly increasing")
-    return data[:, 0], data[:, 1]
+            raise InputError(f"{path}: column {col + 1} must be '{name} ({unit})', got "
+                             f"{head[:30]!r}")
 
 
 # --- segmentation --------------------------------------------------------------------
@@ -116,7 +151,7 @@ def _cores(rate):
     return [(a, b) for a, b in zip(starts, ends, strict=True) if b - a >= 3]
 
 
-def segment(t, theta, window=WINDOW, space="tangent"):
+def segment(t, theta, window=WINDOW, space=DEFAULT_SPACE):
     """The avalanche :class:`Event` list of a history (events cut by the record's ends
     are dropped).  Events are detected on a 3× wider smoothing than ``window``; the
     failure and arrest are read on ``window``, the extremal rate from a local cubic."""
@@ -179,7 +214,7 @@ def _space(name):
     return SPACES[name]
 
 
-def arrest_fit(events, space="tangent"):
+def arrest_fit(events, space=DEFAULT_SPACE):
     """(5.3)-(5.4): slope Θ_a of θ_a on θ_f and the neutral angle θ_n, as Quantities."""
     fwd, inv, dfwd = _space(space)
     f = fwd(np.radians([e.theta_f for e in events]))
@@ -188,11 +223,11 @@ def arrest_fit(events, space="tangent"):
     tn = float(gen.neutral_angle(NUMPY_CTX, a.mean(), f.mean(), beta))
     dtn = (a.mean() - f.mean()) / (1 - beta) ** 2
     tn_err = math.hypot(dtn * se, s / math.sqrt(f.size) / (1 - beta)) / dfwd(inv(tn))
-    return Quantity(beta, se, "–"), Quantity(math.degrees(inv(tn)), math.degrees(tn_err), "deg")
+    return Estimate(beta, se), Estimate(math.degrees(inv(tn)), math.degrees(tn_err), "deg")
 
 
-def erosion_fit(events, theta_c, space="tangent"):
-    """(5.5): θ_e - θ_c = Θ_e(θ_f - θ_c) through the origin, θ_c a Quantity (deg)."""
+def erosion_fit(events, theta_c, space=DEFAULT_SPACE):
+    """(5.5): θ_e - θ_c = Θ_e(θ_f - θ_c) through the origin, θ_c an Estimate (deg)."""
     fwd, _, dfwd = _space(space)
     c = math.radians(theta_c.value)
     x = fwd(np.radians([e.theta_f for e in events])) - fwd(c)
@@ -201,12 +236,12 @@ def erosion_fit(events, theta_c, space="tangent"):
     res = y - beta * x
     se = math.sqrt(float(np.dot(res, res)) / (x.size - 1) / float(np.dot(x, x)))
     from_c = abs(1 - beta) / float(x.mean()) * dfwd(c) * math.radians(theta_c.error)
-    return Quantity(beta, math.hypot(se, from_c), "–")
+    return Estimate(beta, math.hypot(se, from_c))
 
 
 def _mean(values, unit):
     v = np.asarray(values, dtype=float)
-    return Quantity(float(v.mean()), float(v.std(ddof=1) / math.sqrt(v.size)), unit)
+    return Estimate(float(v.mean()), float(v.std(ddof=1) / math.sqrt(v.size)), unit)
 
 
 def master_curve(t, theta, events, window=WINDOW):
@@ -222,8 +257,8 @@ def master_curve(t, theta, events, window=WINDOW):
                     for m, e in zip(mids, events, strict=True)])
     fa = np.mean([e.theta_a for e in events]), np.mean([e.theta_f for e in events])
     mean = phi.mean(axis=0)
-    return Table((("tau", "s", tuple(tau)), ("Phi", "–", tuple(mean)),
-                  ("Phi_std", "–", tuple(phi.std(axis=0, ddof=1))),
+    return Table((("tau", "s", tuple(tau)), ("Phi", "", tuple(mean)),
+                  ("Phi_std", "", tuple(phi.std(axis=0, ddof=1))),
                   ("theta_bar", "deg", tuple(fa[0] + mean * (fa[1] - fa[0])))))
 
 
@@ -242,10 +277,10 @@ def _master_Theta_e(master, theta_c, events):
     k = int(np.argmin(np.gradient(tb, tau)))
     tf_bar = float(np.mean([e.theta_f for e in events]))
     v = float(gen.Theta_e_of_master(NUMPY_CTX, tb[k], tf_bar, theta_c.value))
-    return Quantity(v, abs(v) * theta_c.error / (tf_bar - theta_c.value), "–")
+    return Estimate(v, abs(v) * theta_c.error / (tf_bar - theta_c.value))
 
 
-def analyse(t, theta, window=WINDOW, space="tangent"):
+def analyse(t, theta, window=WINDOW, space=DEFAULT_SPACE):
     """The full §5.1 processing of one history; returns an :class:`Analysis`.
     ``space`` chooses the variable of the linear fits (see :data:`SPACES`)."""
     events = segment(t, theta, window, space)
@@ -257,12 +292,12 @@ def analyse(t, theta, window=WINDOW, space="tangent"):
         theta_f_mean=_mean([e.theta_f for e in events], "deg"),
         theta_a_mean=_mean([e.theta_a for e in events], "deg"),
         Theta_a=Theta_a, theta_n=theta_n, theta_c=theta_n, Theta_e=Theta_e,
-        S_f=Quantity(1 / Theta_e.value, Theta_e.error / Theta_e.value ** 2, "–"),
+        S_f=Estimate(1 / Theta_e.value, Theta_e.error / Theta_e.value ** 2),
         Theta_e_master=_master_Theta_e(master, theta_n, events),
         entrainment_duration=_mean([e.t_e - e.t_f for e in events], "s"),
         avalanche_duration=_mean([e.t_a - e.t_f for e in events], "s"),
         peak_rate=_mean([e.rate_e for e in events], "deg/s"),
-        master=master)
+        master=master, space=space)
 
 
 def events_table(events):

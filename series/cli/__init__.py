@@ -1,61 +1,136 @@
-"""The ``slump`` console script: one sub-command per module of this package.
+"""The ``slump`` console script: one sub-command per module.
 
 Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and
-``run(args) -> int``; the module is named after its command.  Only the module of the
-command being run is imported (``slump --help`` imports them all), so start-up pays
-for nothing else.  Bad input exits with status 2 and one line on stderr.
+``run(args) -> int``; only the module of the command being run is imported (``slump
+--help`` imports them all).  The commands of this package are :data:`COMMANDS`; the
+root ``slump.__main__`` adds the ones of higher layers (``bench``) and calls
+:func:`main` with the full table.
+
+Every argument is checked before anything is computed; the exit status is
+
+* 0 — a result was printed or written;
+* 1 — a numerical check failed (nothing unchecked is printed), or an output could not
+  be written (e.g. the disk filled up; rows already written are kept);
+* 2 — bad input: one line on stderr naming the argument and what is accepted;
+* 130 — interrupted (Ctrl-C): one line saying what was kept.
 """
 
 import argparse
 import importlib
 import sys
 
-from slump.eigen.errors import SlumpError
+from slump.eigen.errors import CheckFailed, InputError
 
-#: command modules, in the order ``slump --help`` lists them.
-COMMANDS = ["roots", "solve", "critical", "table", "reference", "compare", "verify"]
-COMMANDS += ["scene", "analyse", "bench"]
+from .common import Interrupted, UsageError, check_duplicates, inputs_of
+
+#: command name -> module, in the order ``slump --help`` lists them.
+COMMANDS = {name: f"{__name__}.{name}" for name in (
+    "roots", "solve", "critical", "table", "reference", "compare", "verify", "scene",
+    "analyse")}
 
 
 class _Parser(argparse.ArgumentParser):
+    """Errors raise instead of exiting; flags must be spelled out (no abbreviations);
+    every added argument is remembered in ``registered``."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        self.registered = []
+        super().__init__(*args, **kwargs)
+
     def error(self, message):
         raise UsageError(message)
 
+    def add_argument(self, *args, **kwargs):
+        action = super().add_argument(*args, **kwargs)
+        self.registered.append(action)
+        return action
 
-class UsageError(Exception):
-    """A command-line argument is malformed."""
+    def add_mutually_exclusive_group(self, **kwargs):
+        group = super().add_mutually_exclusive_group(**kwargs)
+        add = group.add_argument
+
+        def remembered(*args, **kw):
+            action = add(*args, **kw)
+            self.registered.append(action)
+            return action
+
+        group.add_argument = remembered
+        return group
 
 
-def build_parser(argv=None):
-    """The parser, with sub-parsers for the command named in ``argv`` (or for all)."""
-    parser = _Parser(prog="slump", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    modules = {}
-    chosen = [a for a in (argv or [])[:1] if a in COMMANDS]
-    for name in chosen or COMMANDS:
-        module = importlib.import_module(f"{__name__}.{name}")
+def _version():
+    from slump import __version__
+
+    return __version__
+
+
+def build_parser(commands, chosen=None):
+    """The top-level parser and {name: (module, sub-parser)} for ``chosen`` (or all)."""
+    parser = _Parser(prog="slump", description="slump: the continuum model of discrete granular "
+                     "avalanches in slowly rotating drums (certified eigenmodes, bypass series, "
+                     "arrest)",
+                     epilog="exit status: 0 result, 1 failed check, 2 bad input, "
+                            "130 interrupted; 'slump COMMAND --help' for a command's flags")
+    parser.add_argument("--version", action="version", version=f"slump {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    found = {}
+    for name in [chosen] if chosen else list(commands):
+        module = importlib.import_module(commands[name])
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
         module.add_arguments(p)
-        modules[module.NAME] = module
-    return parser, modules
+        found[module.NAME] = (module, p)
+    return parser, found
 
 
-def main(argv=None):
-    """Entry point of the ``slump`` script; returns the exit status."""
-    argv = sys.argv[1:] if argv is None else list(argv)
+def main(argv=None, commands=None):
+    """Run the command line ``argv`` (default ``sys.argv[1:]``); returns the exit status.
+
+    ``commands`` maps command names to module paths (default :data:`COMMANDS`).
+    """
+    commands = COMMANDS if commands is None else commands
+    argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
     try:
-        parser, modules = build_parser(argv)
+        chosen = argv[0] if argv and argv[0] in commands else None
+        parser, found = build_parser(commands, chosen)
+        if not argv:
+            parser.print_help()
+            return 0
+        if chosen is None and not argv[0].startswith("-"):
+            raise UsageError(f"unknown command {argv[0]!r} (commands: {', '.join(commands)})")
         args = parser.parse_args(argv)
-        return modules[args.command].run(args)
-    except UsageError as exc:
-        print(f"slump: error: {exc}", file=sys.stderr)
+        if args.command is None:
+            parser.print_help()
+            return 0
+        module, sub = found[args.command]
+        check_duplicates(sub, argv[1:])
+        args.inputs = inputs_of(sub, args, argv[1:])
+        return module.run(args)
+    except (UsageError, InputError) as exc:
+        print(f"slump: error: {_one_line(exc)}", file=sys.stderr)
         return 2
-    except SlumpError as exc:
-        print(f"slump: error: {exc}", file=sys.stderr)
-        return 2 if isinstance(exc, ValueError) else 1
-    except BrokenPipeError:  # output piped into a reader that closed early (e.g. head)
-        sys.stderr.close()
-        return 0
+    except CheckFailed as exc:
+        print(f"slump: check failed: {_one_line(exc)}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        if isinstance(exc, BrokenPipeError):  # piped into a reader that closed early
+            sys.stderr.close()
+            return 0
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"slump: error: cannot write{where}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
+    except Interrupted as exc:
+        print(f"slump: interrupted: {_one_line(exc)}", file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        print("slump: interrupted", file=sys.stderr)
+        return 130
+    except SystemExit as exc:  # --help and --version
+        return exc.code or 0
+
+
+def _one_line(exc):
+    return " ".join(str(exc).split()) or type(exc).__name__
 
 
 if __name__ == "__main__":

@@ -1,36 +1,45 @@
-"""``slump critical``: S_f,crit*, λ_c, h_e*(S_c) and the Puiseux coefficients (§3.2)."""
+"""``slump critical [--dps D | --rtol R] [--certify] [--json]``: critical damping (§3.2),
+the double root (λ_c, S_f,crit*), h_e*(S_c) and the Puiseux coefficients a, b, c of
+λ_{1,2} ≈ λ_c ∓ a ε^{1/2} + b ε ∓ c ε^{3/2}, ε = S_c − S_f*; ``--certify`` adds the
+radii of a box proven (Krawczyk, Arb) to hold exactly one double root."""
 
-import mpmath
-from slump.eigen.certify import certify_critical
-from slump.eigen.critical import find_critical
+from slump.series import api
 
-from .common import add_dps, emit, num
+from ..output import records
+from .common import accuracy, add_json, add_precision, add_quiet, emit, progress, table
 
 NAME = "critical"
 HELP = "critical damping: the double root (λ_c, S_f,crit*) and its Puiseux expansion"
 
 
 def add_arguments(parser):
-    add_dps(parser, 30)
+    add_precision(parser)
     parser.add_argument("--certify", action="store_true",
-                        help="certify a box about (λ_c, S_c) with Arb (Krawczyk)")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+                        help="prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one "
+                             "double root and print its radii")
+    add_json(parser)
+    add_quiet(parser)
+
+
+def result_record(cp, digits):
+    """The JSON result of a :class:`~slump.series.api.CriticalResult`."""
+    return {"sf_crit": records.estimate(cp.sf_crit, digits, radius=cp.radius_sf),
+            "lambda_crit": records.estimate(cp.lambda_crit, digits, radius=cp.radius_lambda),
+            "he_crit": records.estimate(cp.he_crit, digits),
+            "puiseux": {k: records.estimate(c, digits) for k, c in zip("abc", cp.puiseux)}}
 
 
 def run(args):
-    cp = find_critical(args.dps)
-    d = args.dps
-    radius = mpmath.nstr(certify_critical(cp).radius, 3) if args.certify else None
-    obj = {"dps": d, "sf_crit": num(cp.sf_crit, d), "lambda_crit": num(cp.lambda_crit, d),
-           "he_crit": num(cp.he_crit, d), "puiseux": [num(c, d) for c in cp.puiseux],
-           "radius": radius}
+    acc = accuracy(args)
+    with progress(args, total=1, desc="slump critical") as bar:
+        cp = api.critical(dps=args.dps, rtol=args.rtol, certify=args.certify)
+        bar.update()
+    result = result_record(cp, records.asked_digits(acc))
     if args.json:
-        emit(obj)
-    else:
-        for key in ("sf_crit", "lambda_crit", "he_crit"):
-            print(f"{key:12s} {obj[key]}")
-        for name, value in zip("abc", obj["puiseux"], strict=True):
-            print(f"puiseux {name}    {value}")
-        if radius is not None:
-            print(f"radius       {radius}  (certified half-width of the box)")
+        emit(args, NAME, records.accuracy_block(cp.accuracy, certified=args.certify), result)
+        return 0
+    rows = [["S_c", result["sf_crit"]], ["lambda_c", result["lambda_crit"]],
+            ["h_e*(S_c)", result["he_crit"]]]
+    rows += [[f"puiseux {k}", v] for k, v in result["puiseux"].items()]
+    table([[k, records.shown(v)] for k, v in rows], ["quantity", "value ± error"])
     return 0

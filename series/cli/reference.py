@@ -4,52 +4,54 @@ reference data (CSV + JSON sidecar).
 With ``--scene`` S_f* comes from the scene's brittleness (an ``--sf`` that disagrees is an
 error) and the series and profiles are also written in physical units
 (``<stem>_dimensional.csv``, ``<stem>_profiles_dimensional.csv``, a "dimensional" block in the
-sidecar); see :mod:`series.direct.dimensional_output`.  The scene is read and checked before
-anything is solved or written.
+sidecar); see :mod:`series.direct.dimensional_output`.  Everything is checked before anything
+is solved; the set is written into a temporary directory renamed onto DIR at the end, so DIR
+holds a complete set or its previous content.  The sidecar records each file's row count and
+SHA-256, which ``slump compare`` verifies.
 """
 
-import argparse
+import json
 import math
 
+import numpy as np
 from slump.eigen.errors import InputError
+from slump.eigen.files import atomic_directory
 from slump.series import scenes
 from slump.series.direct.dimensional_output import scene_scales, write_dimensional
-from slump.series.direct.options import add_solver_arguments, run_ladder
+from slump.series.direct.options import add_solver_arguments, check_sf, run_ladder
 from slump.series.direct.reference import build_reference, default_times, write_reference
+
+from ..output import records
+from . import common
 
 NAME = "reference"
 HELP = "write reference time series and velocity profiles from the direct solver"
 
 #: relative difference below which --sf and the scene's S_f* count as the same number.
 SF_AGREEMENT = 1e-12
-
-
-class _OptionalSf:
-    """The parser, with the shared ``--sf`` made optional (a scene can give S_f*)."""
-
-    def __init__(self, parser):
-        self._parser = parser
-
-    def add_argument(self, *names, **kwargs):
-        if "--sf" in names:
-            kwargs.update(required=False, default=None,
-                          help="failure slope S_f* (> 1); optional with --scene")
-        return self._parser.add_argument(*names, **kwargs)
+#: most uniform sample times, and most profile times.
+SAMPLES_MAX = 100_000
+PROFILES_MAX = 100
 
 
 def add_arguments(parser):
-    add_solver_arguments(_OptionalSf(parser))
-    parser.add_argument("--scene", metavar="FILE", default=None,
-                        help="scene (TOML) giving S_f* and the physical parameters: also write "
-                             "the data in physical units")
+    add_solver_arguments(parser, sf_required=False)
+    parser.add_argument("--scene", type=common.input_file("--scene FILE"), metavar="FILE",
+                        default=None, help="scene (TOML) giving S_f* and the physical "
+                                           "parameters: also write the data in physical units")
     parser.add_argument("--variant", metavar="NAME", default=None,
                         help="use [variants.NAME] of the scene file")
-    parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--times", type=int, default=241,
-                        help="number of uniform sample times up to 1.1 t_a (default 241)")
-    parser.add_argument("--profile-times", type=float, nargs="+", default=None,
-                        help="times of the velocity profiles (default: t_e/2, t_e, mid-bypass, "
-                             "t_d, mid-detrainment)")
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="output DIRECTORY (created, or replaced if it holds a previous "
+                             "reference set)")
+    parser.add_argument("--samples", type=common.count("--samples", 2, SAMPLES_MAX), default=241,
+                        metavar="N", help=f"number of uniform sample times up to 1.1 t_a, "
+                                          f"2..{SAMPLES_MAX} (default 241)")
+    parser.add_argument("--at", type=common.times("profile times"), default=None,
+                        metavar="T,T,...",
+                        help=f"times t* of the velocity profiles (at most {PROFILES_MAX}; "
+                             "default: t_e/2, t_e, mid-bypass, t_d, mid-detrainment)")
+    common.add_json(parser, "a summary")
 
 
 def scene_of(args):
@@ -59,26 +61,74 @@ def scene_of(args):
             raise InputError("--variant needs --scene")
         if args.sf is None:
             raise InputError("give --sf X or --scene FILE")
-        return None, args.sf
+        return None, check_sf(args.sf)
     ss = scene_scales(scenes.load(args.scene, args.variant), args.variant)
     sf = float(ss.sf)
-    if args.sf is not None and not math.isclose(args.sf, sf, rel_tol=SF_AGREEMENT):
-        raise InputError(f"--sf {args.sf!r} differs from S_f* = {sf!r} of scene {args.scene}; "
-                         "give only one of them")
-    return ss, sf
+    if args.sf is not None and not math.isclose(float(args.sf), sf, rel_tol=SF_AGREEMENT):
+        raise InputError(f"--sf {args.sf.text} differs from S_f* = {sf!r} of scene "
+                         f"{args.scene}; give only one of them")
+    return ss, check_sf(sf)
+
+
+def _check_target(out):
+    """DIR must be new, empty, or a previous reference set (it will be replaced)."""
+    out = common.check_out_dir(out)
+    if out.exists() and any(out.iterdir()):
+        sidecars = [p for p in out.glob("*.json") if _is_reference(p)]
+        if not sidecars:
+            raise InputError(f"--out {str(out)!r} exists and holds files that are not a slump "
+                             "reference set; choose a new or empty directory")
+    return out
+
+
+def _is_reference(path):
+    try:
+        return json.loads(path.read_text(encoding="utf-8")).get("format") == "slump-reference"
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError):
+        return False
 
 
 def run(args):
-    if args.times < 2:
-        raise InputError(f"--times must be at least 2, got {args.times}")
     ss, sf = scene_of(args)
-    trajs, m = run_ladder(argparse.Namespace(**{**vars(args), "sf": sf}))
-    ref = build_reference(sf, trajs, m, times=default_times(m, args.times),
-                          profile_times=args.profile_times)
-    extra_paths, extra = (), None
-    if ss is not None:
-        extra_paths, block = write_dimensional(ref, ss, args.out)
-        extra = {"dimensional": block}
-    for path in (*write_reference(ref, args.out, extra), *extra_paths):
-        print(path)
+    out = _check_target(args.out)
+    if args.at is not None and len(args.at) > PROFILES_MAX:
+        raise InputError(f"--at: at most {PROFILES_MAX} profile times, got {len(args.at)}")
+    profile_times = None if args.at is None else np.array([float(t) for t in args.at])
+    trajs, m = run_ladder(args, sf)
+    ref = build_reference(sf, trajs, m, times=default_times(m, args.samples),
+                          profile_times=profile_times)
+    try:
+        with atomic_directory(out) as tmp:
+            extra_paths, extra = (), None
+            if ss is not None:
+                extra_paths, block = write_dimensional(ref, ss, tmp)
+                extra = {"dimensional": block}
+            paths = (*write_reference(ref, tmp, extra), *extra_paths)
+    except KeyboardInterrupt:
+        raise common.Interrupted(f"reference: nothing written, {out} is as it was") from None
+    if args.json:
+        meta = json.loads((out / paths[2].name).read_text(encoding="utf-8"))
+        result = {"out": str(out), "sf": repr(sf),
+                  "scene": None if ss is None else str(args.scene),
+                  "files": _files(meta), "milestones": _milestones(m)}
+        common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
+    else:
+        for path in paths:
+            print(out / path.name)
     return 0
+
+
+def _files(meta):
+    """[{name, rows, sha256}] of every CSV a sidecar records."""
+    blocks = [meta] + ([meta["dimensional"]] if "dimensional" in meta else [])
+    return [{"name": name, "rows": block["rows"][kind], "sha256": block["sha256"][kind]}
+            for block in blocks for kind, name in block["files"].items()]
+
+
+def _milestones(m):
+    """The Richardson-estimated milestones as quantity records (the doubles exactly)."""
+    out = {}
+    for name in ("he", "te", "qe", "td", "Sd", "qd", "ta", "Sa"):
+        est = getattr(m, name)
+        out[name] = None if est is None else records.quantity(est.value, est.error, 17)
+    return out

@@ -1,55 +1,65 @@
-"""``slump roots``: the first N roots λ_n with C_n and C'_n."""
+"""``slump roots --sf X [--n N] [--dps D | --rtol R] [--certify] [--json]``: the first N
+roots λ_n of (3.25) with the coefficients C_n (3.22) and C'_n (3.28), each with its
+absolute error; ``--certify`` adds the proven radius of a disc about each λ_n."""
 
-import mpmath
-from slump.eigen import find_roots
-from slump.eigen.certify import certify_roots
-from slump.eigen.roots import roots_to_tolerance
-from slump.series.projection import project
+from slump.series import api
 
-from .common import add_dps, add_sf, cnum, digits, emit, num, table
+from ..output import records
+from .common import (
+    ROOTS_MAX,
+    accuracy,
+    add_json,
+    add_precision,
+    add_quiet,
+    add_sf,
+    count,
+    emit,
+    progress,
+    table,
+)
 
 NAME = "roots"
-HELP = "first N roots of K(λ) = 0 (3.25) with the coefficients C_n, C'_n"
+HELP = "first N roots of K(λ) = 0 (3.25) with the coefficients C_n, C'_n (3.28)"
 
 
 def add_arguments(parser):
-    add_sf(parser)
-    parser.add_argument("--n", type=int, default=3, help="number of roots (default 3)")
-    add_dps(parser, 20)
+    add_sf(parser, above_one=True)
+    parser.add_argument("--n", type=count("--n (number of roots)", 1, ROOTS_MAX), default=3,
+                        metavar="N", help=f"number of roots, 1..{ROOTS_MAX} (default 3)")
+    add_precision(parser)
     parser.add_argument("--certify", action="store_true",
-                        help="add a certified radius per root (Arb ball arithmetic)")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+                        help="add the radius of a disc proven (Arb) to hold exactly each root")
+    add_json(parser)
+    add_quiet(parser)
+
+
+def result_record(rs, digits):
+    """The JSON result of a :class:`~slump.series.api.RootsResult`."""
+    modes = []
+    for m in rs.modes:
+        modes.append({"n": m.n,
+                      "lambda": records.estimate(m.lam, digits, radius=m.radius, complex_=True),
+                      "C": records.estimate(m.C, digits, complex_=True),
+                      "Cprime": records.estimate(m.Cprime, digits, complex_=True)})
+    return {"sf": rs.sf.text, "he": records.estimate(rs.he, digits), "count": rs.count,
+            "count_proven": bool(rs.count_proven),
+            "contour": {"centre": records.number(rs.centre),
+                        "radius": records.number(rs.contour_radius)},
+            "modes": modes}
 
 
 def run(args):
-    if args.rtol is not None:
-        rs = roots_to_tolerance(args.sf, args.n, args.rtol)
-    else:
-        rs = find_roots(args.sf, args.n, dps=args.dps or args.default_dps)
-    modes = project(rs)
-    radii = certify_roots(rs) if args.certify else None
-    d = digits(args, rs.dps)
-    rows = []
-    for k, (root, C, Cp, Ce) in enumerate(zip(rs.roots, modes.C, modes.Cprime, modes.C_error)):
-        row = {"n": root.n, "lambda": cnum(root.value, d), "C": cnum(C, d),
-               "Cprime": cnum(Cp, d), "error": mpmath.nstr(max(root.error, Ce), 3)}
-        if radii is not None:
-            row["radius"] = mpmath.nstr(radii[k], 3)
-        rows.append(row)
+    acc = accuracy(args)
+    with progress(args, total=1, desc="slump roots") as bar:
+        rs = api.roots(args.sf, args.n, dps=args.dps, rtol=args.rtol, certify=args.certify)
+        bar.update()
+    result = result_record(rs, records.asked_digits(acc))
     if args.json:
-        emit({"sf": num(rs.sf, d), "dps": d, "he": num(rs.h, d), "roots": rows})
-    else:
-        print(f"S_f* = {num(rs.sf, d)}   h_e* = {num(rs.h, d)}   "
-              f"({rs.count} roots counted inside |λ - {mpmath.nstr(rs.centre, 4)}| < "
-              f"{mpmath.nstr(rs.radius, 4)})")
-        extra = ["radius"] if radii is not None else []
-        table([[r["n"], _c(r["lambda"]), _c(r["C"]), _c(r["Cprime"]), r["error"],
-                *(r[k] for k in extra)] for r in rows], ["n", "lambda", "C", "C'", "error", *extra])
+        emit(args, NAME, records.accuracy_block(rs.accuracy, certified=args.certify), result)
+        return 0
+    print(f"S_f* = {rs.sf.text}   h_e* = {records.shown(result['he'])}   ({rs.count} roots "
+          f"counted inside |λ - {float(rs.centre):.4g}| < {float(rs.contour_radius):.4g}, "
+          f"{'proven' if rs.count_proven else 'numerical evidence'})")
+    table([[m["n"], records.shown(m["lambda"]), records.shown(m["C"]), records.shown(m["Cprime"])]
+           for m in result["modes"]], ["n", "lambda", "C", "C'"])
     return 0
-
-
-def _c(z):
-    if z["im"] in ("0.0", None):
-        return z["re"]
-    sign = "" if z["im"].startswith("-") else "+"
-    return f"{z['re']} {sign}{z['im']}i"

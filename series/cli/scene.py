@@ -1,43 +1,60 @@
-"""``slump scene FILE [--json] [--out DIR] [--variant NAME]``: compute a scene's outputs.
+"""``slump scene FILE [--variant NAME] [--json] [--out DIR]``: compute a scene's outputs.
 
-Only the stages the requested outputs need are run (see :mod:`series.scenes`).  With
-``--json`` the result is printed as ``{"scene", "ran", "outputs"}``; with ``--out`` a
-JSON file and one CSV per sampled output are written (nothing is written on error).
+Only the stages the requested outputs need are run (see :mod:`slump.series.scenes`).
+``--json`` prints the result (schema ``scene``); ``--out DIR`` writes ``<stem>.json`` and
+one CSV per sampled output into DIR (created if missing; nothing is written on error).
 """
 
-import json
-
 from slump.series import scenes
+
+from ..output import records
+from . import common
 
 NAME = "scene"
 HELP = "compute the outputs of a TOML scene (drum, grains, angles) in physical units"
 
 
 def add_arguments(parser):
-    parser.add_argument("file", help="scene file (TOML)")
-    parser.add_argument("--json", action="store_true", help="print the result as JSON")
-    parser.add_argument("--out", metavar="DIR", help="write JSON and CSV files into DIR")
+    parser.add_argument("file", type=common.input_file("scene FILE"),
+                        help="scene file (TOML, UTF-8)")
     parser.add_argument("--variant", metavar="NAME", help="use [variants.NAME] of the file")
+    parser.add_argument("--out", metavar="DIR",
+                        help="output DIRECTORY for <stem>.json and the CSV tables")
+    common.add_json(parser)
+    common.add_quiet(parser)
 
 
-def _text(result):
+def _text(result, record):
     lines = [f"scene {result.scene} ({result.path})", f"ran: {', '.join(result.ran)}"]
     for name, value in result.outputs:
+        shown = record["outputs"][name]
         if isinstance(value, scenes.Table):
-            cols = ", ".join(f"{n} ({u})" for n, u, _ in value.columns)
-            lines.append(f"{name}: {len(value.columns[0][2])} samples of {cols}")
+            cols = ", ".join(f"{n} ({u})" if u else n for n, u, _ in value.columns)
+            lines.append(f"{name}: {len(value)} samples of {cols}")
         elif isinstance(value, dict):
             lines.append(f"{name}: " + "; ".join(
-                f"{k} = {v}" if not isinstance(v, scenes.Table) else
-                f"{k}: {len(v.columns[0][2])} rows" for k, v in value.items()))
+                f"{k}: {len(v)} rows" if isinstance(v, scenes.Table) else
+                f"{k} = {records.shown(shown[k])}" for k, v in value.items()))
         else:
-            lines.append(f"{name} = {value}")
+            lines.append(f"{name} = {records.shown(shown)}")
     return "\n".join(lines)
 
 
 def run(args):
-    result = scenes.run(scenes.load(args.file, args.variant))
-    if args.out:
-        scenes.write(result, args.out)
-    print(json.dumps(result.as_json()) if args.json else _text(result))
+    scene = scenes.load(args.file, args.variant)
+    out = common.check_out_dir(args.out) if args.out else None
+    with common.progress(args, total=len(scene.outputs), desc="slump scene",
+                         unit="output") as bar:
+        result = scenes.run(scene, args.variant)
+        bar.update(len(scene.outputs))
+    record = result.as_json()
+    block = records.accuracy_block(common.Accuracy.of(dps=scene.dps))
+    env = records.envelope(NAME, args.inputs, block, record)
+    if out is not None:
+        out.mkdir(exist_ok=True)
+        record["written"] = [str(p) for p in scenes.write(result, out, env)]
+    if args.json:
+        common.emit(args, NAME, block, record)
+    else:
+        print(_text(result, record))
     return 0

@@ -1,44 +1,76 @@
-"""``slump solve``: one avalanche from failure to arrest."""
+"""``slump solve --sf X [--dps D | --rtol R] [--variant exact|paper] [--at T,T,...] [--json]``:
+one avalanche from failure to arrest (paper §3), each quantity with its absolute error,
+and the states S*, q*, h*, γ*, surface velocity at the times given."""
 
-from slump.series.avalanche import QUANTITIES, Avalanche, solve
+from slump.series import api
 
-from .common import add_dps, add_sf, digits, emit, err, num, parse_times, table
+from ..output import records
+from .common import (
+    accuracy,
+    add_json,
+    add_precision,
+    add_quiet,
+    add_sf,
+    emit,
+    progress,
+    table,
+    times,
+)
 
 NAME = "solve"
 HELP = "one avalanche from failure to arrest: t_e, t_d, t_a, S_a and states at given times"
 
+#: the avalanche's scalar quantities, in the order of the paper (Table 2).
+QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 STATE_FIELDS = ("S", "q", "h", "gamma", "u_surface")
 
 
 def add_arguments(parser):
-    add_sf(parser)
-    add_dps(parser, 15)
-    parser.add_argument("--mode", default="exact", help="exact (default) or paper")
-    parser.add_argument("--at", default=None, help="comma-separated times t* for the states")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    add_sf(parser, help_extra="; S_f* <= 1 is the regime 'none'")
+    add_precision(parser)
+    parser.add_argument("--variant", choices=("exact", "paper"), default="exact",
+                        help="exact (default): t_d* from the full series; paper: the "
+                             "two-term shortcuts behind the paper's Table 2")
+    parser.add_argument("--at", type=times(), default=[], metavar="T,T,...",
+                        help="comma-separated times t* (from failure, >= 0) for the states")
+    add_json(parser)
+    add_quiet(parser)
+
+
+def result_record(av, sf, times_given, digits, bar):
+    """The JSON result of an avalanche: quantities, then the states at ``times_given``."""
+    quantities = {}
+    for name in QUANTITIES:
+        bar.describe(name)
+        quantities[name] = records.estimate(getattr(av, name), digits)
+        bar.update()
+    states = []
+    for t in times_given:
+        s = av.state_at(t.text)
+        states.append({"t": t.text, "stage": s.stage,
+                       **{f: records.estimate(getattr(s, f), digits) for f in STATE_FIELDS}})
+        bar.update()
+    return {"sf": sf.text, "regime": av.regime, "variant": av.variant,
+            "quantities": quantities, "states": states}
 
 
 def run(args):
-    times = parse_times(args.at) if args.at is not None else []
-    if args.rtol is not None:
-        av = solve(args.sf, args.rtol, mode=args.mode)
-    else:
-        av = Avalanche(args.sf, dps=args.dps or args.default_dps, mode=args.mode)
-    d = digits(args, av.dps)
-    values = {k: getattr(av, k) for k in QUANTITIES}
-    states = [av.state_at(t) for t in times]
-    out = {"sf": num(av.sf, d), "dps": d, "mode": av.mode, "regime": av.regime, "path": av.path}
-    out.update({k: (None if v is None else num(v.value, d)) for k, v in values.items()})
-    out["at"] = [dict({"t": num(s.t, d), "stage": s.stage},
-                      **{f: num(getattr(s, f).value, d) for f in STATE_FIELDS}) for s in states]
-    out["error"] = {k: err(v) for k, v in values.items()}
+    acc = accuracy(args)
+    total = len(QUANTITIES) + len(args.at)
+    with progress(args, total=total, desc="slump solve") as bar:
+        av = api.avalanche(args.sf, dps=args.dps, rtol=args.rtol, variant=args.variant)
+        result = result_record(av, args.sf, args.at, records.asked_digits(acc), bar)
+    block = records.accuracy_block(av.accuracy)
+    block["rtol"] = None if args.rtol is None else repr(args.rtol)
     if args.json:
-        emit(out)
+        emit(args, NAME, block, result)
         return 0
-    print(f"S_f* = {out['sf']}  regime: {out['regime']}  mode: {out['mode']}  path: {out['path']}")
-    table([[k, out[k], out["error"][k]] for k in QUANTITIES], ["quantity", "value", "error"])
-    if states:
+    print(f"S_f* = {args.sf.text}  regime: {av.regime}  variant: {av.variant}  "
+          f"backend: {av.backend} ({av.accuracy.dps} digits)")
+    table([[k, records.shown(v)] for k, v in result["quantities"].items()],
+          ["quantity", "value ± error"])
+    if result["states"]:
         print()
-        table([[r["t"], r["stage"], *(r[f] for f in STATE_FIELDS)] for r in out["at"]],
-              ["t", "stage", *STATE_FIELDS])
+        table([[s["t"], s["stage"], *(records.shown(s[f]) for f in STATE_FIELDS)]
+               for s in result["states"]], ["t", "stage", *STATE_FIELDS])
     return 0

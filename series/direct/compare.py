@@ -1,5 +1,5 @@
 """Error norms of another solver's time series against the direct reference, and the direct
-milestones against the semi-analytic solution of paper §3 (``series.avalanche.Avalanche``).
+milestones against the semi-analytic solution of paper §3 (:func:`slump.avalanche`).
 
 A file value is flagged when it differs from the reference by more than the combined error bar
 (reference error + the file's own ``*_err`` column when present) plus ``rel_tol`` times the
@@ -49,7 +49,12 @@ def _column_report(name, diff, tolerance):
 
 def compare_series(path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
     """Compare the series CSV at ``path`` with the direct reference at its own sample times."""
-    table = read_series(path)
+    return compare_table(read_series(path), path, sf, resolutions, rel_tol, controls)
+
+
+def compare_table(table, path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
+    """Compare a :class:`~series.direct.reference.SeriesTable` read from ``path`` with the
+    direct reference at its own sample times."""
     ref = sample_levels(solve_levels(sf, resolutions, controls), table.t)
     reports = []
     for name, values, errors in zip(table.columns, table.values, table.errors, strict=True):

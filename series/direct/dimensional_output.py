@@ -6,20 +6,20 @@ q = U H q*, u = U u*, θ = atan(tan θ_c + S_e S*) by (2.22), (2.32)); the basal
 the scale U/H of (2.32f).  The failure time is t_f = 0.  An error bar is the dimensionless one
 times the scale plus the value times the scale's own rounding (for θ: dθ/dS* times the error
 plus one rounding of θ).  ``write_dimensional`` writes ``<stem>_dimensional.csv``,
-``<stem>_profiles_dimensional.csv`` and returns the "dimensional" block of the JSON sidecar.
+``<stem>_profiles_dimensional.csv`` and returns the "dimensional" block of the JSON sidecar
+(with each file's row count and SHA-256).
 """
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
-import mpmath
 import numpy as np
+from slump.eigen.estimate import Estimate
+from slump.eigen.files import write_csv
 from slump.series import dimensional as dim
 from slump.series import scenes
-from slump.series.estimate import Estimate
 
-from .reference import FIELD_OF, reference_stem
+from .reference import FIELD_OF, _fmt, reference_stem
 
 #: (dimensionless column, dimensional name, unit, unit suffix of the CSV header).
 SERIES_UNITS = (
@@ -32,8 +32,10 @@ SERIES_UNITS = (
 SERIES_HEADER = ("t_s", "stage") + tuple(
     f"{name}{err}_{suffix}" for _, name, _, suffix in SERIES_UNITS for err in ("", "_err"))
 PROFILE_HEADER = ("t_s", "y_mm", "u_mm_s", "u_err_mm_s")
+#: the unit of a dimensionless number in the sidecar (SI: "1").
+DIMENSIONLESS = "1"
 COLUMN_UNITS = {
-    "series": {"t_s": "s", "stage": "–", **{f"{name}{err}_{suffix}": unit
+    "series": {"t_s": "s", "stage": "", **{f"{name}{err}_{suffix}": unit
                                            for _, name, unit, suffix in SERIES_UNITS
                                            for err in ("", "_err")}},
     "profiles": {"t_s": "s", "y_mm": "mm", "u_mm_s": "mm/s", "u_err_mm_s": "mm/s"},
@@ -42,17 +44,17 @@ COLUMN_UNITS = {
 
 @dataclass(frozen=True)
 class SceneScales:
-    """The scene a reference is converted for: S_f* (–), its :class:`~series.dimensional.Scales`
+    """The scene a reference is converted for: S_f*, its :class:`~series.dimensional.Scales`
     and the shear-rate scale U/H (1/s, (2.32f))."""
 
     scene: scenes.Scene
     variant: object
     sf: object
     scales: dim.Scales
-    shear: dim.Quantity
+    shear: Estimate
 
     def converters(self):
-        """Dimensionless column -> function Estimate -> Quantity (each one of ``Scales``)."""
+        """Dimensionless column -> function Estimate -> Estimate in a unit (of ``Scales``)."""
         sc = self.scales
         return {"S": sc.angle, "h": sc.depth, "q": sc.discharge, "u_s": sc.velocity,
                 "gamma_b": sc.shear_rate}
@@ -88,7 +90,7 @@ def convert(fn, values, errors=None):
     """Apply the conversion ``fn`` elementwise; returns float arrays (values, errors)."""
     values = np.asarray(values, float)
     errors = np.zeros_like(values) if errors is None else np.asarray(errors, float)
-    out = [fn(Estimate(mpmath.mpf(v), mpmath.mpf(e)))
+    out = [fn(Estimate(float(v), float(e)))
            for v, e in zip(values.ravel(), errors.ravel(), strict=True)]
     shape = values.shape
     return (np.array([float(q.value) for q in out]).reshape(shape),
@@ -112,57 +114,54 @@ def dimensional_profiles(prof, ss):
                                convert(ss.scales.depth, prof.y)[0], u, u_err)
 
 
-def _fmt(v):
-    return repr(float(v)) if np.isfinite(v) else "nan"
+def _series_rows(ds):
+    for k, t in enumerate(ds.t):
+        row = [_fmt(t), ds.stage[k]]
+        for v, e in zip(ds.values, ds.errors, strict=True):
+            row += [_fmt(v[k]), _fmt(e[k])]
+        yield row
 
 
-def _write_series(ds, path):
-    with open(path, "w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(SERIES_HEADER)
-        for k, t in enumerate(ds.t):
-            row = [_fmt(t), ds.stage[k]]
-            for v, e in zip(ds.values, ds.errors, strict=True):
-                row += [_fmt(v[k]), _fmt(e[k])]
-            writer.writerow(row)
-
-
-def _write_profiles(dp, path):
-    with open(path, "w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(PROFILE_HEADER)
-        for i, t in enumerate(dp.t):
-            for j, y in enumerate(dp.y):
-                writer.writerow([_fmt(t), _fmt(y), _fmt(dp.u[i, j]), _fmt(dp.u_err[i, j])])
+def _profile_rows(dp):
+    for i, t in enumerate(dp.t):
+        for j, y in enumerate(dp.y):
+            yield [_fmt(t), _fmt(y), _fmt(dp.u[i, j]), _fmt(dp.u_err[i, j])]
 
 
 def _given(value, unit):
-    return None if value is None else {"value": float(value), "unit": unit}
+    return None if value is None else {"value": float(value), "unit": unit or DIMENSIONLESS}
 
 
 def parameters_record(ss):
     """The scene's physical parameters, with units (failure angle: the mean, as Table 3)."""
     s, b = ss.scene, ss.scene.brittleness
     return {
-        "L": _given(s.drum.L, "mm"), "D": _given(s.drum.D, "mm"), "chi": _given(s.drum.chi, "–"),
+        "L": _given(s.drum.L, "mm"), "D": _given(s.drum.D, "mm"), "chi": _given(s.drum.chi, ""),
         "g": _given(s.drum.g, "mm/s^2"), "theta_c": _given(s.drum.theta_c, "deg"),
         "theta_f": _given(s.failure.mean, "deg"), "theta_f_std": _given(s.failure.std, "deg"),
         "W": _given(s.width, "mm"), "rotation_rate": _given(s.rotation_rate, "deg/s"),
-        "brittleness": {"kind": b.kind, **_given(b.value, "deg" if b.kind == "theta_e" else "–")},
-        "sf": _given(ss.sf, "–"),
+        "brittleness": {"kind": b.kind, **_given(b.value, "deg" if b.kind == "theta_e" else "")},
+        "sf": _given(ss.sf, ""),
     }
 
 
 def scales_record(ss):
-    """H, T, U, S_e and the derived scales Q = U H, U/H, with their rounding errors."""
+    """H, T, U, S_e and the derived scales Q = U H, U/H, with their rounding errors (the
+    value as the double nearest to it, the error rounded up)."""
     sc = ss.scales
-    Se = dim.Quantity(sc.Se, abs(sc.Se) * mpmath.mpf(10) ** -(sc.dps + dim.GUARD), "–")
+    Se = Estimate(sc.Se, abs(sc.Se) * dim.context(sc.dps).eps)
     named = {"H": sc.H, "T": sc.T, "U": sc.U, "S_e": Se, "Q": sc.Q, "shear_rate": ss.shear}
-    return {k: q.as_dict(digits=17) for k, q in named.items()}
+    out = {}
+    for k, q in named.items():
+        value = float(q.value)
+        bound = float(q.error + abs(q.value - value)) * (1 + 2.0**-50)  # covers the rounding
+        out[k] = {"value": value, "error": bound, "unit": q.unit or DIMENSIONLESS}
+    return out
 
 
-def dimensional_record(ss, files):
-    """The "dimensional" block of the JSON sidecar."""
+def dimensional_record(ss, files, written=None):
+    """The "dimensional" block of the JSON sidecar (``written``: {kind: (rows, sha256)})."""
+    written = written or {}
     return {
         "scene": {"file": Path(ss.scene.path).name, "name": ss.scene.name,
                   "variant": ss.variant},
@@ -174,18 +173,24 @@ def dimensional_record(ss, files):
         "error_bars": "dimensionless Richardson error times the scale plus value times the "
                       "scale's rounding; theta: (dtheta/dS*) S*_err plus one rounding of theta",
         "files": files,
+        "rows": {k: v[0] for k, v in written.items()},
+        "sha256": {k: v[1] for k, v in written.items()},
         "columns": COLUMN_UNITS,
     }
 
 
 def write_dimensional(ref, ss, out_dir):
-    """Write the two dimensional CSVs of ``ref`` into ``out_dir``; return (paths, block)."""
+    """Write the two dimensional CSVs of ``ref`` into the existing directory ``out_dir``;
+    return (paths, block)."""
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     stem = reference_stem(ref.sf)
     series_path = out / f"{stem}_dimensional.csv"
     profile_path = out / f"{stem}_profiles_dimensional.csv"
-    _write_series(dimensional_series(ref.series, ss), series_path)
-    _write_profiles(dimensional_profiles(ref.profiles, ss), profile_path)
-    block = dimensional_record(ss, {"series": series_path.name, "profiles": profile_path.name})
+    written = {
+        "series": write_csv(series_path, SERIES_HEADER,
+                            _series_rows(dimensional_series(ref.series, ss))),
+        "profiles": write_csv(profile_path, PROFILE_HEADER,
+                              _profile_rows(dimensional_profiles(ref.profiles, ss)))}
+    block = dimensional_record(ss, {"series": series_path.name, "profiles": profile_path.name},
+                               written)
     return (series_path, profile_path), block

@@ -1,49 +1,88 @@
-"""Command-line options shared by ``slump reference``, ``slump compare`` and ``slump verify``."""
+"""Command-line options shared by ``slump reference``, ``slump compare`` and ``slump verify``.
 
-import math
+``--grid`` is the number of intervals in s = η^{3/4} on the coarsest level, ``--dsigma`` its
+step in stretched time, ``--levels`` the number of resolutions (each halves both), ``--t-max``
+the time after which a run gives up on arrest.  Limits: see :data:`GRID_MAX`, ... below; the
+direct solver works in IEEE double, so it needs S_f* − 1 ≥ :data:`SF_EXCESS_MIN`.
+"""
 
-from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.errors import InputError
 
+from ..cli import common
 from .solver import Controls, Resolution
 from .summary import DEFAULT_BASE, DEFAULT_LEVELS, ladder, milestones, solve_levels
 
+#: coarsest-level intervals, levels and finest intervals accepted.
+GRID_MIN, GRID_MAX = 4, 4096
+LEVELS_MAX = 8
+FINEST_MAX = 1 << 16
+#: smallest S_f* − 1 the float64 direct solver is given (its time scale is (S_f* − 1)^{3/4}).
+SF_EXCESS_MIN = 1e-6
+#: largest t_max (dimensionless).
+T_MAX = 1e4
 
-def add_solver_arguments(parser, levels=DEFAULT_LEVELS):
-    """--sf, --n, --dsigma, --levels, --t-max, --no-progress."""
-    parser.add_argument("--sf", type=float, required=True, help="failure slope S_f* (> 1)")
-    parser.add_argument("--n", type=int, default=DEFAULT_BASE.n,
-                        help=f"intervals in s=eta^(3/4) on the coarsest level "
-                             f"(default {DEFAULT_BASE.n})")
-    parser.add_argument("--dsigma", type=float, default=DEFAULT_BASE.dsigma,
-                        help=f"stretched-time step on the coarsest level "
+
+def add_solver_arguments(parser, sf_required=True, levels=DEFAULT_LEVELS):
+    """--sf, --grid, --dsigma, --levels, --t-max, --quiet."""
+    common.add_sf(parser, above_one=True, required=sf_required,
+                  help_extra="" if sf_required else "; optional with --scene")
+    parser.add_argument("--grid", type=common.count("--grid (intervals)", GRID_MIN, GRID_MAX),
+                        default=DEFAULT_BASE.n, metavar="N",
+                        help=f"intervals in s = eta^(3/4) on the coarsest level, "
+                             f"{GRID_MIN}..{GRID_MAX} (default {DEFAULT_BASE.n})")
+    parser.add_argument("--dsigma", type=common.real("--dsigma", 0, 1, lo_open=True),
+                        default=DEFAULT_BASE.dsigma, metavar="DS",
+                        help=f"stretched-time step on the coarsest level, in (0, 1] "
                              f"(default {DEFAULT_BASE.dsigma})")
-    parser.add_argument("--levels", type=int, default=levels,
-                        help=f"resolutions, each halving both spacings (default {levels})")
-    parser.add_argument("--t-max", type=float, default=40.0,
-                        help="give up on arrest after this time (default 40)")
-    parser.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    parser.add_argument("--levels", type=common.count("--levels", 2, LEVELS_MAX),
+                        default=levels, metavar="L",
+                        help=f"resolutions, each halving both spacings, 2..{LEVELS_MAX} "
+                             f"(default {levels})")
+    parser.add_argument("--t-max", type=common.real("--t-max", 0, T_MAX, lo_open=True),
+                        default=40.0, metavar="T",
+                        help=f"give up on arrest after this time t*, in (0, {T_MAX:g}] "
+                             "(default 40)")
+    common.add_quiet(parser)
+
+
+def check_sf(sf):
+    """S_f* as a float for the direct solver; InputError when S_f* − 1 is too small."""
+    if float(sf) - 1 < SF_EXCESS_MIN:
+        raise InputError(f"--sf: the direct solver works in IEEE double and needs "
+                         f"S_f* - 1 >= {SF_EXCESS_MIN:g}, got S_f* = {sf}")
+    return float(sf)
 
 
 def resolutions_from(args):
-    """The ladder of resolutions the options describe."""
-    if not math.isfinite(args.sf) or args.sf <= 1:
-        raise InputError(f"--sf must be a finite number > 1, got {args.sf}")
-    return ladder(Resolution(args.n, args.dsigma), args.levels)
+    """The ladder of resolutions the options describe (checked)."""
+    finest = args.grid * 2 ** (args.levels - 1)
+    if finest > FINEST_MAX:
+        raise InputError(f"--grid {args.grid} with --levels {args.levels} needs {finest} "
+                         f"intervals on the finest level; at most {FINEST_MAX} are allowed")
+    return ladder(Resolution(args.grid, args.dsigma), args.levels)
 
 
 def controls_from(args):
-    if not math.isfinite(args.t_max) or args.t_max <= 0:
-        raise InputError(f"--t-max must be positive, got {args.t_max}")
-    return Controls(t_max=args.t_max, progress=not args.no_progress)
+    return Controls(t_max=args.t_max, progress=False)
 
 
-def run_ladder(args):
-    """Solve the ladder; an interrupt reports what was completed and raises CheckFailed."""
+def run_ladder(args, sf=None):
+    """Solve the ladder level by level (a progress bar on a terminal); returns
+    (trajectories, milestones).  Ctrl-C raises :class:`~slump.series.cli.common.Interrupted`
+    saying what was completed."""
+    sf = check_sf(args.sf if sf is None else sf)
     resolutions, controls = resolutions_from(args), controls_from(args)
-    trajs = solve_levels(args.sf, resolutions, controls, stop_on_interrupt=True)
-    if _interrupted(trajs[-1]):
-        raise CheckFailed(partial_report(trajs, len(resolutions)))
-    return trajs, milestones(trajs)
+    trajs = []
+    with common.progress(args, total=len(resolutions), desc="slump direct",
+                         unit="level") as bar:
+        for res in resolutions:
+            bar.describe(f"n={res.n} dsigma={res.dsigma:g}")
+            (traj,) = solve_levels(sf, (res,), controls, stop_on_interrupt=True)
+            trajs.append(traj)
+            if _interrupted(traj):
+                raise common.Interrupted(partial_report(trajs, len(resolutions)))
+            bar.update()
+    return tuple(trajs), milestones(trajs)
 
 
 def _interrupted(traj):
@@ -53,7 +92,7 @@ def _interrupted(traj):
 def partial_report(trajs, total):
     """One line saying honestly what an interrupted ladder computed (no error bars)."""
     done = [t for t in trajs if not _interrupted(t)]
-    parts = [f"interrupted: {len(done)} of {total} resolutions completed"]
+    parts = [f"{len(done)} of {total} resolutions completed, nothing written"]
     if trajs and _interrupted(trajs[-1]):
         parts.append(f"last run (n={trajs[-1].resolution.n}) {trajs[-1].message}")
     for t in done[-1:]:
