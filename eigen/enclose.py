@@ -110,15 +110,28 @@ def enclose(value, error, digits):
     """Strings for ``value`` to ``digits`` significant digits and an error that covers
     ``error`` plus the rounding, rounded up: ``{"value", "error"}`` for a real value,
     ``{"re", "im", "error"}`` for a complex one."""
+    if isinstance(value, numbers.Complex) and not isinstance(value, numbers.Real):
+        return enclose_complex(value.real, value.imag, error, digits)
+    error = _bound(error)
+    text, rounding = _rounded(value, digits)
+    return {"value": text, "error": format_error(error + rounding)}
+
+
+def enclose_complex(re, im, error, digits):
+    """:func:`enclose` of the complex number re + i·im given by its real parts (taken
+    exactly: a real value prints as a complex one with ``im = 0`` without any arithmetic
+    that could round it to some context's precision)."""
+    error = _bound(error)
+    re_text, re_round = _rounded(re, digits)
+    im_text, im_round = _rounded(im, digits)
+    return {"re": re_text, "im": im_text, "error": format_error(error + re_round + im_round)}
+
+
+def _bound(error):
     error = to_fraction(error)
     if error < 0:
         raise ValueError(f"an error bound must be ≥ 0, got {error}")
-    if isinstance(value, numbers.Complex) and not isinstance(value, numbers.Real):
-        re_text, re_round = _rounded(value.real, digits)
-        im_text, im_round = _rounded(value.imag, digits)
-        return {"re": re_text, "im": im_text, "error": format_error(error + re_round + im_round)}
-    text, rounding = _rounded(value, digits)
-    return {"value": text, "error": format_error(error + rounding)}
+    return error
 
 
 def meaningful_digits(value, error):

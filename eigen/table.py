@@ -42,7 +42,7 @@ from slump.series.projection import project
 
 from .certify import certify_roots
 from .continuation import track
-from .enclose import enclose
+from .enclose import enclose_complex
 from .errors import InputError
 from .files import Appender, locked
 from .inputs import read_real
@@ -116,8 +116,10 @@ class TableSpec:
 
 # --- computing one chunk -----------------------------------------------------------------
 def _cells(value, error, digits):
-    """(re, im, error) strings of a real or complex number by the enclosure rule."""
-    p = enclose(value * (1 + 0j), error, digits)
+    """(re, im, error) strings of a real or complex number by the enclosure rule (the parts
+    taken exactly, never rounded by arithmetic)."""
+    im = value.imag if isinstance(value, (complex, mpmath.mpc)) else 0
+    p = enclose_complex(value.real, im, error, digits)
     return p["re"], p["im"], p["error"]
 
 

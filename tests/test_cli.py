@@ -1,9 +1,11 @@
 """The ``slump`` console script (series.cli:main), run as a subprocess.
 
-Source of the expected behaviour: the interface section of issue 2 (JSON schema, stage
-and regime names, "inf"/null conventions, exit status 2 with a one-line message for bad
-input).  Numbers are checked against the library (eigen.find_roots, series.avalanche)
-at a higher precision; tolerances stated per test.
+Source of the expected behaviour: the interface section of issue 2 (stage and regime
+names, "inf"/null conventions, exit status 2 with a one-line message for bad input) and
+the output contract of the shipped schema (slump/series/output/schema.json: every quantity
+``{"value", "error"}`` or ``{"re", "im", "error"}`` with decimal strings).  Numbers are
+checked against the library (eigen.find_roots, series.avalanche) at a higher precision;
+tolerances stated per test.
 """
 
 import json
@@ -44,7 +46,7 @@ def is_decimal(s):
     (("solve", "--sf", "abc"), "S_f"),
     (("solve", "--sf", "3", "--dps", "3"), "dps"),
     (("roots", "--sf", "3", "--n", "0"), "n"),
-    (("solve", "--sf", "3", "--mode", "foo"), "mode"),
+    (("solve", "--sf", "3", "--mode", "foo"), "mode"),  # the flag is --variant now
     (("solve", "--sf", "nan"), "S_f"),
     (("solve", "--sf", "inf"), "S_f"),
     (("roots", "--sf", "3", "--n", "3", "--dps", "3"), "dps"),
@@ -71,21 +73,20 @@ def roots_out():
 
 
 def test_roots_json_schema(roots_out):
-    """`roots --sf 3 --n 3 --dps 20 --json`: {"sf": str, "dps": int, "he": str, "roots":
-    [{"n", "lambda": {"re","im"}, "C": {"re","im"}, "Cprime": {"re","im"}, "error"}]} with
-    every number a decimal string (issue 2 interface; extra top-level keys tolerated);
-    n = 1, 2, 3 in order."""
-    out = roots_out
-    assert {"sf", "dps", "he", "roots"} <= set(out)
-    assert isinstance(out["sf"], str) and out["dps"] == 20 and isinstance(out["dps"], int)
-    assert is_decimal(out["he"])
-    assert [r["n"] for r in out["roots"]] == [1, 2, 3]
-    for r in out["roots"]:
-        assert set(r) == {"n", "lambda", "C", "Cprime", "error"}
+    """`roots --sf 3 --n 3 --dps 20 --json`: the envelope with accuracy {"dps": 20, ...} and
+    result {"sf": str, "he": {"value","error"}, "modes": [{"n", "lambda", "C", "Cprime"}]},
+    each of λ, C, C' {"re","im","error"} of decimal strings; n = 1, 2, 3 in order."""
+    out = roots_out["result"]
+    assert roots_out["accuracy"]["dps"] == 20 and isinstance(roots_out["accuracy"]["dps"], int)
+    assert {"sf", "he", "modes"} <= set(out)
+    assert isinstance(out["sf"], str)
+    assert is_decimal(out["he"]["value"]) and is_decimal(out["he"]["error"])
+    assert [r["n"] for r in out["modes"]] == [1, 2, 3]
+    for r in out["modes"]:
+        assert set(r) == {"n", "lambda", "C", "Cprime"}
         for key in ("lambda", "C", "Cprime"):
-            assert set(r[key]) == {"re", "im"}
-            assert is_decimal(r[key]["re"]) and is_decimal(r[key]["im"])
-        assert is_decimal(r["error"])
+            assert set(r[key]) == {"re", "im", "error"}
+            assert all(is_decimal(r[key][k]) for k in ("re", "im", "error"))
 
 
 def test_roots_json_values(roots_out):
@@ -94,13 +95,14 @@ def test_roots_json_values(roots_out):
     bounds |λ_printed − λ_40| up to the 20-digit rounding."""
     ref = project(find_roots("3", 3, dps=40))
     with mpmath.workdps(45):
-        for r in roots_out["roots"]:
+        for r in roots_out["result"]["modes"]:
             i = r["n"] - 1
             for key, want in (("lambda", ref.lam[i]), ("C", ref.C[i]),
                               ("Cprime", ref.Cprime[i])):
                 got = mpmath.mpc(r[key]["re"], r[key]["im"])
                 assert abs(got - want) <= mpmath.mpf(10) ** -19 * abs(want), (key, i)
-        he = mpmath.mpf(roots_out["he"])
+                assert abs(got - want) <= mpmath.mpf(r[key]["error"]), (key, i)
+        he = mpmath.mpf(roots_out["result"]["he"]["value"])
         assert abs(he - ref.h) <= mpmath.mpf(10) ** -19 * ref.h
 
 
@@ -110,54 +112,56 @@ def solve_out():
 
 
 def test_solve_json_schema(solve_out):
-    """`solve --sf 3 --dps 15 --json --at 0.3,1.0,1.3,5`: top-level keys, "at" entries
-    {"t","stage","S","q","h","gamma","u_surface"} and "error" with one decimal string per
-    reported quantity (issue 2 interface; extra top-level keys tolerated)."""
-    out = solve_out
-    # the interface keys must all be there; extra keys (currently "path", the numeric
-    # back end) are tolerated because JSON consumers ignore unknown keys
-    assert {"sf", "dps", "mode", "regime", *QUANTITIES, "at", "error"} <= set(out)
-    assert out["dps"] == 15 and out["mode"] == "exact" and out["regime"] == "underdamped"
+    """`solve --sf 3 --dps 15 --json --at 0.3,1.0,1.3,5`: result keys, "states" entries
+    {"t","stage","S","q","h","gamma","u_surface"} and every quantity {"value","error"} of
+    decimal strings."""
+    out = solve_out["result"]
+    assert {"sf", "variant", "regime", "quantities", "states"} <= set(out)
+    assert solve_out["accuracy"]["dps"] == 15
+    assert out["variant"] == "exact" and out["regime"] == "underdamped"
     for k in QUANTITIES:
-        assert is_decimal(out[k]), k
-        assert is_decimal(out["error"][k]), k
-    assert len(out["at"]) == 4
-    for row in out["at"]:
+        assert is_decimal(out["quantities"][k]["value"]), k
+        assert is_decimal(out["quantities"][k]["error"]), k
+    assert len(out["states"]) == 4
+    for row in out["states"]:
         assert set(row) == {"t", "stage", "S", "q", "h", "gamma", "u_surface"}
-        assert row["stage"] in STAGES
-        for f in ("t", "S", "q", "h", "gamma", "u_surface"):
-            assert is_decimal(row[f]), f
+        assert row["stage"] in STAGES and is_decimal(row["t"])
+        for f in ("S", "q", "h", "gamma", "u_surface"):
+            assert is_decimal(row[f]["value"]) and is_decimal(row[f]["error"]), f
 
 
 def test_solve_json_stages_and_values(solve_out):
     """Stages at t = 0.3, 1.0, 1.3, 5 for S_f* = 3.0 (t_e = 0.680, t_d = 1.197, t_a = 1.395):
     entrainment, bypass, detrainment, rest; the rest slope is S_a*; t_e*, t_d* agree with
     Table 2 to the printed digits (0.680, 1.197)."""
-    out = solve_out
-    assert [r["stage"] for r in out["at"]] == ["entrainment", "bypass", "detrainment", "rest"]
-    assert out["at"][3]["S"] == out["Sa"]
-    assert float(out["at"][3]["q"]) == 0
-    assert f"{float(out['te']):.3f}" == "0.680" and f"{float(out['td']):.3f}" == "1.197"
-    assert f"{float(out['Sa']):.3f}" == "-1.228"
+    out, q = solve_out["result"], solve_out["result"]["quantities"]
+    states = out["states"]
+    assert [r["stage"] for r in states] == ["entrainment", "bypass", "detrainment", "rest"]
+    assert states[3]["S"] == q["Sa"]
+    assert float(states[3]["q"]["value"]) == 0
+    assert f"{float(q['te']['value']):.3f}" == "0.680"
+    assert f"{float(q['td']['value']):.3f}" == "1.197"
+    assert f"{float(q['Sa']['value']):.3f}" == "-1.228"
 
 
 def test_solve_overdamped():
     """`solve --sf 1.4`: regime "overdamped", t_d* null, t_a* "inf", S_a* 0 (Table 2 row 1:
     '—', ∞, 0); the state at t = 3 is bypass."""
-    out = slump_json("solve", "--sf", "1.4", "--json", "--at", "3")
+    out = slump_json("solve", "--sf", "1.4", "--json", "--at", "3")["result"]
+    q = out["quantities"]
     assert out["regime"] == "overdamped"
-    assert out["td"] is None and out["Sd"] is None and out["phi"] is None
-    assert out["ta"] == "inf"
-    assert float(out["Sa"]) == 0
-    assert out["at"][0]["stage"] == "bypass"
+    assert q["td"] is None and q["Sd"] is None and q["phi"] is None
+    assert q["ta"] == {"value": "inf", "error": "0"}
+    assert float(q["Sa"]["value"]) == 0
+    assert out["states"][0]["stage"] == "bypass"
 
 
 def test_solve_no_avalanche():
     """`solve --sf 0.5`: regime "none"; every stage quantity null; at rest with S* = S_f*."""
-    out = slump_json("solve", "--sf", "0.5", "--json", "--at", "1")
+    out = slump_json("solve", "--sf", "0.5", "--json", "--at", "1")["result"]
     assert out["regime"] == "none"
-    assert all(out[k] is None for k in QUANTITIES)
-    assert out["at"][0]["stage"] == "rest" and float(out["at"][0]["S"]) == 0.5
+    assert all(out["quantities"][k] is None for k in QUANTITIES)
+    assert out["states"][0]["stage"] == "rest" and float(out["states"][0]["S"]["value"]) == 0.5
 
 
 def test_text_output():

@@ -11,8 +11,8 @@ import math
 import mpmath
 import pytest
 from slump.eigen.errors import InputError
+from slump.eigen.estimate import Estimate
 from slump.series import dimensional as dim
-from slump.series.estimate import Estimate
 from slump.symbolic import scaling
 
 DRUM = dim.Drum(L=mpmath.mpf(500), D=mpmath.mpf(1), chi=mpmath.mpf(1), g=mpmath.mpf(9810),
@@ -88,7 +88,12 @@ def test_slope_length_and_its_domain():
 
 
 def test_quantity_json_carries_unit():
-    """A Quantity serialises with its unit; infinity stays 'inf'."""
-    q = dim.Quantity(mpmath.mpf("1.5"), mpmath.mpf("1e-10"), "s")
-    assert q.as_dict() == {"value": 1.5, "error": 1e-10, "unit": "s"}
-    assert dim.Quantity(mpmath.inf, 0, "s").as_dict()["value"] == "inf"
+    """A dimensional quantity (an Estimate with a unit) serialises with its unit, printed by
+    the enclosure rule; infinity stays 'inf'; a dimensionless one has no unit."""
+    from slump.series.output import records
+
+    q = Estimate(mpmath.mpf("1.5"), mpmath.mpf("1e-10"), "s")
+    # the binary mpf of 1e-10 lies just above 1e-10, so the error rounds up to 1.1e-10
+    assert records.estimate(q, 17) == {"value": "1.50000000000", "error": "1.1e-10", "unit": "s"}
+    assert records.estimate(Estimate(mpmath.inf, 0, "s"), 17)["value"] == "inf"
+    assert "unit" not in records.estimate(Estimate(mpmath.mpf(2), 0), 17)

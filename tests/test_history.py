@@ -44,8 +44,10 @@ def noisy(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def analysis(noisy):
+    """The fits in tan θ space, in which the model's correlations are exactly linear (the
+    truths below are the model's); the paper's angle space is the default (tested below)."""
     h = noisy["sawtooth"]["history"]
-    return history.analyse(h.column("t"), h.column("theta"))
+    return history.analyse(h.column("t"), h.column("theta"), space="tangent")
 
 
 def _within(est, truth, systematic):
@@ -103,9 +105,11 @@ def test_master_curve_runs_from_one_to_zero(analysis):
 
 def test_angle_space_fit_is_biased_as_expected(noisy):
     """The paper's angle-linear fit of (5.3) sees the tangent-linear data through
-    dθ_a/dθ_f = Θ_a cos²θ_a/cos²θ_f: |Θ_a| larger by ≈ 7 % (cos²25°/cos²29° = 1.074)."""
+    dθ_a/dθ_f = Θ_a cos²θ_a/cos²θ_f: |Θ_a| larger by ≈ 7 % (cos²25°/cos²29° = 1.074).
+    It is the default fit space (the paper's (5.3), (5.5))."""
     h = noisy["sawtooth"]["history"]
-    ang = history.analyse(h.column("t"), h.column("theta"), space="angle")
+    ang = history.analyse(h.column("t"), h.column("theta"))
+    assert ang.space == "angle" == history.DEFAULT_SPACE
     ratio = ang.Theta_a.value / float(noisy["arrest_correlation"].value)
     assert 1.03 < ratio < 1.11
 
@@ -116,8 +120,9 @@ def test_cli_analyse(tmp_path, noisy, capsys):
     csv = next(tmp_path.glob("*_sawtooth_history.csv"))
     assert main(["analyse", str(csv), "--json", "--out", str(tmp_path / "a")]) == 0
     import json
-    data = json.loads(capsys.readouterr().out)
+    data = json.loads(capsys.readouterr().out)["result"]
     assert data["events"] == 30 and data["parameters"]["theta_c"]["unit"] == "deg"
+    assert data["space"] == "angle"
     assert (tmp_path / "a" / f"{csv.stem}_master.csv").exists()
 
 

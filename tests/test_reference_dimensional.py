@@ -9,13 +9,14 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
+from slump.eigen.estimate import Estimate
 from slump.series import dimensional as dim
 from slump.series import scenes
 from slump.series.cli import main
 from slump.series.direct.dimensional_output import PROFILE_HEADER, SERIES_HEADER
 
 CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
-CLI_LADDER = ["--n", "16", "--levels", "3", "--no-progress", "--times", "41"]
+CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet", "--samples", "41"]
 #: pointwise relative round-trip tolerance (exact zeros, e.g. h at t = 0, must stay exact)
 RTOL = 1e-12
 
@@ -51,7 +52,7 @@ def case1_scales():
 
 def _back(values, scale):
     """Dimensional floats -> dimensionless floats by series.dimensional.dimensionless."""
-    return np.array([float(dim.dimensionless(dim.Quantity(mpmath.mpf(v), 0, scale.unit),
+    return np.array([float(dim.dimensionless(Estimate(mpmath.mpf(v), 0, scale.unit),
                                              scale).value) for v in values])
 
 
@@ -73,7 +74,7 @@ def test_series_round_trip(written, case1_scales):
     scene, sc = case1_scales
     d, s = written["dim_series"], written["series"]
     with mpmath.workdps(30):
-        shear = dim.Quantity(sc.U.value / sc.H.value, 0, "1/s")
+        shear = Estimate(sc.U.value / sc.H.value, 0, "1/s")
     _close(_back(d["t_s"], sc.T), s["t"])
     _close(_slope(d["theta_deg"], scene, sc.Se), s["S"])
     for col, key, scale in (("h", "h_mm", sc.H), ("q", "q_mm2_s", sc.Q),
@@ -102,7 +103,7 @@ def test_sidecar_lists_units(written, case1_scales):
     assert block["columns"]["series"]["q_mm2_s"] == "mm^2/s"
     assert block["columns"]["series"]["gamma_b_per_s"] == "1/s"
     units = {k: v["unit"] for k, v in block["scales"].items()}
-    assert units == {"H": "mm", "T": "s", "U": "mm/s", "S_e": "–", "Q": "mm^2/s",
+    assert units == {"H": "mm", "T": "s", "U": "mm/s", "S_e": "1", "Q": "mm^2/s",
                      "shear_rate": "1/s"}
     assert all(v is None or v["unit"] for v in block["parameters"].values())
     assert block["parameters"]["L"] == {"value": 500.0, "unit": "mm"}

@@ -14,7 +14,7 @@ from slump.series.direct.solver import Resolution
 from slump.series.direct.summary import ladder
 
 LADDER = ladder(Resolution(16, 0.04), 3)
-CLI_LADDER = ["--n", "16", "--levels", "3", "--no-progress"]
+CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
 
 
 @pytest.fixture(scope="module")
@@ -83,21 +83,24 @@ def test_read_series_rejects_foreign_files(tmp_path):
 
 
 def test_cli_reference_compare_and_verify(tmp_path, capsys):
-    assert main(["reference", "--sf", "2.2", "--out", str(tmp_path), "--times", "21",
+    out = tmp_path / "ref"
+    assert main(["reference", "--sf", "2.2", "--out", str(out), "--samples", "21",
                  *CLI_LADDER]) == 0
-    series = tmp_path / "sf2.2_series.csv"
+    series = out / "sf2.2_series.csv"
     assert main(["compare", str(series), "--sf", "2.2", *CLI_LADDER]) == 0
     _perturb(series, tmp_path / "bad.csv", "S", 5, 10.0)
     assert main(["compare", str(tmp_path / "bad.csv"), "--sf", "2.2", *CLI_LADDER]) == 1
     capsys.readouterr()
     assert main(["verify", "--sf", "2.2", "--json", *CLI_LADDER]) == 0
-    record = json.loads(capsys.readouterr().out)
-    for key in ("sf", "method", "resolutions", "te", "qe", "he", "td", "Sd", "ta", "Sa",
-                "errors", "semi_analytic"):
+    record = json.loads(capsys.readouterr().out)["result"]
+    for key in ("sf", "method", "resolutions", "milestones"):
         assert key in record
-    assert record["errors"]["td"]["within_error"] is True
+    by_name = {m["name"]: m for m in record["milestones"]}
+    for key in ("te", "qe", "he", "td", "Sd", "ta", "Sa"):
+        assert {"direct", "semi_analytic", "difference", "within_error"} <= set(by_name[key])
+    assert by_name["td"]["within_error"] is True
 
 
 def test_cli_bad_sf_exits_2(capsys):
-    assert main(["verify", "--sf", "0.5", "--no-progress"]) == 2
+    assert main(["verify", "--sf", "0.5", "--quiet"]) == 2
     assert capsys.readouterr().err.count("\n") == 1

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import slump.series.avalanche as avalanche_module
 from slump.eigen.errors import InputError
-from slump.series import dimensional as dim
+from slump.eigen.estimate import Estimate
 from slump.series import scenes
 from slump.series.cli import main
 
@@ -77,7 +77,7 @@ def test_table3_arrest_correlation(table3, case):
     """Θ_a = S_a*(S_f*)/S_f* (5.8) against Table 3, |Δ| ≤ 0.05 (Fig. 9b agreement)."""
     got = table3[case]["arrest_correlation"]
     want = _printed(SCENES / f"{case}.toml", "arrest_correlation")
-    assert got.unit == "–"
+    assert got.unit == ""  # dimensionless: no unit (units are ASCII, "" when there is none)
     assert abs(got.value - want.value) <= 0.05
 
 
@@ -192,7 +192,7 @@ def test_cli_json_and_out(tmp_path, capsys):
     """`slump scene case3c --json --out DIR`: JSON has scene, ran, outputs with units; the
     JSON file and the profile CSV are written."""
     assert main(["scene", str(SCENES / "case3c.toml"), "--json", "--out", str(tmp_path)]) == 0
-    data = json.loads(capsys.readouterr().out)
+    data = json.loads(capsys.readouterr().out)["result"]
     assert data["scene"] == "case3c" and data["ran"] == ["scales", "entrainment"]
     assert data["outputs"]["peak_discharge"]["unit"] == "mm^2/s"
     assert data["outputs"]["velocity_profile_at_peak"]["y"]["unit"] == "mm"
@@ -202,10 +202,10 @@ def test_cli_json_and_out(tmp_path, capsys):
 
 def test_quantity_units_of_every_output(table3):
     """Every scalar output carries one of the stated units."""
-    units = {"s", "deg", "deg/s", "mm^2/s", "mm", "mm/s", "–"}
+    units = {"s", "deg", "deg/s", "mm^2/s", "mm", "mm/s", ""}
     for r in table3.values():
         for _, v in r.outputs:
-            assert isinstance(v, dim.Quantity) and v.unit in units
+            assert isinstance(v, Estimate) and v.unit in units
 
 
 # --- figure and table modules ------------------------------------------------------------

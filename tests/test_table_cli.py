@@ -4,6 +4,7 @@ Expected values: the same table computed in one piece (one continuation run, in
 process) for the chunked/pooled and resumed runs; S_c to 20 digits from
 ``find_critical(100)`` (see tests/test_critical.py) for ``slump critical``;
 Σ C_n ≈ 1 (paper §3.2, the initial condition S*(t_e*) = 1) as a sanity check.
+The JSON outputs follow the shipped schema (tests/test_output_schema.py validates them).
 """
 
 import concurrent.futures
@@ -11,7 +12,14 @@ import json
 
 import mpmath
 import pytest
-from slump.eigen.table import COLUMNS, TableSpec, build_table, compute_chunk, read_rows
+from slump.eigen.table import (
+    COLUMNS,
+    SETTINGS_MARK,
+    TableSpec,
+    build_table,
+    compute_chunk,
+    read_rows,
+)
 from slump.series.cli import main
 
 VALUE_COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "C_re", "C_im", "Cprime_re", "Cprime_im")
@@ -42,6 +50,7 @@ def test_resume_computes_only_missing_points(tmp_path, one_piece):
     """A file holding the first two points is completed, not recomputed."""
     out = tmp_path / "t.csv"
     with out.open("w", encoding="utf-8") as f:
+        f.write(SETTINGS_MARK + json.dumps(SPEC.settings()) + "\n")
         f.write(",".join(COLUMNS) + "\n")
         for row in one_piece[:4]:
             f.write(",".join(row[c] for c in COLUMNS) + "\n")
@@ -65,23 +74,41 @@ def test_cli_table_json_with_certify(tmp_path, capsys):
     code = main(["table", "--sf-from", "1.6", "--sf-to", "1.7", "--points", "2", "--n", "2",
                  "--dps", "15", "--certify", "--format", "json", "--out", str(out), "--quiet"])
     assert code == 0
-    data = json.loads(out.read_text(encoding="utf-8"))
-    assert [r["n"] for r in data["rows"]] == ["1", "2", "1", "2"]
-    assert all(float(r["radius"]) < 1e-14 for r in data["rows"])
+    data = json.loads(out.read_text(encoding="utf-8"))["result"]
+    assert sorted((r["sf"], r["n"]) for r in data["rows"]) == [
+        ("1.6", 1), ("1.6", 2), ("1.7", 1), ("1.7", 2)]
+    assert all(float(r["lambda"]["radius"]) < 1e-14 for r in data["rows"])
     assert not (tmp_path / "t.json.partial.csv").exists()
 
 
 def test_cli_critical_json(capsys):
     assert main(["critical", "--dps", "20", "--certify", "--json"]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert set(data) == {"dps", "sf_crit", "lambda_crit", "he_crit", "puiseux", "radius"}
-    assert data["sf_crit"] == "1.4976005746149367145"
-    assert len(data["puiseux"]) == 3 and float(data["radius"]) < 1e-20
+    out = json.loads(capsys.readouterr().out)
+    data = out["result"]
+    assert out["accuracy"]["dps"] == 20 and out["accuracy"]["certified"] is True
+    assert set(data) == {"sf_crit", "lambda_crit", "he_crit", "puiseux"}
+    assert data["sf_crit"]["value"] == "1.4976005746149367145"
+    assert len(data["puiseux"]) == 3 and float(data["sf_crit"]["radius"]) < 1e-20
 
 
-def test_cli_critical_without_certify_has_null_radius(capsys):
+def test_cli_critical_without_certify_has_no_radius(capsys):
     assert main(["critical", "--dps", "10", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["radius"] is None
+    data = json.loads(capsys.readouterr().out)["result"]
+    assert "radius" not in data["sf_crit"] and "radius" not in data["lambda_crit"]
+
+
+def test_critical_and_table_run_on_their_defaults(tmp_path, capsys):
+    """`slump critical --json` and `slump table --sf-from 1.2 --sf-to 2 --points 3 --out
+    x.csv` run with no precision flag, at DEFAULT_DPS digits (they exited 2 before)."""
+    from slump.eigen.accuracy import DEFAULT_DPS
+
+    assert main(["critical", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["accuracy"]["dps"] == DEFAULT_DPS
+    out = tmp_path / "x.csv"
+    assert main(["table", "--sf-from", "1.2", "--sf-to", "2", "--points", "3", "--out",
+                 str(out), "--quiet"]) == 0
+    assert len(read_rows(out)) == 9
+    assert json.loads(out.read_text().splitlines()[0][len(SETTINGS_MARK):])["dps"] == DEFAULT_DPS
 
 
 @pytest.mark.parametrize("argv", [

@@ -21,7 +21,7 @@ import json
 import math
 import numbers
 
-from slump.eigen.enclose import enclose, meaningful_digits
+from slump.eigen.enclose import enclose, enclose_complex, meaningful_digits
 from slump.eigen.errors import CheckFailed
 
 FORMAT = "slump-output"
@@ -82,12 +82,16 @@ def quantity(value, error, digits, *, radius=None, unit="", complex_=False):
         if x is not None and _kind(x) != "finite":
             raise CheckFailed(f"the {what} of {value!r} is not finite")
     if kinds == {"finite"}:
-        if complex_ and im is None:
-            value = complex(re) if isinstance(re, float) else re * (1 + 0j)
         d = max(1, min(digits, meaningful_digits(abs(value), error)))
-        record = enclose(value, error, d)
-        if radius is not None:
-            record["radius"] = enclose(value, radius, d)["error"]
+        if complex_ or im is not None:
+            parts = (re, 0 if im is None else im)
+            record = enclose_complex(*parts, error, d)
+            if radius is not None:
+                record["radius"] = enclose_complex(*parts, radius, d)["error"]
+        else:
+            record = enclose(value, error, d)
+            if radius is not None:
+                record["radius"] = enclose(value, radius, d)["error"]
     elif im is None and not complex_ and kinds <= {"inf", "-inf"} and error == 0:
         record = {"value": kinds.pop(), "error": "0"}
     else:

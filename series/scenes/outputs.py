@@ -40,6 +40,12 @@ class _Run:
         if name not in self.effects:
             self.effects.append(name)
 
+    def lift(self, est):
+        """An Estimate of the avalanche with its numbers in this run's own context (so
+        that arithmetic on it rounds at the run's working precision, whichever context
+        made them)."""
+        return Estimate(self.ctx.mpf(est.value), self.ctx.mpf(est.error))
+
     @cached_property
     def sf(self):
         """S_f* at the mean failure angle (2.37) or 1/Θ_e (§5.1)."""
@@ -79,8 +85,7 @@ def brittleness_and_scales(scene):
 
 def _peak_rate_star(run):
     """(dS*/dt*)_e = −8 q_e* (2.33) at the end of entrainment."""
-    qe = run.av.qe
-    return Estimate(-8 * qe.value, 8 * qe.error)
+    return -8 * run.lift(run.av.qe)
 
 
 def _velocity_profile(run):
@@ -88,8 +93,8 @@ def _velocity_profile(run):
     av, sc, n = run.av, run.scales, run.scene.samples
     eta = np.linspace(0.0, 1.0, n)
     prof = av.profile(eta, av.te.value)
-    he = Estimate(av.he.value, av.he.error)
-    y = [sc.depth(he * Estimate(float(e), 0)) for e in eta]
+    he = run.lift(av.he)
+    y = [sc.depth(he * float(e)) for e in eta]
     u = [sc.velocity(Estimate(float(v), float(e))) for v, e in zip(prof.u, prof.u_error)]
     return Table((("y", "mm", tuple(float(q.value) for q in y)),
                   ("u", "mm/s", tuple(float(q.value) for q in u))),
@@ -226,8 +231,7 @@ OUTPUTS = {
     "velocity_profile_at_peak": _velocity_profile,
     "detrainment_onset": _detr_onset,
     "arrest_angle": lambda r: r.scales.angle(r.av.Sa),
-    "arrest_correlation": lambda r: Estimate(r.av.Sa.value, r.av.Sa.error)
-    / Estimate(r.sf, abs(r.sf) * r.ctx.eps),
+    "arrest_correlation": lambda r: r.lift(r.av.Sa) / _brittleness_output(r),
     "avalanche_duration": lambda r: r.scales.time(r.av.ta),
     "theta_history": _theta_history,
     "sawtooth": _sawtooth,
