@@ -17,6 +17,8 @@ import math
 import numbers
 from fractions import Fraction
 
+import mpmath
+
 #: significant digits of every printed error or radius.
 ERROR_DIGITS = 2
 #: plain notation is used for decimal exponents in [PLAIN_MIN, digits).
@@ -25,6 +27,10 @@ PLAIN_MIN = -5
 EXACT_DIGITS = 17
 #: most digits :func:`meaningful_digits` asks for.
 MAX_MEANINGFUL = 60
+#: binary exponents beyond which a number is printed in a private mpmath context with a
+#: bounded rounding instead of exactly (an exact rational of 2^(10^15) cannot be formed:
+#: such values occur, e.g. S_d* ~ e^{-10^15} just above critical damping).
+EXTREME_BITS = 10_000
 
 
 def to_fraction(x):
@@ -112,19 +118,29 @@ def enclose(value, error, digits):
     ``{"re", "im", "error"}`` for a complex one."""
     if isinstance(value, numbers.Complex) and not isinstance(value, numbers.Real):
         return enclose_complex(value.real, value.imag, error, digits)
-    error = _bound(error)
-    text, rounding = _rounded(value, digits)
-    return {"value": text, "error": format_error(error + rounding)}
+    texts, bound = _printed((value,), error, digits)
+    return {"value": texts[0], "error": bound}
 
 
 def enclose_complex(re, im, error, digits):
     """:func:`enclose` of the complex number re + i·im given by its real parts (taken
     exactly: a real value prints as a complex one with ``im = 0`` without any arithmetic
     that could round it to some context's precision)."""
+    (re_text, im_text), bound = _printed((re, im), error, digits)
+    return {"re": re_text, "im": im_text, "error": bound}
+
+
+def _printed(parts, error, digits):
+    """(texts of the real ``parts``, printed error covering ``error`` and every rounding)."""
+    if any(_extreme(x) for x in (*parts, error)):
+        return _printed_mp(parts, error, digits)
     error = _bound(error)
-    re_text, re_round = _rounded(re, digits)
-    im_text, im_round = _rounded(im, digits)
-    return {"re": re_text, "im": im_text, "error": format_error(error + re_round + im_round)}
+    texts = []
+    for x in parts:
+        text, rounding = _rounded(x, digits)
+        texts.append(text)
+        error += rounding
+    return texts, format_error(error)
 
 
 def _bound(error):
@@ -134,12 +150,71 @@ def _bound(error):
     return error
 
 
+def _extreme(x):
+    """Whether the mpf ``x`` has a binary exponent beyond :data:`EXTREME_BITS`."""
+    raw = getattr(x, "_mpf_", None)
+    return raw is not None and bool(raw[1]) and abs(raw[2] + raw[3]) > EXTREME_BITS
+
+
+def _printed_mp(parts, error, digits):
+    """:func:`_printed` for extreme exponents: the digits from a private mpmath context of
+    4·digits + 128 bits; every rounding there is bounded by 2^-(prec-4) relative and added."""
+    ctx = mpmath.MPContext()
+    ctx.prec = 4 * digits + 128
+    slack = ctx.mpf(2) ** (4 - ctx.prec)
+    if isinstance(error, Fraction):
+        error = ctx.mpf(error.numerator) / error.denominator
+    total = ctx.mpf(error) * (1 + slack)
+    if total < 0:
+        raise ValueError(f"an error bound must be ≥ 0, got {error}")
+    texts = []
+    for x in parts:
+        x = ctx.mpf(x)
+        if x == 0:
+            texts.append(_text(1, 0, 0, digits))
+            continue
+        k = int(ctx.floor(ctx.log10(abs(x)))) - digits + 1
+        q = int(ctx.nint(abs(x) / ctx.mpf(10) ** k))
+        if q >= 10**digits:
+            k += 1
+            q = int(ctx.nint(abs(x) / ctx.mpf(10) ** k))
+        elif q < 10 ** (digits - 1):
+            k -= 1
+            q = int(ctx.nint(abs(x) / ctx.mpf(10) ** k))
+        sign = -1 if x < 0 else 1
+        texts.append(_text(sign, q, k, digits))
+        total += (abs(x - sign * q * ctx.mpf(10) ** k) + abs(x) * slack) * (1 + slack)
+    return texts, _error_text_mp(ctx, total * (1 + slack))
+
+
+def _error_text_mp(ctx, bound):
+    """format_error for an mpf bound of any exponent (rounded up)."""
+    if bound == 0:
+        return "0"
+    k = int(ctx.floor(ctx.log10(bound))) - ERROR_DIGITS + 1
+    q = int(ctx.ceil(bound / ctx.mpf(10) ** k))
+    if q >= 10**ERROR_DIGITS:
+        k += 1
+        q = -(-q // 10)
+    if q < 10 ** (ERROR_DIGITS - 1):
+        k -= 1
+        q = int(ctx.ceil(bound / ctx.mpf(10) ** k))
+    mantissa = str(q)
+    return f"{mantissa[0]}.{mantissa[1:]}e{k + ERROR_DIGITS - 1:+d}"
+
+
 def meaningful_digits(value, error):
     """Digits worth printing for ``value`` with ``error``: one past the first uncertain
     digit (at most :data:`MAX_MEANINGFUL`; :data:`EXACT_DIGITS` for a zero error)."""
     size = abs(value)
     if error == 0 or size == 0:
         return EXACT_DIGITS
+    if _extreme(size) or _extreme(error):
+        ctx = mpmath.MPContext()
+        ratio = ctx.mpf(size) / ctx.mpf(error)
+        if ratio <= 1:
+            return 1
+        return max(1, min(MAX_MEANINGFUL, int(ctx.floor(ctx.log10(ratio))) + 2))
     ratio = to_fraction(size) / to_fraction(error)
     if ratio <= 1:
         return 1

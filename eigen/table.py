@@ -35,6 +35,7 @@ import os
 import signal
 import threading
 from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
 
 import mpmath
@@ -97,11 +98,11 @@ class TableSpec:
         if a.compare(1) <= 0 or b.compare(1) <= 0:
             raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
                              "stage otherwise)")
+        if self.points > 1 and _exact(a) == _exact(b):
+            raise InputError("--sf-from and --sf-to must differ for more than one point")
         ctx = mpmath.MPContext()
         ctx.dps = self.dps + GRID_GUARD + max(a.digits or 0, b.digits or 0)
         lo, hi = a.at(self.dps + GRID_GUARD), b.at(self.dps + GRID_GUARD)
-        if self.points > 1 and ctx.mpf(lo) == ctx.mpf(hi):
-            raise InputError("--sf-from and --sf-to must differ for more than one point")
         step = (ctx.mpf(hi) - lo) / max(1, self.points - 1)
         return [ctx.nstr(lo + k * step, self.dps + GRID_GUARD) for k in range(self.points)]
 
@@ -112,6 +113,11 @@ class TableSpec:
                 "points": self.points, "n": self.n, "dps": self.dps,
                 "rtol": None if self.rtol is None else repr(float(self.rtol)),
                 "certify": bool(self.certify), "variant": None}
+
+
+def _exact(x):
+    """The exact rational value of an ExactReal."""
+    return Fraction(x.numerator, x.denominator) * Fraction(10) ** x.exponent
 
 
 # --- computing one chunk -----------------------------------------------------------------

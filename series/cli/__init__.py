@@ -20,8 +20,9 @@ import importlib
 import sys
 
 from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.inputs import MAX_LENGTH
 
-from .common import Interrupted, UsageError, check_duplicates, inputs_of
+from .common import Interrupted, UsageError, attach_values, check_duplicates, inputs_of
 
 #: command name -> module, in the order ``slump --help`` lists them.
 COMMANDS = {name: f"{__name__}.{name}" for name in (
@@ -90,6 +91,11 @@ def main(argv=None, commands=None):
     """
     commands = COMMANDS if commands is None else commands
     argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
+    # numbers of any length up to the accepted one (a 5000-digit S_c printed by
+    # ``slump critical --dps 5000`` is read back): Python's int-from-string guard is set
+    # to that length for this process
+    if sys.get_int_max_str_digits() and sys.get_int_max_str_digits() < MAX_LENGTH:
+        sys.set_int_max_str_digits(MAX_LENGTH)
     try:
         chosen = argv[0] if argv and argv[0] in commands else None
         parser, found = build_parser(commands, chosen)
@@ -98,6 +104,8 @@ def main(argv=None, commands=None):
             return 0
         if chosen is None and not argv[0].startswith("-"):
             raise UsageError(f"unknown command {argv[0]!r} (commands: {', '.join(commands)})")
+        if chosen is not None:
+            argv = [argv[0], *attach_values(found[chosen][1], argv[1:])]
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()

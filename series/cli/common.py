@@ -9,7 +9,7 @@ Limits (each refused with exit status 2 and one line naming the argument):
   1e5); commands that need a bypass stage also need S_f* > 1 (S_f* ≤ 1 is the regime
   "none": no avalanche);
 * ``--dps`` in [5, 5000] (default :data:`slump.eigen.accuracy.DEFAULT_DPS`), ``--rtol``
-  in (0, 1e-2];
+  in [1e-300, 1e-2] (a float: smaller tolerances are asked for with ``--dps``);
 * ``--n`` (roots) in [1, :data:`ROOTS_MAX`]; times t* finite, in [0, :data:`TIME_MAX`],
   at most :data:`TIMES_MAX` of them;
 * input files exist, are regular, readable, UTF-8 text of at most :data:`FILE_MAX`
@@ -43,6 +43,8 @@ TIME_MAX = 10_000_000
 TIMES_MAX = 10_000
 #: largest input file read (bytes).
 FILE_MAX = 1 << 30
+#: smallest --rtol (it is a double; more digits are asked for with --dps).
+RTOL_MIN = 1e-300
 _DIGITS = re.compile(r"[0-9]+", re.ASCII)
 
 
@@ -59,6 +61,21 @@ def _refuse(message):
     raise argparse.ArgumentTypeError(message)
 
 
+def _clean(read):
+    """An argument type whose unexpected ValueError still gives one short line."""
+
+    def typed(text):
+        try:
+            return read(text)
+        except (ValueError, OverflowError) as exc:
+            if isinstance(exc, argparse.ArgumentTypeError):
+                raise
+            _refuse(f"cannot read {_short(text)!r} ({_short(exc, 80)})")
+
+    typed.__name__ = getattr(read, "__name__", "value")
+    return typed
+
+
 def decimal(meaning):
     """A type reading a decimal string exactly (ExactReal); ``meaning`` names the value."""
 
@@ -68,7 +85,7 @@ def decimal(meaning):
         except InputError as exc:
             _refuse(str(exc))
 
-    return read
+    return _clean(read)
 
 
 def slope(above_one=False):
@@ -85,7 +102,7 @@ def slope(above_one=False):
                     "'none': no avalanche, no bypass stage)")
         return value
 
-    return read
+    return _clean(read)
 
 
 def count(meaning, lo, hi):
@@ -100,7 +117,7 @@ def count(meaning, lo, hi):
             _refuse(f"{meaning} must be an integer from {lo} to {hi}, got {value}")
         return value
 
-    return read
+    return _clean(read)
 
 
 def real(meaning, lo=None, hi=None, *, lo_open=False, hi_open=False):
@@ -126,7 +143,7 @@ def real(meaning, lo=None, hi=None, *, lo_open=False, hi_open=False):
             _refuse(f"{meaning} must be a finite number in {interval}, got {_short(text)}")
         return x
 
-    return read
+    return _clean(read)
 
 
 def times(meaning="times t*"):
@@ -149,7 +166,7 @@ def times(meaning="times t*"):
             out.append(value)
         return out
 
-    return read
+    return _clean(read)
 
 
 def _short(text, width=40):
@@ -172,11 +189,10 @@ def add_precision(parser, rtol=True):
                        default=None, metavar="D",
                        help=f"significant digits, {DPS_MIN}..{DPS_MAX} (default {DEFAULT_DPS})")
     if rtol:
-        group.add_argument("--rtol", type=real("--rtol (relative tolerance)", 0, RTOL_MAX,
-                                               lo_open=True),
+        group.add_argument("--rtol", type=real("--rtol (relative tolerance)", RTOL_MIN, RTOL_MAX),
                            default=None, metavar="R",
-                           help=f"relative tolerance in (0, {RTOL_MAX:g}] instead of --dps "
-                                "(the cheapest backend that meets it is used)")
+                           help=f"relative tolerance in [{RTOL_MIN:g}, {RTOL_MAX:g}] instead of "
+                                "--dps (the cheapest backend that meets it is used)")
 
 
 def accuracy(args):
@@ -223,14 +239,27 @@ def input_file(meaning):
             _refuse(f"{meaning} {text!r} is not UTF-8 text (byte {exc.start} is invalid)")
         return path
 
-    return read
+    return _clean(read)
+
+
+def _writable_directory(directory):
+    """Whether a file can be created in ``directory`` (tried: permissions alone mislead
+    for root and for read-only file systems)."""
+    probe = Path(directory) / f".slump-probe-{os.getpid()}-{threading.get_ident()}"
+    try:
+        fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    except OSError:
+        return False
+    os.close(fd)
+    probe.unlink()
+    return True
 
 
 def _parent_writable(path, flag):
     parent = path.parent
     if not parent.is_dir():
         raise InputError(f"{flag} {str(path)!r}: the directory {str(parent)!r} does not exist")
-    if not os.access(parent, os.W_OK | os.X_OK):
+    if not _writable_directory(parent):
         raise InputError(f"{flag} {str(path)!r}: the directory {str(parent)!r} is not "
                          "writable")
 
@@ -259,7 +288,7 @@ def check_out_dir(path, flag="--out"):
         if not path.is_dir():
             raise InputError(f"{flag} {str(path)!r} exists and is not a directory; {flag} "
                              "names a DIRECTORY here")
-        if not os.access(path, os.W_OK | os.X_OK):
+        if not _writable_directory(path):
             raise InputError(f"{flag} {str(path)!r} is not writable")
         return path
     _parent_writable(path, flag)
@@ -285,6 +314,29 @@ def check_duplicates(parser, argv):
                 raise UsageError(f"argument {flag}: given twice ({seen[dest]} and {token}); "
                                  "give each flag once")
             seen[dest] = token
+
+
+def attach_values(parser, argv):
+    """``--flag -1e-9`` as ``--flag=-1e-9``: argparse takes a value that starts with "-"
+    and is not a plain negative number for a flag, so negative values in scientific
+    notation (and "-inf", refused later with its reason) would be lost."""
+    options = _option_actions(parser)
+    out, k = [], 0
+    while k < len(argv):
+        token = argv[k]
+        action = options.get(token)
+        if (action is not None and action.nargs is None and k + 1 < len(argv)
+                and argv[k + 1].startswith("-") and argv[k + 1].split("=", 1)[0] not in options
+                and argv[k + 1] != "--"):
+            out.append(f"{token}={argv[k + 1]}")
+            k += 2
+            continue
+        if token == "--":
+            out += argv[k:]
+            break
+        out.append(token)
+        k += 1
+    return out
 
 
 def inputs_of(parser, args, argv):
