@@ -59,9 +59,11 @@ def atomic_text(path):
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
+        if isinstance(exc, OSError) and exc.filename is None:
+            raise OSError(exc.errno, exc.strerror, str(path)) from exc
         raise
 
 
@@ -163,34 +165,63 @@ def lock_path(directory):
 
 
 @contextlib.contextmanager
-def atomic_directory(target, what="--out"):
-    """Build a directory under a temporary sibling name and rename it onto ``target``.
-
-    Yields the temporary directory.  ``target`` must not exist, or be an empty
-    directory, or one this function wrote before (it holds ``marker`` files only the
-    caller knows; the caller checks it before); an existing ``target`` is replaced by
-    renaming it aside first.  A second process writing the same ``target`` meanwhile
-    gets InputError ("in use").  On failure or interrupt the temporary directory is
-    removed and ``target`` is left as it was.
-    """
-    target = Path(target)
+def directory_lock(target, what="--out"):
+    """Hold the lock of the output directory ``target`` for the whole block (a second
+    process writing ``target`` meanwhile gets InputError, "in use"); the lock file is
+    removed at the end."""
     guard = lock_path(target)
     with locked(guard, what):
-        tmp = _temporary(target)
-        shutil.rmtree(tmp, ignore_errors=True)
-        tmp.mkdir()
         try:
-            yield tmp
-            old = None
-            if target.exists():
-                old = target.with_name(f".{target.name}.old-{os.getpid()}")
-                os.replace(target, old)
-            os.replace(tmp, target)
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+            yield
         finally:
             with contextlib.suppress(FileNotFoundError):
                 guard.unlink()
+
+
+def _stale(path):
+    """Whether a temporary sibling ``.NAME.tmp-PID`` / ``.NAME.old-PID`` belongs to a
+    process that is gone (left by a killed run)."""
+    try:
+        pid = int(path.name.rsplit("-", 1)[1])
+    except (IndexError, ValueError):
+        return False
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        return False
+    return False
+
+
+@contextlib.contextmanager
+def atomic_directory(target):
+    """Build a directory under a temporary sibling name and rename it onto ``target``.
+
+    Yields the temporary directory.  An existing ``target`` (checked by the caller: empty,
+    or written by this function before) is renamed aside first and removed after the new
+    one is in place.  On failure or interrupt the temporary directory is removed and
+    ``target`` is left as it was; temporary siblings left by killed runs are removed.
+    Hold :func:`directory_lock` around it when other processes may write ``target``.
+    """
+    target = Path(target)
+    for prefix in (f".{target.name}.tmp-", f".{target.name}.old-"):
+        for left in target.parent.glob(prefix + "*"):
+            if _stale(left):
+                shutil.rmtree(left, ignore_errors=True)
+    tmp = _temporary(target)
+    tmp.mkdir()
+    try:
+        yield tmp
+        old = None
+        if target.exists():
+            old = target.with_name(f".{target.name}.old-{os.getpid()}")
+            os.replace(target, old)
+        os.replace(tmp, target)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise

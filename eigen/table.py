@@ -254,8 +254,12 @@ class TableFile:
                              "another file")
 
     def append(self, rows):
-        """Append ``rows`` (dicts of strings) whole, synced to disk."""
-        self._appender.append("".join(_csv_line([r[c] for c in COLUMNS]) for r in rows))
+        """Append ``rows`` (dicts of strings) whole, synced to disk (an OSError names the
+        file; the file is left ending in a whole row)."""
+        try:
+            self._appender.append("".join(_csv_line([r[c] for c in COLUMNS]) for r in rows))
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
 
 
 def read_rows(path):
@@ -302,6 +306,7 @@ def _watch_parent(parent):
 
 def _init_worker(parent):
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # terminate() stops a worker at once
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
 
 

@@ -154,6 +154,33 @@ class Scales:
         deg = _deg(ctx, th)
         return Estimate(deg, _deg(ctx, slope * ctx.mpf(est.error)) + abs(deg) * ctx.eps, "deg")
 
+    # --- arrays of doubles (sampled data), vectorized ------------------------------------
+    def arrays(self, kind, values, errors):
+        """(values, errors) of float arrays of dimensionless ``values`` ± ``errors`` in the
+        unit of ``kind`` ("time", "depth", "velocity", "discharge", "shear_rate" or "angle"),
+        in IEEE double; each error adds the rounding of the double arithmetic (a few ulps)
+        and of the scale to a double."""
+        import numpy as np
+
+        v, e = np.asarray(values, dtype=float), np.abs(np.asarray(errors, dtype=float))
+        eps = np.finfo(float).eps
+        if kind == "angle":
+            ctx = self._ctx()
+            Se = float(self.Se)
+            Se_err = float(abs(ctx.mpf(self.Se) - Se))
+            rad = np.arctan(np.tan(np.radians(float(self.drum.theta_c))) + Se * v)
+            slope = np.cos(rad) ** 2  # dθ/d(Se S*)
+            out = np.degrees(rad)
+            err = np.degrees(slope * (Se * e + np.abs(v) * Se_err)) + 16 * eps * np.abs(out)
+            return out, err * (1 + 8 * eps)
+        scale = {"time": self.T, "depth": self.H, "velocity": self.U, "discharge": self.Q,
+                 "shear_rate": self.shear_scale()}[kind]
+        factor = float(scale.value)
+        factor_err = float(scale.error + abs(scale.value - factor))
+        out = v * factor
+        err = e * factor + np.abs(v) * factor_err + 2 * eps * np.abs(out)
+        return out, err * (1 + 8 * eps)
+
     def angles(self, S_values):
         """Float angles (deg) of an array of S* (for sampled histories)."""
         ctx = self._ctx()

@@ -43,8 +43,9 @@ def _forbid(monkeypatch):
 
     for module, name in ((api, "roots"), (api, "critical"), (api, "avalanche"),
                          (api, "table"), (table_cmd, "sweep"), (options, "solve_levels"),
-                         (compare_cmd, "compare_table"), (scenes, "run"), (history, "analyse"),
-                         (suite, "run"), (table_cmd, "_client")):
+                         (compare_cmd, "compare_table"), (compare_cmd, "solve_ladder"),
+                         (scenes, "run"), (history, "analyse"), (suite, "run"),
+                         (table_cmd, "_client")):
         monkeypatch.setattr(module, name, boom)
 
 

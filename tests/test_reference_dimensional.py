@@ -64,10 +64,16 @@ def _slope(theta_deg, scene, Se):
                          for t in theta_deg])
 
 
-def _close(got, want):
+def _close(got, want, slack=0.0):
+    """|got - want| <= RTOL |want| + slack (pointwise)."""
     assert np.all(np.isfinite(want))
-    bad = np.abs(got - want) > RTOL * np.abs(want)
+    bad = np.abs(got - want) > RTOL * np.abs(want) + slack
     assert not bad.any(), (got[bad][:3], want[bad][:3])
+
+
+#: a dimensional error bar also covers the double rounding of value × scale (a few ulps of
+#: the value, see Scales.arrays), so it round-trips to RTOL plus ROUNDING × |value|.
+ROUNDING = 8 * np.finfo(float).eps
 
 
 def test_series_round_trip(written, case1_scales):
@@ -81,16 +87,16 @@ def test_series_round_trip(written, case1_scales):
                             ("gamma_b", "gamma_b_per_s", shear), ("u_s", "u_s_mm_s", sc.U)):
         _close(_back(d[key], scale), s[col])
         err_key = key.replace(col, col + "_err", 1)
-        _close(_back(d[err_key], scale), s[col + "_err"])
+        _close(_back(d[err_key], scale), s[col + "_err"], ROUNDING * np.abs(s[col]))
 
 
 def test_profiles_round_trip(written, case1_scales):
     _, sc = case1_scales
     d, p = written["dim_profiles"], written["profiles"]
     assert len(d["t_s"]) == len(p["t"]) > 0
-    for key, col, scale in (("t_s", "t", sc.T), ("y_mm", "y", sc.H), ("u_mm_s", "u", sc.U),
-                            ("u_err_mm_s", "u_err", sc.U)):
+    for key, col, scale in (("t_s", "t", sc.T), ("y_mm", "y", sc.H), ("u_mm_s", "u", sc.U)):
         _close(_back(d[key], scale), p[col])
+    _close(_back(d["u_err_mm_s"], sc.U), p["u_err"], ROUNDING * np.abs(p["u"]))
 
 
 def test_sidecar_lists_units(written, case1_scales):

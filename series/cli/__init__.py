@@ -17,7 +17,9 @@ Every argument is checked before anything is computed; the exit status is
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.inputs import MAX_LENGTH
@@ -84,11 +86,26 @@ def build_parser(commands, chosen=None):
     return parser, found
 
 
+def _terminated(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv=None, commands=None):
     """Run the command line ``argv`` (default ``sys.argv[1:]``); returns the exit status.
 
-    ``commands`` maps command names to module paths (default :data:`COMMANDS`).
+    ``commands`` maps command names to module paths (default :data:`COMMANDS`).  SIGTERM
+    is handled as Ctrl-C (the same clean stop, exit status 130) while it runs.
     """
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminated) if in_main else None
+    try:
+        return _main(argv, commands)
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv, commands):
     commands = COMMANDS if commands is None else commands
     argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
     # numbers of any length up to the accepted one (a 5000-digit S_c printed by

@@ -10,8 +10,8 @@ from slump.series.direct.compare import compare_table
 from slump.series.direct.options import (
     add_solver_arguments,
     check_sf,
-    controls_from,
     resolutions_from,
+    solve_ladder,
 )
 from slump.series.direct.reference import read_series, sidecar_check
 
@@ -34,15 +34,10 @@ def add_arguments(parser):
 
 def run(args):
     sf = check_sf(args.sf)
-    resolutions, controls = resolutions_from(args), controls_from(args)
+    resolutions_from(args)  # checked before anything is read or solved
     sidecar = sidecar_check(args.file)
     table = read_series(args.file)
-    with common.progress(args, total=1, desc="slump compare") as bar:
-        try:
-            report = compare_table(table, args.file, sf, resolutions, args.rel_tol, controls)
-        except KeyboardInterrupt:
-            raise common.Interrupted("compare: stopped before the comparison ended") from None
-        bar.update()
+    report = compare_table(table, args.file, sf, solve_ladder(args, sf), args.rel_tol)
     if args.json:
         result = {"file": str(args.file), "sf": args.sf.text, "count": report.count,
                   "sidecar": sidecar, "flagged": report.flagged,

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 from slump.eigen.errors import InputError
-from slump.eigen.files import atomic_directory
+from slump.eigen.files import atomic_directory, directory_lock
 from slump.series import scenes
 from slump.series.direct.dimensional_output import scene_scales, write_dimensional
 from slump.series.direct.options import add_solver_arguments, check_sf, run_ladder
@@ -94,18 +94,20 @@ def run(args):
     if args.at is not None and len(args.at) > PROFILES_MAX:
         raise InputError(f"--at: at most {PROFILES_MAX} profile times, got {len(args.at)}")
     profile_times = None if args.at is None else np.array([float(t) for t in args.at])
-    trajs, m = run_ladder(args, sf)
-    ref = build_reference(sf, trajs, m, times=default_times(m, args.samples),
-                          profile_times=profile_times)
-    try:
-        with atomic_directory(out) as tmp:
-            extra_paths, extra = (), None
-            if ss is not None:
-                extra_paths, block = write_dimensional(ref, ss, tmp)
-                extra = {"dimensional": block}
-            paths = (*write_reference(ref, tmp, extra), *extra_paths)
-    except KeyboardInterrupt:
-        raise common.Interrupted(f"reference: nothing written, {out} is as it was") from None
+    with directory_lock(out):
+        try:
+            trajs, m = run_ladder(args, sf)
+            ref = build_reference(sf, trajs, m, times=default_times(m, args.samples),
+                                  profile_times=profile_times)
+            with atomic_directory(out) as tmp:
+                extra_paths, extra = (), None
+                if ss is not None:
+                    extra_paths, block = write_dimensional(ref, ss, tmp)
+                    extra = {"dimensional": block}
+                paths = (*write_reference(ref, tmp, extra), *extra_paths)
+        except KeyboardInterrupt:
+            raise common.Interrupted(f"reference: nothing written, {out} is as it was") \
+                from None
     if args.json:
         meta = json.loads((out / paths[2].name).read_text(encoding="utf-8"))
         result = {"out": str(out), "sf": repr(sf),

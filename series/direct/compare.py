@@ -49,13 +49,14 @@ def _column_report(name, diff, tolerance):
 
 def compare_series(path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
     """Compare the series CSV at ``path`` with the direct reference at its own sample times."""
-    return compare_table(read_series(path), path, sf, resolutions, rel_tol, controls)
+    trajs = solve_levels(sf, resolutions, controls)
+    return compare_table(read_series(path), path, sf, trajs, rel_tol)
 
 
-def compare_table(table, path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
+def compare_table(table, path, sf, trajs, rel_tol=0.0):
     """Compare a :class:`~series.direct.reference.SeriesTable` read from ``path`` with the
-    direct reference at its own sample times."""
-    ref = sample_levels(solve_levels(sf, resolutions, controls), table.t)
+    direct reference of the solved ladder ``trajs`` at the table's own sample times."""
+    ref = sample_levels(trajs, table.t)
     reports = []
     for name, values, errors in zip(table.columns, table.values, table.errors, strict=True):
         field = FIELD_OF[name]

@@ -53,11 +53,9 @@ class SceneScales:
     scales: dim.Scales
     shear: Estimate
 
-    def converters(self):
-        """Dimensionless column -> function Estimate -> Estimate in a unit (of ``Scales``)."""
-        sc = self.scales
-        return {"S": sc.angle, "h": sc.depth, "q": sc.discharge, "u_s": sc.velocity,
-                "gamma_b": sc.shear_rate}
+    #: dimensionless column -> kind of conversion of :meth:`Scales.arrays`.
+    KINDS = {"S": "angle", "h": "depth", "q": "discharge", "u_s": "velocity",
+             "gamma_b": "shear_rate"}
 
 
 def scene_scales(scene, variant=None):
@@ -86,32 +84,21 @@ class DimensionalProfiles:
     u_err: np.ndarray
 
 
-def convert(fn, values, errors=None):
-    """Apply the conversion ``fn`` elementwise; returns float arrays (values, errors)."""
-    values = np.asarray(values, float)
-    errors = np.zeros_like(values) if errors is None else np.asarray(errors, float)
-    out = [fn(Estimate(float(v), float(e)))
-           for v, e in zip(values.ravel(), errors.ravel(), strict=True)]
-    shape = values.shape
-    return (np.array([float(q.value) for q in out]).reshape(shape),
-            np.array([float(q.error) for q in out]).reshape(shape))
-
-
 def dimensional_series(series, ss):
     """The reference time series in physical units."""
-    conv = ss.converters()
-    pairs = [convert(conv[col], getattr(series.values, FIELD_OF[col]),
-                     getattr(series.errors, FIELD_OF[col])) for col, *_ in SERIES_UNITS]
-    t, _ = convert(ss.scales.time, series.t)
+    pairs = [ss.scales.arrays(ss.KINDS[col], getattr(series.values, FIELD_OF[col]),
+                              getattr(series.errors, FIELD_OF[col])) for col, *_ in SERIES_UNITS]
+    t, _ = ss.scales.arrays("time", series.t, np.zeros_like(series.t))
     return DimensionalSeries(t, tuple(series.stage), tuple(p[0] for p in pairs),
                              tuple(p[1] for p in pairs))
 
 
 def dimensional_profiles(prof, ss):
     """The reference velocity profiles in physical units."""
-    u, u_err = convert(ss.scales.velocity, prof.u, prof.u_err)
-    return DimensionalProfiles(convert(ss.scales.time, prof.t)[0],
-                               convert(ss.scales.depth, prof.y)[0], u, u_err)
+    sc = ss.scales
+    u, u_err = sc.arrays("velocity", prof.u, prof.u_err)
+    return DimensionalProfiles(sc.arrays("time", prof.t, np.zeros_like(prof.t))[0],
+                               sc.arrays("depth", prof.y, np.zeros_like(prof.y))[0], u, u_err)
 
 
 def _series_rows(ds):

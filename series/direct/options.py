@@ -67,9 +67,15 @@ def controls_from(args):
 
 
 def run_ladder(args, sf=None):
-    """Solve the ladder level by level (a progress bar on a terminal); returns
-    (trajectories, milestones).  Ctrl-C raises :class:`~slump.series.cli.common.Interrupted`
-    saying what was completed."""
+    """:func:`solve_ladder` and the milestones: (trajectories, milestones)."""
+    trajs = solve_ladder(args, sf)
+    return trajs, milestones(trajs)
+
+
+def solve_ladder(args, sf=None):
+    """Solve the ladder level by level (a progress bar on a terminal); returns the
+    trajectories.  Ctrl-C raises :class:`~slump.series.cli.common.Interrupted` saying what
+    was completed."""
     sf = check_sf(args.sf if sf is None else sf)
     resolutions, controls = resolutions_from(args), controls_from(args)
     trajs = []
@@ -82,7 +88,7 @@ def run_ladder(args, sf=None):
             if _interrupted(traj):
                 raise common.Interrupted(partial_report(trajs, len(resolutions)))
             bar.update()
-    return tuple(trajs), milestones(trajs)
+    return tuple(trajs)
 
 
 def _interrupted(traj):
