@@ -252,7 +252,7 @@ def table(sf_from, sf_to, points, n, *, dps=None, rtol=None, certify=False, exec
 
     accuracy = Accuracy.of(dps=dps, rtol=rtol)
     spec = TableSpec(str(read_real(sf_from, "sf_from")), str(read_real(sf_to, "sf_to")),
-                     points, n, accuracy.dps, certify)
+                     points, n, accuracy.dps, certify, rtol=accuracy.rtol)
     if out is not None:
         return build_table(spec, out, executor=executor, progress=None)[0]
     with tempfile.TemporaryDirectory() as tmp:

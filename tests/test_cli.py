@@ -8,9 +8,11 @@ checked against the library (eigen.find_roots, series.avalanche) at a higher pre
 tolerances stated per test.
 """
 
+import io
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import mpmath
 import pytest
@@ -170,3 +172,71 @@ def test_text_output():
         res = slump(*args)
         assert res.returncode == 0, res.stderr
         assert res.stdout.strip() and not res.stdout.lstrip().startswith("{")
+
+
+# --- one tool: defaults, versions, progress, long inputs --------------------------------
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal."""
+
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_progress_bar_only_on_a_terminal_and_not_with_quiet(quiet, monkeypatch, capsys):
+    """tqdm's bar goes to stderr when it is a terminal, unless --quiet; never to stdout."""
+    from slump.series.cli import main
+
+    fake = _Terminal()
+    monkeypatch.setattr(sys, "stderr", fake)
+    argv = ["solve", "--sf", "1.3", "--dps", "10"] + (["--quiet"] if quiet else [])
+    assert main(argv) == 0
+    assert ("slump solve" in fake.getvalue()) is not quiet
+    assert "slump solve" not in capsys.readouterr().out
+
+
+def test_no_progress_output_when_stderr_is_not_a_terminal():
+    """Piped stderr (a log file): no progress bar, no carriage returns."""
+    res = slump("solve", "--sf", "2.2", "--dps", "10")
+    assert res.returncode == 0 and res.stderr == ""
+
+
+def test_one_default_precision():
+    """Every precision flag defaults to DEFAULT_DPS, stated in each command's help."""
+    from slump.eigen.accuracy import DEFAULT_DPS
+
+    for command in ("roots", "solve", "critical", "table", "verify"):
+        res = slump(command, "--help", timeout=60)
+        assert res.returncode == 0 and f"(default {DEFAULT_DPS})" in res.stdout, command
+
+
+def test_help_says_what_out_is():
+    """--out is a FILE for table and a DIRECTORY elsewhere, and the help says which."""
+    for command, kind in (("table", "FILE"), ("reference", "DIRECTORY"), ("scene", "DIRECTORY"),
+                          ("analyse", "DIRECTORY"), ("bench", "DIRECTORY")):
+        res = slump(command, "--help", timeout=60)
+        assert res.returncode == 0 and kind in res.stdout, command
+
+
+def test_a_5000_digit_slope_is_read_back():
+    """A slope of 4500 digits (beyond Python's default int-string limit) is accepted and
+    read exactly: S_f* = 2.777… prints the same roots as its 40-digit rounding."""
+    long = "2." + "7" * 4500
+    a = slump_json("roots", "--sf", long, "--n", "2", "--dps", "10", "--json")["result"]
+    b = slump_json("roots", "--sf", long[:42], "--n", "2", "--dps", "10", "--json")["result"]
+    assert a["sf"] == long and a["modes"] == b["modes"]
+
+
+def test_text_output_of_every_command(tmp_path):
+    """Without --json each command prints readable text (no JSON) and exits 0."""
+    scenes = Path(__file__).resolve().parents[1] / "papers" / "scenes"
+    runs = [("critical", "--dps", "10"), ("roots", "--sf", "2.7", "--certify"),
+            ("scene", str(scenes / "case3c.toml")),
+            ("table", "--sf-from", "1.6", "--sf-to", "1.8", "--points", "2", "--n", "2",
+             "--dps", "10", "--out", str(tmp_path / "t.csv")),
+            ("verify", "--sf", "2.2", "--dps", "10", "--grid", "16", "--levels", "3")]
+    for args in runs:
+        res = slump(*args)
+        assert res.returncode == 0, (args, res.stderr)
+        assert res.stdout.strip() and not res.stdout.lstrip().startswith("{"), args
+        assert "±" in res.stdout or "wrote" in res.stdout or "direct" in res.stdout, args

@@ -37,12 +37,16 @@ def add_arguments(parser):
     add_quiet(parser)
 
 
-def result_record(av, sf, times_given, digits, bar):
-    """The JSON result of an avalanche: quantities, then the states at ``times_given``."""
+def result_record(av, sf, times_given, digits, bar, radii=None):
+    """The JSON result of an avalanche: quantities, then the states at ``times_given``.
+
+    ``radii`` maps quantity names to proven radii about the computed values (a certified
+    avalanche's); each is printed by the same enclosure rule beside the error."""
+    radii = radii or {}
     quantities = {}
     for name in QUANTITIES:
         bar.describe(name)
-        quantities[name] = records.estimate(getattr(av, name), digits)
+        quantities[name] = records.estimate(getattr(av, name), digits, radius=radii.get(name))
         bar.update()
     states = []
     for t in times_given:
