@@ -240,3 +240,22 @@ def test_text_output_of_every_command(tmp_path):
         assert res.returncode == 0, (args, res.stderr)
         assert res.stdout.strip() and not res.stdout.lstrip().startswith("{"), args
         assert "±" in res.stdout or "wrote" in res.stdout or "direct" in res.stdout, args
+
+
+def test_weak_avalanche_just_above_one_solves():
+    """S_f* = 1 + 1e-26 at the default precision (it divided by zero before): exit 0 with
+    a valid result, an overdamped avalanche."""
+    out = slump_json("solve", "--sf", "1.00000000000000000000000001", "--json")["result"]
+    assert out["regime"] == "overdamped" and out["quantities"]["td"] is None
+
+
+@pytest.mark.xfail(strict=True, reason="numerics: at S_f* = 1 + 1e-26 (default dps) the "
+                   "library prints h_e* = 8.8913949451712979873e-14 +- 3.2e-34 while (3.7) "
+                   "gives 8.8913970501946e-14 (2.4e-7 relative): S_f* - 1 loses digits")
+def test_weak_avalanche_matches_the_closed_form():
+    """h_e* of S_f* = 1 + 1e-26 is the closed form (3.7) to the printed error."""
+    out = slump_json("solve", "--sf", "1.00000000000000000000000001", "--json")["result"]
+    he = out["quantities"]["he"]
+    with mpmath.workdps(60):
+        truth = (mpmath.mpf(5) / 8) ** 0.25 * mpmath.sqrt(mpmath.mpf("1e-26"))
+        assert abs(mpmath.mpf(he["value"]) - truth) <= mpmath.mpf(he["error"])

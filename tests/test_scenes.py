@@ -233,3 +233,19 @@ def test_table_modules_write_csv_and_markdown(tmp_path):
         for r in rows:
             assert float(r["difference"]) == pytest.approx(
                 float(r["ours"]) - float(r["paper"]), abs=1e-5 + 1e-5 * abs(float(r["ours"])))
+
+
+def test_sawtooth_that_would_need_too_many_samples_is_refused(tmp_path, capsys):
+    """10000 avalanches sampled every 1e-9 s (253 TiB of samples): exit 2 naming the key,
+    once the avalanche's duration is known and before any sample is made."""
+    text = (SCENES / "case3a.toml").read_text().split("[variants")[0]
+    start = text.index("want = [")
+    end = text.index("]", text.index('"peak_discharge"')) + 1
+    text = text[:start] + 'want = ["sawtooth"]' + text[end:]
+    text += '\n[sawtooth]\navalanches = 10000\nsample_interval = "1e-9 s"\n'
+    path = tmp_path / "huge.toml"
+    path.write_text(text)
+    assert main(["scene", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "[sawtooth] sample_interval" in err and "at most 1e+07" in err
+    assert err.count("\n") == 1 and not (tmp_path / "o").exists()

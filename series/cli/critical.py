@@ -36,7 +36,9 @@ def run(args):
         bar.update()
     result = result_record(cp, records.asked_digits(acc))
     if args.json:
-        emit(args, NAME, records.accuracy_block(cp.accuracy, certified=args.certify), result)
+        # the critical point is always computed in mpmath, whatever backend an rtol suggests
+        block = records.accuracy_block(cp.accuracy, certified=args.certify, backend="mpmath")
+        emit(args, NAME, block, result)
         return 0
     rows = [["S_c", result["sf_crit"]], ["lambda_c", result["lambda_crit"]],
             ["h_e*(S_c)", result["he_crit"]]]

@@ -126,7 +126,8 @@ def run(args):
                                 "points": args.points},
                        "n": args.n, "points_computed": args.points - resumed,
                        "points_resumed": resumed}
-            block = records.accuracy_block(acc, certified=args.certify)
+            # continuation runs in mpmath, whatever backend an rtol suggests
+            block = records.accuracy_block(acc, certified=args.certify, backend="mpmath")
             if args.format == "json":
                 _write_json(args, block, summary, work)
                 work.unlink()

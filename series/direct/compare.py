@@ -7,9 +7,9 @@ reference scale of that column.  A file written by ``write_reference`` with the 
 reproduces the reference bit for bit: all norms are exactly zero.
 """
 
+import math
 from dataclasses import dataclass
 
-import mpmath
 import numpy as np
 
 from .reference import FIELD_OF, read_series, sample_levels
@@ -91,7 +91,7 @@ class Agreement:
 
 def _semi(av, name):
     est = getattr(av, name)
-    if est is None or est.value == mpmath.inf:
+    if est is None or est.value == math.inf:
         return None
     return float(est.value), float(est.error)
 

@@ -119,7 +119,7 @@ class Reader:
             interval = (f"must be positive and at most {high:g} {unit}" if low == 0 and not
                         low_in and high_in else f"must lie in {'[' if low_in else '('}{low:g}, "
                         f"{high:g}{']' if high_in else ')'} {unit}")
-            fail(self.path, section, key, f"{interval}, got {mpmath.nstr(x, 8)} {unit}")
+            fail(self.path, section, key, f"{interval}, got {self.ctx.nstr(x, 8)} {unit}")
         return x
 
     def number(self, section, key, default=None, lo=None, hi=None):
@@ -136,7 +136,7 @@ class Reader:
         x = self._number(section, key, value if isinstance(value, str) else repr(value))
         if (lo is not None and not x > lo) or (hi is not None and not x < hi):
             fail(self.path, section, key, f"must lie in ({lo:g}, {hi:g}), got "
-                 f"{mpmath.nstr(x, 8)}")
+                 f"{self.ctx.nstr(x, 8)}")
         return x
 
     def integer(self, section, key, default, lo, hi):
