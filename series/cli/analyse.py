@@ -21,7 +21,7 @@ DIGITS = 10
 
 
 def add_arguments(parser):
-    parser.add_argument("file", type=common.input_file("history FILE"),
+    parser.add_argument("file", type=common.input_file("history FILE"), metavar="FILE",
                         help="CSV with columns 't (s)' and 'theta (deg)'")
     parser.add_argument("--window", type=common.count("--window", history.ORDER + 2, 1001),
                         default=history.WINDOW, metavar="N",

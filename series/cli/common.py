@@ -182,7 +182,12 @@ def add_sf(parser, above_one=False, required=True, help_extra=""):
                              + help_extra)
 
 
-def add_precision(parser, rtol=True):
+#: what --rtol does where the backend is chosen for it, and where only digits follow from it.
+RTOL_CHOOSES = "the cheapest backend that meets it is used"
+RTOL_DIGITS_ONLY = "computed in mpmath at ceil(-log10 R) + 3 digits"
+
+
+def add_precision(parser, rtol=True, rtol_note=RTOL_CHOOSES):
     """--dps (and --rtol, mutually exclusive): one default, DEFAULT_DPS digits."""
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--dps", type=count("--dps (significant digits)", DPS_MIN, DPS_MAX),
@@ -192,7 +197,7 @@ def add_precision(parser, rtol=True):
         group.add_argument("--rtol", type=real("--rtol (relative tolerance)", RTOL_MIN, RTOL_MAX),
                            default=None, metavar="R",
                            help=f"relative tolerance in [{RTOL_MIN:g}, {RTOL_MAX:g}] instead of "
-                                "--dps (the cheapest backend that meets it is used)")
+                                f"--dps ({rtol_note})")
 
 
 def accuracy(args):
@@ -343,13 +348,17 @@ def inputs_of(parser, args, argv):
     """The arguments given on the command line, as typed: {flag or name: text}; flags
     without a value are true, and a flag with several values gives a list."""
     options = _option_actions(parser)
-    given, k = {}, 0
+    given, positional, k = {}, [], 0
     while k < len(argv):
         token = argv[k]
         k += 1
+        if token == "--":
+            positional += argv[k:]
+            break
         flag, eq, value = token.partition("=")
         action = options.get(flag)
-        if action is None or token == "--":
+        if action is None:
+            positional.append(token)
             continue
         key = flag.lstrip("-")
         if action.nargs == 0:
@@ -358,18 +367,15 @@ def inputs_of(parser, args, argv):
             given[key] = value
         elif action.nargs in ("+", "*"):
             values = []
-            while k < len(argv) and (not argv[k].startswith("--")):
+            while k < len(argv) and not argv[k].startswith("--"):
                 values.append(argv[k])
                 k += 1
             given[key] = values
         elif k < len(argv):
             given[key] = argv[k]
             k += 1
-    for action in parser.registered:
-        if not action.option_strings and action.dest != "help":
-            value = getattr(args, action.dest, None)
-            if value is not None:
-                given[action.dest] = str(value)
+    names = [a.dest for a in parser.registered if not a.option_strings]
+    given.update(zip(names, positional))
     return given
 
 

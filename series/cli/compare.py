@@ -23,7 +23,7 @@ HELP = "compare another solver's time series (reference CSV format) with the dir
 
 
 def add_arguments(parser):
-    parser.add_argument("file", type=common.input_file("series FILE"),
+    parser.add_argument("file", type=common.input_file("series FILE"), metavar="FILE",
                         help="series CSV with columns t and any of S, h, q, gamma_b, u_s")
     add_solver_arguments(parser)
     parser.add_argument("--rel-tol", type=common.real("--rel-tol", 0, 1), default=0.0,

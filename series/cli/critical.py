@@ -6,14 +6,23 @@ radii of a box proven (Krawczyk, Arb) to hold exactly one double root."""
 from slump.series import api
 
 from ..output import records
-from .common import accuracy, add_json, add_precision, add_quiet, emit, progress, table
+from .common import (
+    RTOL_DIGITS_ONLY,
+    accuracy,
+    add_json,
+    add_precision,
+    add_quiet,
+    emit,
+    progress,
+    table,
+)
 
 NAME = "critical"
 HELP = "critical damping: the double root (λ_c, S_f,crit*) and its Puiseux expansion"
 
 
 def add_arguments(parser):
-    add_precision(parser)
+    add_precision(parser, rtol_note=RTOL_DIGITS_ONLY)
     parser.add_argument("--certify", action="store_true",
                         help="prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one "
                              "double root and print its radii")

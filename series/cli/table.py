@@ -28,7 +28,7 @@ def add_arguments(parser):
     parser.add_argument("--n", type=common.count("--n (number of roots)", 1, common.ROOTS_MAX),
                         default=3, metavar="N",
                         help=f"roots per point, 1..{common.ROOTS_MAX} (default 3)")
-    common.add_precision(parser)
+    common.add_precision(parser, rtol_note=common.RTOL_DIGITS_ONLY)
     parser.add_argument("--certify", action="store_true",
                         help="add the certified (Arb/Krawczyk) radius of every root")
     parser.add_argument("--format", choices=("csv", "json"), default="csv",
