@@ -389,16 +389,20 @@ class _Silent:
 
 
 class _Bar:
-    """A tqdm bar on stderr, refreshed twice a second so a long step shows its clock."""
+    """A tqdm bar on stderr; with ``refresh`` a thread redraws it twice a second so that a
+    long single step shows its clock (not used where worker processes are forked: no
+    thread may hold the stderr lock at a fork)."""
 
-    def __init__(self, total, desc, unit):
-        from tqdm import tqdm
+    def __init__(self, total, desc, unit, refresh):
+        import tqdm
 
-        self.bar = tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, leave=False,
-                        dynamic_ncols=True)
+        tqdm.tqdm.monitor_interval = 0  # no tqdm monitor thread either
+        self.bar = tqdm.tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, leave=False,
+                             dynamic_ncols=True)
         self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._tick, daemon=True)
-        self._thread.start()
+        self._thread = threading.Thread(target=self._tick, daemon=True) if refresh else None
+        if self._thread is not None:
+            self._thread.start()
 
     def _tick(self):
         while not self._stop.wait(0.5):
@@ -412,18 +416,20 @@ class _Bar:
 
     def close(self):
         self._stop.set()
-        self._thread.join()
+        if self._thread is not None:
+            self._thread.join()
         self.bar.close()
 
 
 @contextlib.contextmanager
-def progress(args, total=None, desc="", unit="step"):
+def progress(args, total=None, desc="", unit="step", refresh=True):
     """A progress bar on stderr if it is a terminal and ``--quiet`` was not given;
-    otherwise an object whose methods do nothing.  Yields it (``update``, ``describe``)."""
+    otherwise an object whose methods do nothing.  Yields it (``update``, ``describe``).
+    ``refresh=False`` draws only on updates (no thread; for commands that fork workers)."""
     if getattr(args, "quiet", False) or not sys.stderr.isatty():
         yield _Silent()
         return
-    bar = _Bar(total, desc, unit)
+    bar = _Bar(total, desc, unit, refresh)
     try:
         yield bar
     finally:
