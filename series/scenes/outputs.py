@@ -163,13 +163,12 @@ def _sawtooth(run):
     run.effect("rotation")
     if s.failure.std is not None:
         run.effect("failure_distribution")
+    dt = float(cfg["sample_interval"])
+    # the history lasts at least the avalanches themselves: refuse before drawing events
+    _check_samples(s, cfg["avalanches"] * float(run.av.ta.value) * float(run.scales.T.value), dt)
     rng = np.random.default_rng(cfg["seed"])
     events, t_end = _events(run, rng)
-    dt = float(cfg["sample_interval"])
-    if t_end / dt > HISTORY_MAX:
-        fail(s.path, "sawtooth", "sample_interval", f"{dt:g} s over {t_end:.4g} s of history "
-             f"gives {t_end / dt:.3g} samples; at most {HISTORY_MAX:.0e} are made (raise "
-             "sample_interval or lower avalanches)")
+    _check_samples(s, t_end, dt)
     t_star, S_star, q_star = curve(run.av, cfg["curve_samples"])
     T = float(run.scales.T.value)
     # Hermite interpolation with the model's own slope dS*/dt* = −8 q* (2.33)
@@ -183,6 +182,13 @@ def _sawtooth(run):
     return {"history": Table((("t", "s", tuple(t)), ("theta", "deg", tuple(theta)))),
             "events": Table((("t_f", "s", tuple(tf)),
                              ("theta_f", "deg", tuple(e[1] for e in events))))}
+
+
+def _check_samples(scene, duration, dt):
+    if duration / dt > HISTORY_MAX:
+        fail(scene.path, "sawtooth", "sample_interval", f"{dt:g} s over {duration:.4g} s of "
+             f"history gives {duration / dt:.3g} samples; at most {HISTORY_MAX:.0e} are made "
+             "(raise sample_interval or lower avalanches)")
 
 
 def _assemble(t, events, S_of_t, duration, Sa, scene):
