@@ -13,7 +13,7 @@ import mpmath
 import pytest
 import slump.papers.bench as bench
 from slump.papers.bench import common, startup
-from slump.series.cli import main
+from slump.__main__ import main
 from slump.symbolic import generated as gen
 
 

@@ -9,13 +9,14 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
+from slump.eigen.estimate import Estimate
 from slump.series import dimensional as dim
 from slump.series import scenes
 from slump.series.cli import main
 from slump.series.direct.dimensional_output import PROFILE_HEADER, SERIES_HEADER
 
 CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
-CLI_LADDER = ["--n", "16", "--levels", "3", "--no-progress", "--times", "41"]
+CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet", "--samples", "41"]
 #: pointwise relative round-trip tolerance (exact zeros, e.g. h at t = 0, must stay exact)
 RTOL = 1e-12
 
@@ -51,7 +52,7 @@ def case1_scales():
 
 def _back(values, scale):
     """Dimensional floats -> dimensionless floats by series.dimensional.dimensionless."""
-    return np.array([float(dim.dimensionless(dim.Quantity(mpmath.mpf(v), 0, scale.unit),
+    return np.array([float(dim.dimensionless(Estimate(mpmath.mpf(v), 0, scale.unit),
                                              scale).value) for v in values])
 
 
@@ -63,33 +64,39 @@ def _slope(theta_deg, scene, Se):
                          for t in theta_deg])
 
 
-def _close(got, want):
+def _close(got, want, slack=0.0):
+    """|got - want| <= RTOL |want| + slack (pointwise)."""
     assert np.all(np.isfinite(want))
-    bad = np.abs(got - want) > RTOL * np.abs(want)
+    bad = np.abs(got - want) > RTOL * np.abs(want) + slack
     assert not bad.any(), (got[bad][:3], want[bad][:3])
+
+
+#: a dimensional error bar also covers the double rounding of value × scale (a few ulps of
+#: the value, see Scales.arrays), so it round-trips to RTOL plus ROUNDING × |value|.
+ROUNDING = 8 * np.finfo(float).eps
 
 
 def test_series_round_trip(written, case1_scales):
     scene, sc = case1_scales
     d, s = written["dim_series"], written["series"]
     with mpmath.workdps(30):
-        shear = dim.Quantity(sc.U.value / sc.H.value, 0, "1/s")
+        shear = Estimate(sc.U.value / sc.H.value, 0, "1/s")
     _close(_back(d["t_s"], sc.T), s["t"])
     _close(_slope(d["theta_deg"], scene, sc.Se), s["S"])
     for col, key, scale in (("h", "h_mm", sc.H), ("q", "q_mm2_s", sc.Q),
                             ("gamma_b", "gamma_b_per_s", shear), ("u_s", "u_s_mm_s", sc.U)):
         _close(_back(d[key], scale), s[col])
         err_key = key.replace(col, col + "_err", 1)
-        _close(_back(d[err_key], scale), s[col + "_err"])
+        _close(_back(d[err_key], scale), s[col + "_err"], ROUNDING * np.abs(s[col]))
 
 
 def test_profiles_round_trip(written, case1_scales):
     _, sc = case1_scales
     d, p = written["dim_profiles"], written["profiles"]
     assert len(d["t_s"]) == len(p["t"]) > 0
-    for key, col, scale in (("t_s", "t", sc.T), ("y_mm", "y", sc.H), ("u_mm_s", "u", sc.U),
-                            ("u_err_mm_s", "u_err", sc.U)):
+    for key, col, scale in (("t_s", "t", sc.T), ("y_mm", "y", sc.H), ("u_mm_s", "u", sc.U)):
         _close(_back(d[key], scale), p[col])
+    _close(_back(d["u_err_mm_s"], sc.U), p["u_err"], ROUNDING * np.abs(p["u"]))
 
 
 def test_sidecar_lists_units(written, case1_scales):
@@ -102,7 +109,7 @@ def test_sidecar_lists_units(written, case1_scales):
     assert block["columns"]["series"]["q_mm2_s"] == "mm^2/s"
     assert block["columns"]["series"]["gamma_b_per_s"] == "1/s"
     units = {k: v["unit"] for k, v in block["scales"].items()}
-    assert units == {"H": "mm", "T": "s", "U": "mm/s", "S_e": "–", "Q": "mm^2/s",
+    assert units == {"H": "mm", "T": "s", "U": "mm/s", "S_e": "1", "Q": "mm^2/s",
                      "shear_rate": "1/s"}
     assert all(v is None or v["unit"] for v in block["parameters"].values())
     assert block["parameters"]["L"] == {"value": 500.0, "unit": "mm"}

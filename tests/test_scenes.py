@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import slump.series.avalanche as avalanche_module
 from slump.eigen.errors import InputError
-from slump.series import dimensional as dim
+from slump.eigen.estimate import Estimate
 from slump.series import scenes
 from slump.series.cli import main
 
@@ -77,7 +77,7 @@ def test_table3_arrest_correlation(table3, case):
     """Θ_a = S_a*(S_f*)/S_f* (5.8) against Table 3, |Δ| ≤ 0.05 (Fig. 9b agreement)."""
     got = table3[case]["arrest_correlation"]
     want = _printed(SCENES / f"{case}.toml", "arrest_correlation")
-    assert got.unit == "–"
+    assert got.unit == ""  # dimensionless: no unit (units are ASCII, "" when there is none)
     assert abs(got.value - want.value) <= 0.05
 
 
@@ -192,7 +192,7 @@ def test_cli_json_and_out(tmp_path, capsys):
     """`slump scene case3c --json --out DIR`: JSON has scene, ran, outputs with units; the
     JSON file and the profile CSV are written."""
     assert main(["scene", str(SCENES / "case3c.toml"), "--json", "--out", str(tmp_path)]) == 0
-    data = json.loads(capsys.readouterr().out)
+    data = json.loads(capsys.readouterr().out)["result"]
     assert data["scene"] == "case3c" and data["ran"] == ["scales", "entrainment"]
     assert data["outputs"]["peak_discharge"]["unit"] == "mm^2/s"
     assert data["outputs"]["velocity_profile_at_peak"]["y"]["unit"] == "mm"
@@ -202,10 +202,10 @@ def test_cli_json_and_out(tmp_path, capsys):
 
 def test_quantity_units_of_every_output(table3):
     """Every scalar output carries one of the stated units."""
-    units = {"s", "deg", "deg/s", "mm^2/s", "mm", "mm/s", "–"}
+    units = {"s", "deg", "deg/s", "mm^2/s", "mm", "mm/s", ""}
     for r in table3.values():
         for _, v in r.outputs:
-            assert isinstance(v, dim.Quantity) and v.unit in units
+            assert isinstance(v, Estimate) and v.unit in units
 
 
 # --- figure and table modules ------------------------------------------------------------
@@ -233,3 +233,19 @@ def test_table_modules_write_csv_and_markdown(tmp_path):
         for r in rows:
             assert float(r["difference"]) == pytest.approx(
                 float(r["ours"]) - float(r["paper"]), abs=1e-5 + 1e-5 * abs(float(r["ours"])))
+
+
+def test_sawtooth_that_would_need_too_many_samples_is_refused(tmp_path, capsys):
+    """10000 avalanches sampled every 1e-9 s (253 TiB of samples): exit 2 naming the key,
+    once the avalanche's duration is known and before any sample is made."""
+    text = (SCENES / "case3a.toml").read_text().split("[variants")[0]
+    start = text.index("want = [")
+    end = text.index("]", text.index('"peak_discharge"')) + 1
+    text = text[:start] + 'want = ["sawtooth"]' + text[end:]
+    text += '\n[sawtooth]\navalanches = 10000\nsample_interval = "1e-9 s"\n'
+    path = tmp_path / "huge.toml"
+    path.write_text(text)
+    assert main(["scene", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "[sawtooth] sample_interval" in err and "at most 1e+07" in err
+    assert err.count("\n") == 1 and not (tmp_path / "o").exists()

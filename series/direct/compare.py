@@ -1,5 +1,5 @@
 """Error norms of another solver's time series against the direct reference, and the direct
-milestones against the semi-analytic solution of paper §3 (``series.avalanche.Avalanche``).
+milestones against the semi-analytic solution of paper §3 (:func:`slump.avalanche`).
 
 A file value is flagged when it differs from the reference by more than the combined error bar
 (reference error + the file's own ``*_err`` column when present) plus ``rel_tol`` times the
@@ -7,9 +7,9 @@ reference scale of that column.  A file written by ``write_reference`` with the 
 reproduces the reference bit for bit: all norms are exactly zero.
 """
 
+import math
 from dataclasses import dataclass
 
-import mpmath
 import numpy as np
 
 from .reference import FIELD_OF, read_series, sample_levels
@@ -49,8 +49,14 @@ def _column_report(name, diff, tolerance):
 
 def compare_series(path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
     """Compare the series CSV at ``path`` with the direct reference at its own sample times."""
-    table = read_series(path)
-    ref = sample_levels(solve_levels(sf, resolutions, controls), table.t)
+    trajs = solve_levels(sf, resolutions, controls)
+    return compare_table(read_series(path), path, sf, trajs, rel_tol)
+
+
+def compare_table(table, path, sf, trajs, rel_tol=0.0):
+    """Compare a :class:`~series.direct.reference.SeriesTable` read from ``path`` with the
+    direct reference of the solved ladder ``trajs`` at the table's own sample times."""
+    ref = sample_levels(trajs, table.t)
     reports = []
     for name, values, errors in zip(table.columns, table.values, table.errors, strict=True):
         field = FIELD_OF[name]
@@ -85,7 +91,7 @@ class Agreement:
 
 def _semi(av, name):
     est = getattr(av, name)
-    if est is None or est.value == mpmath.inf:
+    if est is None or est.value == math.inf:
         return None
     return float(est.value), float(est.error)
 
