@@ -1,9 +1,11 @@
-"""Certified enclosures of the roots and of the double root, in Arb ball arithmetic.
+"""Certified enclosures of the roots, their coefficients and the double root, in Arb.
 
 mpmath is the working engine; python-flint (Arb) is the certificate.  The
 generated closed forms (:mod:`symbolic.generated`) are evaluated with a context
-whose numbers are Arb balls (:class:`ArbContext`), so every value is an enclosure
-and the 0F1 functions are ``acb.hypgeom_0f1`` with rigorous error bounds.
+whose numbers are Arb balls (:class:`~slump.eigen.arb.ArbContext`), so every value
+is an enclosure and the 0F1 functions are ``acb.hypgeom_0f1`` with rigorous error
+bounds.  Flint's precision is set only through :func:`slump.eigen.arb.workprec`
+and mpmath numbers are made in private contexts, so all of this is thread-safe.
 
 *Krawczyk test for one root* (the entire form E of K (3.25)).  Let X be the square
 box of half-width r about the mpmath root z̃, Y = 1/E'(z̃) (a point) and
@@ -13,9 +15,24 @@ box of half-width r about the mpmath root z̃, Y = 1/E'(z̃) (a point) and
 with E'(X) the ball enclosure of E' over the whole box (the rigorous derivative
 bound).  If K(X) lies in the interior of X, X holds exactly one root and the root
 lies in K(X).  The certified radius ρ is an upper bound of |K(X) − z̃|: the disc
-of radius ρ about z̃ lies in X, hence contains exactly one root.  S_f* enters as a
-ball covering the decimal the user gave (read at ``dps + 20`` digits by
-:func:`eigen.validate.check_sf`), so the statement holds for the exact input.
+of radius ρ about z̃ lies in X, hence contains exactly one root.  A real z̃ gives a
+box symmetric about the real axis, so its single root is real (E(λ̄) = conj E(λ)).
+
+*A certified root set* (:func:`certify_modes`) adds to the discs: that they are
+pairwise disjoint and inside a circle |λ| = R on which the winding number of E is
+proven (:mod:`eigen.count`) to equal their number, so no root in |λ| < R is
+missing; balls of C_n, C'_n (3.28) and B_n = B(φ_n, φ_n) from their closed forms
+over the boxes; and, where it can be proven, that every root outside the circle is
+real.  The last statement rests on the Pontryagin-space structure of the bypass
+operator L(S, u) = (−8h∫u, S + Mu) (:mod:`symbolic.bypass`): L is symmetric for the
+Hermitian form [x, y] = −ST̄/(8h) + ∫u v̄, which has one negative square.  An
+eigenvector x of a non-real root is neutral ([x, x] = 0), and eigenvectors of two
+roots λ, μ with λ ≠ μ̄ are [·,·]-orthogonal; so two roots in the upper half plane, or
+one there and a real root whose eigenvector has B_n < 0, would span a
+two-dimensional non-positive subspace, which meets the positive subspace {0} × L²
+(codimension one) in a nonzero vector: impossible.  Hence a certified non-real root
+in the disc (or a certified real root with B_n < 0) proves that all other roots are
+real, and the real ones outside the disc are > R (E < 0 for λ ≤ 0).
 
 *Critical box.*  The same test for F = (E, ∂E/∂λ) in (λ, S_f*) with the 2×2
 Jacobian ``[[E_λ, E_S], [E_λλ, E_λS]]`` over the box (§3.2, :mod:`eigen.critical`).
@@ -28,90 +45,137 @@ import mpmath
 from flint import acb, arb
 from slump.symbolic import generated as gen
 
+from .arb import (
+    ARB,
+    ArbContext,
+    bits,
+    exact_ball,
+    mid_mpc,
+    to_acb,
+    to_arb,
+    upper_mpf,
+    workprec,
+)
+from .count import count_zeros, growth_bits
 from .errors import CheckFailed
+
+__all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox",
+           "certify_critical", "certify_modes", "certify_root", "certify_roots",
+           "krawczyk_root", "to_acb", "to_arb"]
 
 GUARD = 20
 #: box half-widths tried, as multiples of the root's error estimate.
 _WIDENINGS = (10**3, 10**6, 10**12)
+#: box half-widths tried about a refined root, as multiples of the first one.
+_BOX_WIDENINGS = (1, 2**10, 2**20)
 
 
-class ArbContext:
-    """The names the generated functions use (``mpf``, ``sqrt``, ``hyp0f1``, ``pi``)
-    mapped onto Arb balls at the current flint precision."""
-
-    @staticmethod
-    def mpf(x):
-        return arb(x)
-
-    @staticmethod
-    def sqrt(x):
-        return x.sqrt()
-
-    @staticmethod
-    def hyp0f1(b, z):
-        return acb(z).hypgeom_0f1(b)
-
-    @property
-    def pi(self):
-        return arb.pi()
+def _context(dps):
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx
 
 
-ARB = ArbContext()
-
-
-def to_arb(x, rad=0):
-    """The mpmath real ``x`` as an exact Arb midpoint, with radius ``rad`` (an mpf)."""
-    man, exp = mpmath.mpf(x).man_exp
-    mid = arb(int(man)) * arb(2) ** int(exp) if man else arb(0)
-    return mid + arb(0, to_arb(rad)) if rad else mid
-
-
-def to_acb(z, rad=0):
-    """The mpmath number ``z`` as an Arb box with half-width ``rad`` in both parts."""
-    return acb(to_arb(mpmath.re(z), rad), to_arb(mpmath.im(z), rad))
-
-
-def _upper(x):
-    """An mpf upper bound of |x| for the real ball ``x`` (rounded up once more after
-    the conversion to the current mpmath precision)."""
-    man, exp = x.abs_upper().man_exp()
-    bound = mpmath.ldexp(mpmath.mpf(int(man)), int(exp))
-    return bound * (1 + mpmath.mpf(10) ** (5 - mpmath.mp.dps))
-
-
-def _sf_ball(sf, dps):
-    """S_f* as a ball that covers the decimal read at ``dps + 20`` digits."""
-    return to_arb(sf, abs(sf) * mpmath.mpf(10) ** (-(dps + 19)))
+def _sf_ball(sf, dps, ctx):
+    """S_f* (an mpf read at ``dps + 20`` digits) as a ball that covers the decimal read."""
+    return to_arb(sf, abs(sf) * ctx.mpf(10) ** (-(dps + 19)))
 
 
 def _prec_bits(dps):
-    return int((dps + GUARD) * 3.33) + 10
+    return bits(dps, GUARD)
 
 
-def krawczyk_root(z, sf, r):
-    """Certified radius ρ ≤ r of the unique root in the box of half-width r about z,
-    or None if the Krawczyk test fails (at the current flint precision)."""
-    zt, X = to_acb(z), to_acb(z, r)
-    E = gen.E_sf_00(ARB, zt, sf)
-    Y = acb(1) / gen.E_sf_10(ARB, zt, sf).mid()
-    K = zt - Y * E + (1 - Y * gen.E_sf_10(ARB, X, sf)) * (X - zt)
-    if not X.contains_interior(K):
-        return None
-    rho = _upper(abs(K - zt))
-    return rho if rho <= r * mpmath.sqrt(2) else None
+def _krawczyk(zt, r, E, dE):
+    """K(X) for the box X of half-width ``r`` (a ball) about the exact point ``zt`` (an
+    acb), or None unless K(X) lies in the interior of X (module docstring)."""
+    X = zt + acb(arb(0, r), arb(0, r))
+    Y = acb(1) / dE(zt).mid()
+    K = zt - Y * E(zt) + (1 - Y * dE(X)) * (X - zt)
+    return K if X.contains_interior(K) else None
+
+
+def _refine(z, E, dE, target, lost):
+    """Newton's method on the midpoints from the acb point ``z``, the useful bits doubled
+    up to ``target`` (the precision minus the ``lost`` bits of the 0F1 values)."""
+    p = 32
+    while True:
+        p = min(2 * p, target)
+        with workprec(p + lost):
+            for _ in range(2 if p == target else 1):
+                z = (z - E(z) / dE(z)).mid()
+        if p == target:
+            return z
+
+
+def _isolate(z, E, dE, relative_bits, lost, name, cover_start=False):
+    """(z̃, K, r): z̃ the refined exact point, K ∋ the unique root of E in the box of
+    half-width r about z̃ (Krawczyk); r is |z̃|·2^-relative_bits, or wider if the box
+    must also hold the starting point z (``cover_start``).  ``lost`` bits of the current
+    precision go to the cancellation in the 0F1 values."""
+    start = to_acb(z)
+    zt = _refine(start, E, dE, flint.ctx.prec - lost, lost)
+    if start.imag == 0:  # Newton on a real function keeps a real start real
+        zt = acb(zt.real)
+    r = abs(zt).abs_upper() * arb(2) ** (-relative_bits)
+    if cover_start:
+        r = max(r, 4 * abs(zt - start).abs_upper())
+    for widen in _BOX_WIDENINGS:
+        K = _krawczyk(zt, r * widen, E, dE)
+        if K is not None:
+            return zt, K, r * widen
+    raise CheckFailed(f"Krawczyk test failed for the root {name}: raise dps or move away "
+                      "from S_c")
+
+
+def krawczyk_root(z, sf, r, ctx=None):
+    """Certified radius ρ ≤ r√2 of the unique root in the box of half-width r about z,
+    or None if the Krawczyk test fails (at the current flint precision); ``sf`` is the
+    ball of S_f*."""
+    ctx = ctx or _context(30)
+    zt = to_acb(z)
+    K = _krawczyk(zt, to_arb(r), lambda x: gen.E_sf_00(ARB, x, sf),
+                  lambda x: gen.E_sf_10(ARB, x, sf))
+    return None if K is None else upper_mpf(abs(K - zt), ctx)
+
+
+def _working_bits(h, size, prec):
+    """(bits, lost) for Krawczyk and the coefficient balls at |λ| ≤ size: ``prec`` plus
+    twice the bits ``lost`` by Arb's 0F1 there (once in point values, once in the growth
+    of a box's radius), so the certified disc has relative radius ≈ 2^-prec and the balls
+    over it keep ``prec`` bits."""
+    lost = growth_bits(h, size)
+    return prec + 2 * lost + 32, lost
 
 
 def certify_root(z, error, sf, dps):
-    """Certified radius about the mpmath root ``z`` (error estimate ``error``)."""
-    with flint.ctx.workprec(_prec_bits(dps)):
-        sf_ball = _sf_ball(sf, dps)
-        floor = abs(z) * mpmath.mpf(10) ** (-(dps + GUARD // 2))
-        for widen in _WIDENINGS:
-            rho = krawczyk_root(z, sf_ball, max(widen * error, floor))
-            if rho is not None:
-                return rho
-    raise CheckFailed(f"Krawczyk test failed for the root {mpmath.nstr(z, 15)} at "
-                      f"S_f* = {mpmath.nstr(sf, 15)}: raise dps or move away from S_c")
+    """Certified radius (an mpf) of a disc about the mpmath root ``z`` holding exactly one
+    root; ``sf`` is S_f* as an mpf read at ``dps + 20`` digits (the ball covers the
+    decimal read).  ``error`` (the estimate of |z − root|) is only a hint."""
+    ctx = _context(dps + GUARD)
+    prec = _prec_bits(dps)
+    with workprec(prec):
+        ball = _sf_ball(sf, dps, ctx)
+        work, lost = _working_bits(gen.he(ARB, ball), abs(to_acb(z)) + 1, prec)
+    name = f"{ctx.nstr(z, 15)} (S_f* = {ctx.nstr(sf, 15)})"
+    with workprec(work):
+        ball = _sf_ball(sf, dps, ctx)
+        E = lambda x: gen.E_sf_00(ARB, x, ball)  # noqa: E731
+        dE = lambda x: gen.E_sf_10(ARB, x, ball)  # noqa: E731
+        zt, K, r = _isolate(z, E, dE, prec + lost, lost, name, cover_start=True)
+        offset = abs(zt - to_acb(z))
+        rho = abs(K - to_acb(z)).abs_upper()
+        if not (offset < to_arb(ctx.mpf(error)) * _WIDENINGS[-1] and offset + rho < r):
+            raise CheckFailed(f"Krawczyk test failed for the root {name}: the certified root "
+                              "is not within the error estimate of the one given")
+        return upper_mpf(rho, ctx)
+
+
+def _check_disjoint(centres, radii, labels):
+    """CheckFailed unless the discs |λ − centre| ≤ radius are pairwise disjoint."""
+    for i, (a, ra) in enumerate(zip(centres, radii, strict=True)):
+        for j in range(i + 1, len(centres)):
+            if not abs(to_acb(a) - to_acb(centres[j])) > to_arb(ra) + to_arb(radii[j]):
+                raise CheckFailed(f"certified discs of roots {labels[i]} and {labels[j]} overlap")
 
 
 def certify_roots(rootset):
@@ -120,16 +184,143 @@ def certify_roots(rootset):
     Each disc |λ − root.value| ≤ radius provably contains exactly one root of K;
     the discs are checked to be pairwise disjoint.
     """
-    with mpmath.workdps(rootset.dps + GUARD):
-        radii = [certify_root(r.value, r.error, rootset.sf, rootset.dps)
-                 for r in rootset.roots]
-        for i, (a, ra) in enumerate(zip(rootset.roots, radii, strict=True)):
-            for b, rb in zip(rootset.roots[i + 1:], radii[i + 1:], strict=True):
-                if abs(a.value - b.value) <= ra + rb:
-                    raise CheckFailed(f"certified discs of roots {a.n} and {b.n} overlap")
-        return radii
+    radii = [certify_root(r.value, r.error, rootset.sf, rootset.dps) for r in rootset.roots]
+    with workprec(_prec_bits(rootset.dps)):
+        _check_disjoint([r.value for r in rootset.roots], radii, [r.n for r in rootset.roots])
+    return radii
 
 
+# --- a certified root set with its coefficients and its proven count ----------------
+@dataclass(frozen=True)
+class CertifiedMode:
+    """One root λ_n with its coefficients, as balls.
+
+    ``lam`` is a box holding exactly one root, the disc of ``radius`` (an mpf) about
+    its midpoint; ``C``, ``Cprime`` (3.28) and ``norm`` (B_n = B(φ_n, φ_n)) enclose the
+    closed forms at that root; ``real`` says the root is proven real; ``h`` is the ball
+    of h_e* they were computed with.
+    """
+
+    n: int
+    lam: acb
+    radius: object
+    C: acb
+    Cprime: acb
+    norm: acb
+    real: bool
+    h: arb
+
+
+@dataclass(frozen=True)
+class CertifiedRoots:
+    """Every root of (3.25) in |λ| < ``count.radius``, certified (module docstring).
+
+    ``modes`` are :class:`CertifiedMode` in the order given (ascending real part);
+    ``count`` the proven :class:`~slump.eigen.count.Count` of the disc, equal to
+    ``len(modes)``, so the set is complete.  ``exterior_real`` says every root outside
+    the disc is proven real and larger than the radius (``reason`` says by which root);
+    ``h`` is the ball of h_e* and ``bits`` the precision of the balls.
+    """
+
+    h: arb
+    modes: tuple
+    count: object
+    exterior_real: bool
+    reason: str
+    bits: int
+
+    @property
+    def complete(self):
+        return self.count.proven and self.count.count == len(self.modes)
+
+    @property
+    def radius(self):
+        return self.count.radius
+
+
+def _mode_balls(n, lam, radius, h, real):
+    C = gen.C_coef_root(ARB, lam, h)
+    P = C * gen.Cprime_ratio(ARB, lam, h)
+    B = gen.norm_root(ARB, lam, h)
+    if real:  # the values at a real root are real; the boxes' imaginary parts only hold 0
+        C, P, B = acb(C.real), acb(P.real), acb(B.real)
+    return CertifiedMode(n=n, lam=lam, radius=radius, C=C, Cprime=P, norm=B, real=real, h=h)
+
+
+def _certified_mode(sf, n, z, prec, ctx):
+    """Krawczyk disc and coefficient balls of the root near ``z`` (refined by Newton at
+    :func:`_working_bits`)."""
+    with workprec(prec):
+        work, lost = _working_bits(gen.he(ARB, exact_ball(sf)), abs(to_acb(z)) + 1, prec)
+    with workprec(work):
+        h = gen.he(ARB, exact_ball(sf))
+        zt, K, _ = _isolate(z, lambda x: gen.E(ARB, x, h), lambda x: gen.dE(ARB, x, h),
+                            prec + lost, lost, f"λ_{n} ≈ {ctx.nstr(z, 15)}")
+        rho = upper_mpf(abs(K - zt), ctx)
+        box = zt + acb(arb(0, to_arb(rho)), arb(0, to_arb(rho)))
+        if _imag(z) == 0:  # a box symmetric about the real axis holds a real root
+            box = acb(box.real, arb(0, to_arb(rho)))
+        return _mode_balls(n, box, rho, h, _imag(z) == 0)
+
+
+def _exterior(modes):
+    """(proven, reason): every root outside the disc is real (module docstring)."""
+    for m in modes:
+        if not m.real and m.lam.imag > 0:
+            return True, f"a non-real root λ_{m.n} in the disc (one negative square)"
+    for m in modes:
+        if m.real and m.norm.real < 0:
+            return True, f"the real root λ_{m.n} with B_n < 0 (one negative square)"
+    return False, "no certified non-real root or negative-norm real root in the disc"
+
+
+def certify_modes(sf, values, radius, dps):
+    """Certify the roots near ``values`` (mpmath numbers, ascending real part, a conjugate
+    pair as α + iβ, α − iβ) of (3.25) at the exact input ``sf`` (an ExactReal) as all the
+    roots in |λ| < ``radius`` (an exact mpf).  Each is refined by Newton's method in Arb
+    before its Krawczyk test, so starting points of a few digits serve.
+
+    Returns :class:`CertifiedRoots`.  Raises CheckFailed when a Krawczyk test fails,
+    two discs overlap, a disc leaves the circle or the proven count of the circle
+    differs from ``len(values)``.
+    """
+    ctx = _context(dps + GUARD)
+    prec = _prec_bits(dps)
+    modes, centres, radii = [], [], []
+    for n, z in enumerate(values, start=1):
+        if modes and not modes[-1].real and _is_conjugate(z, values[n - 2]):
+            last = modes[-1]  # λ_n = conj λ_{n-1}: the mirror image of its disc
+            modes.append(_mode_balls(n, last.lam.conjugate(), last.radius, last.h, False))
+        else:
+            modes.append(_certified_mode(sf, n, z, prec, ctx))
+        centres.append(mid_mpc(modes[-1].lam, ctx))
+        radii.append(modes[-1].radius)
+    with workprec(prec):
+        h = gen.he(ARB, exact_ball(sf))
+        _check_disjoint(centres, radii, [m.n for m in modes])
+        R = to_arb(radius)
+        for z, rho, m in zip(centres, radii, modes):
+            if not abs(to_acb(z)) + to_arb(rho) < R:
+                raise CheckFailed(f"the certified disc of λ_{m.n} reaches the circle |λ| = "
+                                  f"{ctx.nstr(radius, 8)}")
+    count = count_zeros(lambda: gen.he(ARB, exact_ball(sf)), radius, ctx)
+    if count.count != len(modes):
+        raise CheckFailed(f"the circle |λ| = {ctx.nstr(radius, 8)} holds {count.count} roots "
+                          f"(proven), {len(modes)} were certified")
+    proven, reason = _exterior(modes)
+    return CertifiedRoots(h=h, modes=tuple(modes), count=count, exterior_real=proven,
+                          reason=reason, bits=prec)
+
+
+def _imag(z):
+    return z.imag if hasattr(z, "_mpc_") else 0
+
+
+def _is_conjugate(z, previous):
+    return _imag(previous) > 0 and z == previous.conjugate()
+
+
+# --- the double root ------------------------------------------------------------------
 @dataclass(frozen=True)
 class CriticalBox:
     """Certified box about (λ_c, S_c): exactly one double root with
@@ -160,8 +351,9 @@ def _inverse_mid(J):
     return [[(d / det).mid(), (-b / det).mid()], [(-c / det).mid(), (a / det).mid()]]
 
 
-def krawczyk_critical(lam, sf, r):
+def krawczyk_critical(lam, sf, r, ctx=None):
     """(ρ_λ, ρ_S) for the box of half-width r about (lam, sf), or None."""
+    ctx = ctx or _context(30)
     xt = [to_arb(lam), to_arb(sf)]
     X = [to_arb(lam, r), to_arb(sf, r)]
     F = [v.real for v in _system(*xt)]
@@ -176,17 +368,19 @@ def krawczyk_critical(lam, sf, r):
             k += coeff * (X[j] - xt[j])
         if not X[i].contains_interior(k):
             return None
-        out.append(_upper(abs(k - xt[i])))
+        out.append(upper_mpf(abs(k - xt[i]), ctx))
     return tuple(out)
 
 
 def certify_critical(cp):
     """Certified box about the double root of :class:`eigen.critical.CriticalPoint`."""
-    with mpmath.workdps(cp.dps + GUARD), flint.ctx.workprec(_prec_bits(cp.dps)):
-        error = max(cp.lambda_error, cp.sf_error)
-        floor = mpmath.mpf(10) ** (-(cp.dps + GUARD // 2))
+    ctx = _context(cp.dps + GUARD)
+    with workprec(_prec_bits(cp.dps)):
+        error = max(ctx.mpf(cp.lambda_error), ctx.mpf(cp.sf_error))
+        floor = ctx.mpf(10) ** (-(cp.dps + GUARD // 2))
         for widen in _WIDENINGS:
-            radii = krawczyk_critical(cp.lambda_crit, cp.sf_crit, max(widen * error, floor))
+            radii = krawczyk_critical(cp.lambda_crit, cp.sf_crit, max(widen * error, floor), ctx)
             if radii is not None:
                 return CriticalBox(cp.lambda_crit, cp.sf_crit, *radii)
     raise CheckFailed("Krawczyk test failed for the double root (λ_c, S_c): raise dps")
+
