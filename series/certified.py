@@ -1,0 +1,298 @@
+"""Certified avalanche: balls that provably hold every number from failure to t_d*.
+
+:func:`certify_avalanche` proves, for one exact input S_f* > S_c, enclosures of
+
+* h_e*, t_e*, q_e* (3.7), (3.16), (3.9): the closed forms evaluated on balls;
+* λ_n, C_n, C'_n (3.25), (3.28): Krawczyk discs about the mpmath roots, the closed
+  forms over them, and a proven count of a circle |λ| = R holding exactly these roots
+  (:func:`slump.eigen.certify.certify_modes`);
+* t_d* (the first zero of γ* (3.27) after t_e*), S_d* = S*(t_d*), q_d* = q*(t_d*) and
+  φ, ψ (3.35) of u_d*: the series over every mode, the modes outside the circle
+  enclosed by their sum rules (:mod:`series.ball_series`), t_d* isolated by interval
+  Newton with a proof that γ* > 0 before it (:mod:`series.ball_onset`).
+
+mpmath supplies only starting points (:func:`slump.roots`); every printed digit comes
+from a ball.  The regime must be proven underdamped: a certified non-real λ_1 (which
+also proves, by the one-negative-square argument, that all other roots are real).
+Just above S_c, where λ_1, λ_2 cannot be separated at the requested precision or the
+scan before t_d* ~ π/(a(S_f* − S_c)^{1/2}) is too long, the certificate is refused with
+:class:`~slump.eigen.errors.CheckFailed` saying so.  t_a*, S_a* are not certified here.
+
+Each quantity is an :class:`~slump.eigen.estimate.Estimate` whose ``error`` is a proven
+radius about ``value`` (the ball's exact midpoint), so ``printed()`` follows the
+enclosure rule: the printed interval contains the ball, hence the true value.
+"""
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import mpmath
+import numpy as np
+from flint import acb
+from slump.eigen.accuracy import Accuracy
+from slump.eigen.arb import ARB, exact_ball, mid_mpc, mid_mpf, radius_mpf, workprec
+from slump.eigen.certify import certify_modes
+from slump.eigen.count import count_zeros
+from slump.eigen.errors import CheckFailed
+from slump.eigen.estimate import Estimate
+from slump.eigen.inputs import read_real
+from slump.symbolic import generated as gen
+
+from .ball_onset import first_zero
+from .ball_series import BallSeries
+from .text_table import table_text
+
+__all__ = ["CertifiedAvalanche", "certify_avalanche", "certified_roots", "prove_count"]
+
+#: digits beyond dps to which the exterior modes must be negligible at t_d*.
+TAIL_DIGITS = 8
+#: roots asked of the mpmath solver (the circle's further real roots are extrapolated).
+FIRST_ROOTS = 6
+#: digits of the mpmath starting points (Newton's method in Arb refines them).
+START_DPS = 15
+#: points of the float64 search for the first sign change of γ* (starting point only).
+GUESS_POINTS = 4000
+QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi")
+#: what each quantity's ball rests on (the README table).
+PROVEN = {
+    "he": "closed form (3.7) on balls",
+    "te": "closed form (3.16) on balls",
+    "qe": "closed form (3.9) on balls",
+    "td": "interval Newton on the full series (3.27) + proof of γ* > 0 before it",
+    "Sd": "full series (3.22) at the t_d* ball",
+    "qd": "full series (3.26) at the t_d* ball",
+    "phi": "full Gram sums (3.35a) at the t_d* ball",
+    "psi": "full Gram sums (3.35b) at the t_d* ball",
+}
+
+
+def _context(dps):
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx
+
+
+def _estimate(ball, ctx):
+    """The ball as an Estimate: exact midpoint, proven radius."""
+    if isinstance(ball, acb):
+        return Estimate(mid_mpc(ball, ctx), radius_mpf(ball, ctx))
+    return Estimate(mid_mpf(ball, ctx), radius_mpf(ball, ctx))
+
+
+# --- the root set: circle placement from the mpmath roots -------------------------------
+def _circle(values, n):
+    """(k, R): the smallest k ≥ n with λ_{k+1} real beyond every |λ_j|, j ≤ k, and R
+    between them (exact mpf), or None when ``values`` is too short."""
+    for k in range(n, len(values)):
+        nxt = values[k]
+        inner = max(abs(v) for v in values[:k])
+        if _real(nxt) and nxt > inner:
+            return k, (inner + nxt) / 2
+    return None
+
+
+def _real(z):
+    return not hasattr(z, "_mpc_") or z.imag == 0
+
+
+def _mpmath_roots(sf, n, dps):
+    from .api import roots
+
+    return roots(sf, n, dps=dps)
+
+
+def _next_real_root(last, h, ctx):
+    """The real root after the real root ``last`` (a starting point only): κ = (4/3)h^{3/4}λ^{1/2}
+    advances by about π per root (the zeros of J_{-1/3}), then Newton's method on E."""
+    if not _real(last):
+        raise CheckFailed("the starting roots end with a complex root; ask for more")
+    kappa = 4 * ctx.sqrt(ctx.mpf(last)) * h ** (ctx.mpf(3) / 4) / 3
+    lam = (3 * (kappa + ctx.pi) / 4) ** 2 / h ** (ctx.mpf(3) / 2)
+    for _ in range(40):
+        step = gen.E(ctx, lam, h) / gen.dE(ctx, lam, h)
+        lam -= step
+        if abs(step) <= lam * ctx.eps * 16:
+            return lam
+    raise CheckFailed(f"no starting point for the root after {ctx.nstr(last, 10)}")
+
+
+def _starting_points(sf, n, radius_needed, start):
+    """(values, k, R): starting points of the roots (:func:`slump.roots`, extended one real
+    root at a time by :func:`_next_real_root`) and a circle |λ| = R holding the first k ≥ n
+    of them, R ≥ ``radius_needed`` (:func:`_circle`)."""
+    result = start if start is not None else _mpmath_roots(sf, max(n + 2, FIRST_ROOTS),
+                                                           START_DPS)
+    values = [m.lam.value for m in result.modes]
+    ctx = _context(START_DPS + 5)
+    h = gen.he(ctx, sf.at(START_DPS + 5))
+    k = n
+    while True:
+        placed = _circle(values, k)
+        if placed is not None and placed[1] >= radius_needed:
+            return values, placed[0], placed[1]
+        if placed is not None:
+            k = placed[0] + 1
+        values.append(_next_real_root(values[-1], h, ctx))
+
+
+def certified_roots(sf, n, dps=None, start=None, radius_needed=0):
+    """The first ``n`` roots of (3.25) (and the next ones up to a circle) certified.
+
+    Parameters
+    ----------
+    sf : str, int, Fraction, Decimal, mpf or float
+        Failure slope S_f* > 1 (read exactly).
+    n : int
+        Roots that must lie in the certified disc.
+    dps : int, optional
+        Digits (default 20).
+    start : RootsResult, optional
+        The mpmath roots from :func:`slump.roots` (computed if not given).
+    radius_needed : number, optional
+        Smallest radius of the circle.
+
+    Returns
+    -------
+    CertifiedRoots
+        Balls of λ_k, C_k, C'_k for every root in |λ| < R (at least ``n``), disjoint,
+        with the proven count of the circle (``.count``: ``count_proven`` and the contour).
+    """
+    value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
+    values, k, R = _starting_points(value, n, radius_needed, start)
+    return certify_modes(value, values[:k], R, dps)
+
+
+def prove_count(sf, n, dps=None, start=None):
+    """A proven count of the roots of (3.25) in a circle holding at least the first ``n``.
+
+    Returns
+    -------
+    Count
+        ``count`` roots in |λ − centre| < radius, ``proven=True`` (winding number of the
+        entire form E in ball arithmetic, :mod:`slump.eigen.count`).
+    """
+    value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
+    _, _, R = _starting_points(value, n, 0, start)
+    ctx = _context(dps + 20)
+    return count_zeros(lambda: gen.he(ARB, exact_ball(value)), R, ctx)
+
+
+# --- the avalanche ----------------------------------------------------------------------
+def _guess_onset(result):
+    """A float approximation of the first zero of γ* from the mpmath modes (only a
+    starting point), and the float h_e*."""
+    lam = np.array([complex(m.lam.value) for m in result.modes])
+    weight = np.array([complex(m.Cprime.value) for m in result.modes])
+    beta = max(abs(lam.imag))
+    if beta == 0:
+        raise CheckFailed("no complex pair among the roots: S_f* ≤ S_c (overdamped), where "
+                          "γ* never vanishes; only S_f* > S_c is certified")
+    tau = np.linspace(0, 4 * np.pi / beta, GUESS_POINTS)[1:]
+    gamma = (weight[None, :] * np.exp(-np.outer(tau, lam))).real.sum(axis=1)
+    negative = np.nonzero(gamma < 0)[0]
+    if negative.size == 0:
+        raise CheckFailed("γ* has no sign change within four periods of the pair")
+    i = negative[0]
+    lo, hi = (tau[i - 1] if i else 0.0), tau[i]
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        if (weight * np.exp(-lam * mid)).real.sum() > 0:
+            lo = mid
+        else:
+            hi = mid
+    return (lo + hi) / 2
+
+
+@dataclass(frozen=True, repr=False)
+class CertifiedAvalanche:
+    """Proven enclosures of one avalanche from failure to the onset of detrainment.
+
+    ``he, te, qe, td, Sd, qd, phi, psi`` are Estimates whose error is a proven radius;
+    ``balls`` holds the same as Arb balls; ``roots`` is the certified root set (with its
+    proven count), ``onset`` the proof of t_d*; ``proven`` says what each ball rests on.
+    """
+
+    sf: object
+    dps: int
+    regime: str
+    quantities: dict
+    balls: dict = field(compare=False)
+    roots: object = field(compare=False)
+    onset: object = field(compare=False)
+    seconds: float = field(default=0.0, compare=False)
+
+    def __getattr__(self, name):
+        if name in QUANTITIES:
+            return self.quantities[name]
+        raise AttributeError(name)
+
+    @property
+    def proven(self):
+        return dict(PROVEN)
+
+    def __repr__(self):
+        rows = [[k, str(self.quantities[k].printed(self.dps)["value"]) + " ± "
+                 + self.quantities[k].printed(self.dps)["error"], PROVEN[k]]
+                for k in QUANTITIES]
+        c = self.roots.count
+        head = (f"CertifiedAvalanche(S_f*={self.sf}, dps={self.dps}, regime={self.regime!r}, "
+                f"{len(self.roots.modes)} certified roots, count {c.count} proven in "
+                f"|λ| < {mpmath.nstr(c.radius, 6)}, {self.onset.steps} positivity steps)")
+        return head + "\n" + table_text(rows, ["quantity", "value ± radius", "proven by"])
+
+
+def certify_avalanche(sf, dps=None):
+    """Proven enclosures of h_e*, t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ for one S_f* > S_c.
+
+    Parameters
+    ----------
+    sf : str, int, Fraction, Decimal, mpf or float
+        Failure slope S_f* (read exactly; a float by its shortest repr).
+    dps : int, optional
+        Digits (default 20): every ball is checked to have a relative radius below
+        10^-dps.
+
+    Returns
+    -------
+    CertifiedAvalanche
+
+    Raises
+    ------
+    CheckFailed
+        If any step of the proof fails (S_f* ≤ S_c, too close to S_c, a ball wider than
+        10^-dps relative); nothing unproven is returned.
+
+    Examples
+    --------
+    >>> av = certify_avalanche("2.6", dps=20)
+    >>> av.td.printed(12)["value"]
+    '1.33045292439'
+    """
+    started = time.perf_counter()
+    value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
+    if value.compare(1) <= 0:
+        raise CheckFailed(f"no avalanche for S_f* = {value} ≤ 1: nothing to certify")
+    start = _mpmath_roots(value, FIRST_ROOTS, START_DPS)
+    guess = _guess_onset(start)
+    needed = (dps + TAIL_DIGITS) * math.log(10) / (0.9 * guess)
+    roots = certified_roots(value, 2, dps, start=start, radius_needed=needed)
+    ctx = _context(dps + 20)
+    with workprec(roots.bits):
+        series = BallSeries(roots)
+        onset = first_zero(series, guess)
+        sf_ball, tau = exact_ball(value), onset.tau
+        balls = {"he": roots.h, "te": gen.te(ARB, sf_ball), "qe": gen.qe(ARB, sf_ball)}
+        balls["td"] = balls["te"] + tau
+        balls["Sd"] = series.value("S", tau)
+        balls["qd"] = series.value("q", tau)
+        balls["phi"], balls["psi"] = series.shape(tau)
+        quantities = {k: _estimate(b, ctx) for k, b in balls.items()}
+        for k, b in balls.items():
+            if not b.rad() <= abs(b).abs_lower() * ARB.mpf(10) ** (-dps):
+                raise CheckFailed(f"the ball of {k} is wider than 10^-{dps} relative "
+                                  f"({b}); raise dps")
+    return CertifiedAvalanche(sf=value, dps=dps, regime="underdamped", quantities=quantities,
+                              balls=balls, roots=roots, onset=onset,
+                              seconds=time.perf_counter() - started)
+
