@@ -15,7 +15,10 @@ box of half-width r about the mpmath root z̃, Y = 1/E'(z̃) (a point) and
 with E'(X) the ball enclosure of E' over the whole box (the rigorous derivative
 bound).  If K(X) lies in the interior of X, X holds exactly one root and the root
 lies in K(X).  The certified radius ρ is an upper bound of |K(X) − z̃|: the disc
-of radius ρ about z̃ lies in X, hence contains exactly one root.  A real z̃ gives a
+of radius ρ about z̃ lies in X (ρ < r is required), hence contains exactly one root.
+Newton's method in Arb first refines the mpmath root (the precision raised by what the
+0F1 values lose at |λ|, :func:`eigen.count.growth_bits`), so the box is tight: its
+relative half-width is about 2^-(working bits).  A real z̃ gives a
 box symmetric about the real axis, so its single root is real (E(λ̄) = conj E(λ)).
 
 *A certified root set* (:func:`certify_modes`) adds to the discs: that they are
@@ -38,7 +41,7 @@ real, and the real ones outside the disc are > R (E < 0 for λ ≤ 0).
 Jacobian ``[[E_λ, E_S], [E_λλ, E_λS]]`` over the box (§3.2, :mod:`eigen.critical`).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import flint
 import mpmath
@@ -51,6 +54,8 @@ from .arb import (
     bits,
     exact_ball,
     mid_mpc,
+    mid_mpf,
+    radius_mpf,
     to_acb,
     to_arb,
     upper_mpf,
@@ -58,8 +63,9 @@ from .arb import (
 )
 from .count import count_zeros, growth_bits
 from .errors import CheckFailed
+from .estimate import Estimate
 
-__all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox",
+__all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox", "as_estimate",
            "certify_critical", "certify_modes", "certify_root", "certify_roots",
            "krawczyk_root", "to_acb", "to_arb"]
 
@@ -87,11 +93,12 @@ def _prec_bits(dps):
 
 def _krawczyk(zt, r, E, dE):
     """K(X) for the box X of half-width ``r`` (a ball) about the exact point ``zt`` (an
-    acb), or None unless K(X) lies in the interior of X (module docstring)."""
+    acb), or None unless K(X) lies in the interior of X and in the disc of radius r about
+    ``zt`` (so the disc of radius |K − zt| lies in X and holds the root: module docstring)."""
     X = zt + acb(arb(0, r), arb(0, r))
     Y = acb(1) / dE(zt).mid()
     K = zt - Y * E(zt) + (1 - Y * dE(X)) * (X - zt)
-    return K if X.contains_interior(K) else None
+    return K if X.contains_interior(K) and abs(K - zt) < r else None
 
 
 def _refine(z, E, dE, target, lost):
@@ -128,9 +135,9 @@ def _isolate(z, E, dE, relative_bits, lost, name, cover_start=False):
 
 
 def krawczyk_root(z, sf, r, ctx=None):
-    """Certified radius ρ ≤ r√2 of the unique root in the box of half-width r about z,
-    or None if the Krawczyk test fails (at the current flint precision); ``sf`` is the
-    ball of S_f*."""
+    """Certified radius ρ < r of a disc about z holding the unique root of the box of
+    half-width r about z, or None if the Krawczyk test fails (at the current flint
+    precision); ``sf`` is the ball of S_f*."""
     ctx = ctx or _context(30)
     zt = to_acb(z)
     K = _krawczyk(zt, to_arb(r), lambda x: gen.E_sf_00(ARB, x, sf),
@@ -198,7 +205,7 @@ class CertifiedMode:
     ``lam`` is a box holding exactly one root, the disc of ``radius`` (an mpf) about
     its midpoint; ``C``, ``Cprime`` (3.28) and ``norm`` (B_n = B(φ_n, φ_n)) enclose the
     closed forms at that root; ``real`` says the root is proven real; ``h`` is the ball
-    of h_e* they were computed with.
+    of h_e* they were computed with, at ``bits`` bits.
     """
 
     n: int
@@ -209,6 +216,7 @@ class CertifiedMode:
     norm: acb
     real: bool
     h: arb
+    bits: int
 
 
 @dataclass(frozen=True)
@@ -238,13 +246,31 @@ class CertifiedRoots:
         return self.count.radius
 
 
-def _mode_balls(n, lam, radius, h, real):
+def as_estimate(ball, ctx):
+    """The ball (arb or acb) as an :class:`~slump.eigen.estimate.Estimate`: its exact
+    midpoint (an mpf or mpc of ``ctx``) and a proven radius (for a box, the sum of the
+    half-widths: it bounds each part and the modulus), so ``printed()`` by the
+    enclosure rule contains the ball."""
+    if isinstance(ball, acb):
+        return Estimate(mid_mpc(ball, ctx), radius_mpf(ball, ctx))
+    return Estimate(mid_mpf(ball, ctx), radius_mpf(ball, ctx))
+
+
+def _mode_balls(n, lam, radius, h, real, work):
     C = gen.C_coef_root(ARB, lam, h)
     P = C * gen.Cprime_ratio(ARB, lam, h)
     B = gen.norm_root(ARB, lam, h)
     if real:  # the values at a real root are real; the boxes' imaginary parts only hold 0
         C, P, B = acb(C.real), acb(P.real), acb(B.real)
-    return CertifiedMode(n=n, lam=lam, radius=radius, C=C, Cprime=P, norm=B, real=real, h=h)
+    return CertifiedMode(n=n, lam=lam, radius=radius, C=C, Cprime=P, norm=B, real=real, h=h,
+                         bits=work)
+
+
+def _mirror(mode, n):
+    """The mode of the conjugate root: λ̄_n and the conjugate balls (E(λ̄) = conj E(λ))."""
+    with workprec(mode.bits):
+        return replace(mode, n=n, lam=mode.lam.conjugate(), C=mode.C.conjugate(),
+                       Cprime=mode.Cprime.conjugate(), norm=mode.norm.conjugate())
 
 
 def _certified_mode(sf, n, z, prec, ctx):
@@ -260,7 +286,7 @@ def _certified_mode(sf, n, z, prec, ctx):
         box = zt + acb(arb(0, to_arb(rho)), arb(0, to_arb(rho)))
         if _imag(z) == 0:  # a box symmetric about the real axis holds a real root
             box = acb(box.real, arb(0, to_arb(rho)))
-        return _mode_balls(n, box, rho, h, _imag(z) == 0)
+        return _mode_balls(n, box, rho, h, _imag(z) == 0, work)
 
 
 def _exterior(modes):
@@ -289,8 +315,7 @@ def certify_modes(sf, values, radius, dps):
     modes, centres, radii = [], [], []
     for n, z in enumerate(values, start=1):
         if modes and not modes[-1].real and _is_conjugate(z, values[n - 2]):
-            last = modes[-1]  # λ_n = conj λ_{n-1}: the mirror image of its disc
-            modes.append(_mode_balls(n, last.lam.conjugate(), last.radius, last.h, False))
+            modes.append(_mirror(modes[-1], n))
         else:
             modes.append(_certified_mode(sf, n, z, prec, ctx))
         centres.append(mid_mpc(modes[-1].lam, ctx))

@@ -87,7 +87,8 @@ def isolate(series, tau):
     g0 = series.value("gamma", tau)
     slope = series.head("gamma", tau, 1)
     if not slope < 0:
-        raise CheckFailed("γ*' does not have a proven sign at the zero of γ*")
+        raise CheckFailed(f"γ*' < 0 is not proven at the zero of γ* near τ = {tau.mid()}: "
+                          "not a downward crossing, so not the first zero")
     first = 4 * g0.abs_upper() / slope.abs_lower() + tau * arb(2) ** (16 - flint.ctx.prec)
     for widen in _WIDENINGS:
         r = first * widen

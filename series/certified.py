@@ -24,18 +24,17 @@ enclosure rule: the printed interval contains the ball, hence the true value.
 """
 
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 
 import mpmath
 import numpy as np
-from flint import acb
 from slump.eigen.accuracy import Accuracy
-from slump.eigen.arb import ARB, exact_ball, mid_mpc, mid_mpf, radius_mpf, workprec
-from slump.eigen.certify import certify_modes
+from slump.eigen.arb import ARB, exact_ball, workprec
+from slump.eigen.certify import as_estimate, certify_modes
 from slump.eigen.count import count_zeros
 from slump.eigen.errors import CheckFailed
-from slump.eigen.estimate import Estimate
 from slump.eigen.inputs import read_real
 from slump.symbolic import generated as gen
 
@@ -51,6 +50,9 @@ TAIL_DIGITS = 8
 FIRST_ROOTS = 6
 #: digits of the mpmath starting points (Newton's method in Arb refines them).
 START_DPS = 15
+#: the mpmath root finder (eigen.roots) raises the precision of the global mpmath
+#: context, so threads certifying at the same time ask it for starting points in turn.
+_ROOTS_LOCK = threading.Lock()
 #: points of the float64 search for the first sign change of γ* (starting point only).
 GUESS_POINTS = 4000
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi")
@@ -73,13 +75,6 @@ def _context(dps):
     return ctx
 
 
-def _estimate(ball, ctx):
-    """The ball as an Estimate: exact midpoint, proven radius."""
-    if isinstance(ball, acb):
-        return Estimate(mid_mpc(ball, ctx), radius_mpf(ball, ctx))
-    return Estimate(mid_mpf(ball, ctx), radius_mpf(ball, ctx))
-
-
 # --- the root set: circle placement from the mpmath roots -------------------------------
 def _circle(values, n):
     """(k, R): the smallest k ≥ n with λ_{k+1} real beyond every |λ_j|, j ≤ k, and R
@@ -99,7 +94,8 @@ def _real(z):
 def _mpmath_roots(sf, n, dps):
     from .api import roots
 
-    return roots(sf, n, dps=dps)
+    with _ROOTS_LOCK:
+        return roots(sf, n, dps=dps)
 
 
 def _next_real_root(last, h, ctx):
@@ -180,27 +176,29 @@ def prove_count(sf, n, dps=None, start=None):
 
 # --- the avalanche ----------------------------------------------------------------------
 def _guess_onset(result):
-    """A float approximation of the first zero of γ* from the mpmath modes (only a
-    starting point), and the float h_e*."""
+    """A float approximation of the first zero of γ* from the mpmath modes (a starting
+    point only; the sums are scaled by e^{ατ}, α the smallest decay rate, so that they do
+    not underflow when the zero comes late, just above S_c)."""
     lam = np.array([complex(m.lam.value) for m in result.modes])
     weight = np.array([complex(m.Cprime.value) for m in result.modes])
     beta = max(abs(lam.imag))
     if beta == 0:
         raise CheckFailed("no complex pair among the roots: S_f* ≤ S_c (overdamped), where "
                           "γ* never vanishes; only S_f* > S_c is certified")
+    alpha = min(lam.real)
+
+    def scaled(t):
+        return (weight[None, :] * np.exp(-np.outer(t, lam - alpha))).real.sum(axis=1)
+
     tau = np.linspace(0, 4 * np.pi / beta, GUESS_POINTS)[1:]
-    gamma = (weight[None, :] * np.exp(-np.outer(tau, lam))).real.sum(axis=1)
-    negative = np.nonzero(gamma < 0)[0]
+    negative = np.nonzero(scaled(tau) < 0)[0]
     if negative.size == 0:
         raise CheckFailed("γ* has no sign change within four periods of the pair")
     i = negative[0]
     lo, hi = (tau[i - 1] if i else 0.0), tau[i]
     for _ in range(60):
         mid = (lo + hi) / 2
-        if (weight * np.exp(-lam * mid)).real.sum() > 0:
-            lo = mid
-        else:
-            hi = mid
+        lo, hi = (mid, hi) if scaled(np.array([mid]))[0] > 0 else (lo, mid)
     return (lo + hi) / 2
 
 
@@ -287,7 +285,7 @@ def certify_avalanche(sf, dps=None):
         balls["Sd"] = series.value("S", tau)
         balls["qd"] = series.value("q", tau)
         balls["phi"], balls["psi"] = series.shape(tau)
-        quantities = {k: _estimate(b, ctx) for k, b in balls.items()}
+        quantities = {k: as_estimate(b, ctx) for k, b in balls.items()}
         for k, b in balls.items():
             if not b.rad() <= abs(b).abs_lower() * ARB.mpf(10) ** (-dps):
                 raise CheckFailed(f"the ball of {k} is wider than 10^-{dps} relative "

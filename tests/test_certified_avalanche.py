@@ -1,0 +1,139 @@
+"""The certified avalanche (series.certified): proven balls from failure to t_d*.
+
+Expected values: the uncertified solver (slump.avalanche, an independent code path:
+mpmath roots, heuristic tails, a float scan for t_d*) at twice the digits, at S_f*
+values that are not in the paper; every printed ball (enclosure rule, compared in exact
+rationals) must hold it and be tight (radius below 10^-dps relative).  Refusals: below
+and too close to S_c.  The zero finder on a manufactured series with known zeros.
+"""
+
+import math
+import threading
+from fractions import Fraction
+
+import flint
+import mpmath
+import pytest
+import slump
+from flint import acb, arb
+from slump.eigen.arb import workprec
+from slump.eigen.enclose import to_fraction
+from slump.eigen.errors import CheckFailed
+from slump.series.ball_onset import first_zero
+from slump.series.ball_series import BallSeries
+from slump.series.certified import QUANTITIES, certify_avalanche
+
+DPS = 20
+
+
+def _holds(estimate, reference, digits):
+    p = estimate.printed(digits)
+    return abs(to_fraction(reference) - Fraction(p["value"])) <= Fraction(p["error"])
+
+
+def _check_against(av, reference):
+    assert av.roots.complete and av.roots.count.proven
+    assert av.roots.count.count == len(av.roots.modes)
+    for name in QUANTITIES:
+        est, ref = getattr(av, name), getattr(reference, name).value
+        assert _holds(est, ref, av.dps), (name, est, ref)
+        assert est.error <= mpmath.mpf(10) ** -av.dps * abs(est.value), name
+        # the ball's own digits (well below the printed error) also hold the reference
+        assert abs(to_fraction(ref) - to_fraction(est.value)) <= to_fraction(est.error) + \
+            Fraction(abs(to_fraction(ref))) * Fraction(10) ** -(2 * av.dps - 2), name
+
+
+@pytest.mark.parametrize("sf", ["1.7", "2.6", "5.3"])
+def test_printed_balls_hold_the_double_precision_solution(sf):
+    """dps 20 certified against slump.avalanche at dps 40 for every quantity."""
+    _check_against(certify_avalanche(sf, dps=DPS), slump.avalanche(sf, dps=2 * DPS))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sf, dps", [("25", 30), ("2.6", 50)])
+def test_printed_balls_hold_the_double_precision_solution_slow(sf, dps):
+    """A brittle slope (41 certified roots) at dps 30 and 2.6 at dps 50, against twice
+    the digits."""
+    _check_against(certify_avalanche(sf, dps=dps), slump.avalanche(sf, dps=2 * dps))
+
+
+def test_regime_must_be_proven_underdamped():
+    """S_f* ≤ 1 has no avalanche; 1.3 < S_c is overdamped (no complex pair): refused."""
+    with pytest.raises(CheckFailed, match="no avalanche"):
+        certify_avalanche("1", dps=DPS)
+    with pytest.raises(CheckFailed, match="S_f\\* ≤ S_c"):
+        certify_avalanche("1.3", dps=DPS)
+
+
+def test_too_close_to_critical_damping_is_refused():
+    """S_c + 1e-8: t_d* ≈ 7.9e3, the scan that proves γ* > 0 before it is refused."""
+    sc = slump.critical(dps=40).sf_crit.value
+    with pytest.raises(CheckFailed, match="too close to S_c"):
+        certify_avalanche(mpmath.nstr(sc + mpmath.mpf("1e-8"), 40), dps=DPS)
+
+
+def test_just_above_critical_damping_is_certified():
+    """S_c + 1e-4: t_d* ≈ 79.8 (README: t_d* − t_e* ≈ π/(a ε^{1/2}) + K with
+    a = 3.9554674, K = −0.5709208), certified with a few thousand positivity steps."""
+    sc = slump.critical(dps=40).sf_crit.value
+    sf = mpmath.nstr(sc + mpmath.mpf("1e-4"), 40)
+    av = certify_avalanche(sf, dps=DPS)
+    tau = av.td.value - av.te.value
+    assert abs(tau - (math.pi / (3.9554674 * 1e-2) - 0.5709208)) < 0.01
+    _check_against(av, slump.avalanche(sf, dps=2 * DPS))
+
+
+def _manufactured(weights, rates):
+    """A BallSeries whose γ* is Re Σ w e^{−λτ} exactly (no exterior modes)."""
+    series = object.__new__(BallSeries)
+    series.lam = [acb(*r) for r in rates]
+    series.weights = {"gamma": [acb(w) for w in weights]}
+    series.excess = {"gamma": arb(0)}
+    series.R = arb(10**6)
+    return series
+
+
+def test_first_zero_of_a_manufactured_series():
+    """γ* = e^{−τ/10} cos τ: the first zero is π/2.  Started near 3π/2 (an upward
+    crossing) or near 5π/2 (a later downward one) the proof must fail."""
+    series = _manufactured([0.5, 0.5], [(0.1, 1), (0.1, -1)])
+    with workprec(200):
+        onset = first_zero(series, 1.5)
+        assert onset.tau.contains(arb.pi() / 2)
+        assert onset.tau.rad() < arb(10) ** -50
+        with pytest.raises(CheckFailed, match="not a downward crossing"):
+            first_zero(series, 4.7)
+        with pytest.raises(CheckFailed, match="could not be proven"):
+            first_zero(series, 7.8)
+
+
+def test_sum_rule_tail_matches_the_next_modes():
+    """The exterior sum Σ_{n>k}|C_n| given by the sum rule S*(0) = 1 is at least the next
+    30 mpmath coefficients' sum and exceeds it by less than their own size (|C_n| decays
+    like λ_n^{-4})."""
+    av = certify_avalanche("2.6", dps=DPS)
+    k = len(av.roots.modes)
+    with workprec(av.roots.bits):
+        excess = BallSeries(av.roots).excess["S"]
+    more = slump.roots("2.6", k + 30, dps=DPS).modes[k:]
+    partial = sum(abs(m.C.value) for m in more)
+    assert 0 < float(excess) - float(partial) < float(partial)
+
+
+def test_threads_give_the_same_balls():
+    """Two certificates computed at once in threads (different precisions) equal the ones
+    computed one after the other, and flint's precision is left as it was."""
+    before = flint.ctx.prec
+    sequential = {d: certify_avalanche("2.6", dps=d).quantities for d in (20, 26)}
+    results = {}
+
+    def run(d):
+        results[d] = certify_avalanche("2.6", dps=d).quantities
+
+    threads = [threading.Thread(target=run, args=(d,)) for d in (20, 26)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results == sequential
+    assert flint.ctx.prec == before
