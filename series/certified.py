@@ -1,4 +1,4 @@
-"""Certified avalanche: balls that provably hold every number from failure to t_d*.
+"""Certified avalanche: balls that provably hold every number from failure to arrest.
 
 :func:`certify_avalanche` proves, for one exact input S_f* > S_c, enclosures of
 
@@ -9,14 +9,16 @@
 * t_d* (the first zero of γ* (3.27) after t_e*), S_d* = S*(t_d*), q_d* = q*(t_d*) and
   φ, ψ (3.35) of u_d*: the series over every mode, the modes outside the circle
   enclosed by their sum rules (:mod:`series.ball_series`), t_d* isolated by interval
-  Newton with a proof that γ* > 0 before it (:mod:`series.ball_onset`).
+  Newton with a proof that γ* > 0 before it (:mod:`series.ball_onset`);
+* t_a*, S_a*: a validated Taylor integration of the detrainment stage in the arrest
+  variables, with a proven tail to s = ∞ (:mod:`series.ball_arrest`).
 
 mpmath supplies only starting points (:func:`slump.roots`); every printed digit comes
 from a ball.  The regime must be proven underdamped: a certified non-real λ_1 (which
 also proves, by the one-negative-square argument, that all other roots are real).
 Just above S_c, where λ_1, λ_2 cannot be separated at the requested precision or the
 scan before t_d* ~ π/(a(S_f* − S_c)^{1/2}) is too long, the certificate is refused with
-:class:`~slump.eigen.errors.CheckFailed` saying so.  t_a*, S_a* are not certified here.
+:class:`~slump.eigen.errors.CheckFailed` saying so.
 
 Each quantity is an :class:`~slump.eigen.estimate.Estimate` whose ``error`` is a proven
 radius about ``value`` (the ball's exact midpoint), so ``printed()`` follows the
@@ -38,6 +40,7 @@ from slump.eigen.errors import CheckFailed
 from slump.eigen.inputs import read_real
 from slump.symbolic import generated as gen
 
+from .ball_arrest import arrest as arrest_proof
 from .ball_onset import first_zero
 from .ball_series import BallSeries
 from .text_table import table_text
@@ -55,7 +58,7 @@ START_DPS = 15
 _ROOTS_LOCK = threading.Lock()
 #: points of the float64 search for the first sign change of γ* (starting point only).
 GUESS_POINTS = 4000
-QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi")
+QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 #: what each quantity's ball rests on (the README table).
 PROVEN = {
     "he": "closed form (3.7) on balls",
@@ -66,6 +69,8 @@ PROVEN = {
     "qd": "full series (3.26) at the t_d* ball",
     "phi": "full Gram sums (3.35a) at the t_d* ball",
     "psi": "full Gram sums (3.35b) at the t_d* ball",
+    "ta": "validated Taylor integration of (3.32), (3.36), (3.37) + invariant tail",
+    "Sa": "validated Taylor integration of (3.32), (3.36), (3.37) + invariant tail",
 }
 
 
@@ -206,9 +211,11 @@ def _guess_onset(result):
 class CertifiedAvalanche:
     """Proven enclosures of one avalanche from failure to the onset of detrainment.
 
-    ``he, te, qe, td, Sd, qd, phi, psi`` are Estimates whose error is a proven radius;
-    ``balls`` holds the same as Arb balls; ``roots`` is the certified root set (with its
-    proven count), ``onset`` the proof of t_d*; ``proven`` says what each ball rests on.
+    ``he, te, qe, td, Sd, qd, phi, psi`` and (unless left out) ``ta, Sa`` are Estimates
+    whose error is a proven radius (None for t_a*, S_a* when not computed); ``balls``
+    holds the same as Arb balls; ``roots`` is the certified root set (with its proven
+    count), ``onset`` the proof of t_d*, ``arrest`` that of t_a*, S_a* (or None);
+    ``proven`` says what each ball rests on.
     """
 
     sf: object
@@ -218,21 +225,22 @@ class CertifiedAvalanche:
     balls: dict = field(compare=False)
     roots: object = field(compare=False)
     onset: object = field(compare=False)
+    arrest: object = field(default=None, compare=False)
     seconds: float = field(default=0.0, compare=False)
 
     def __getattr__(self, name):
         if name in QUANTITIES:
-            return self.quantities[name]
+            return self.quantities.get(name)
         raise AttributeError(name)
 
     @property
     def proven(self):
-        return dict(PROVEN)
+        return {k: PROVEN[k] for k in self.quantities}
 
     def __repr__(self):
-        rows = [[k, str(self.quantities[k].printed(self.dps)["value"]) + " ± "
+        rows = [[k, self.quantities[k].printed(self.dps)["value"] + " ± "
                  + self.quantities[k].printed(self.dps)["error"], PROVEN[k]]
-                for k in QUANTITIES]
+                for k in QUANTITIES if k in self.quantities]
         c = self.roots.count
         head = (f"CertifiedAvalanche(S_f*={self.sf}, dps={self.dps}, regime={self.regime!r}, "
                 f"{len(self.roots.modes)} certified roots, count {c.count} proven in "
@@ -240,8 +248,9 @@ class CertifiedAvalanche:
         return head + "\n" + table_text(rows, ["quantity", "value ± radius", "proven by"])
 
 
-def certify_avalanche(sf, dps=None):
-    """Proven enclosures of h_e*, t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ for one S_f* > S_c.
+def certify_avalanche(sf, dps=None, arrest=True):
+    """Proven enclosures of h_e*, t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a* for one
+    S_f* > S_c.
 
     Parameters
     ----------
@@ -250,6 +259,9 @@ def certify_avalanche(sf, dps=None):
     dps : int, optional
         Digits (default 20): every ball is checked to have a relative radius below
         10^-dps.
+    arrest : bool
+        Also t_a*, S_a* (the validated integration of the detrainment stage,
+        :mod:`series.ball_arrest`; most of the cost).
 
     Returns
     -------
@@ -285,12 +297,17 @@ def certify_avalanche(sf, dps=None):
         balls["Sd"] = series.value("S", tau)
         balls["qd"] = series.value("q", tau)
         balls["phi"], balls["psi"] = series.shape(tau)
+        proof = None
+        if arrest:
+            proof = arrest_proof(balls["td"], balls["Sd"], balls["he"], balls["qd"],
+                                 balls["phi"], balls["psi"], dps)
+            balls["ta"], balls["Sa"] = proof.ta, proof.Sa
         quantities = {k: as_estimate(b, ctx) for k, b in balls.items()}
         for k, b in balls.items():
             if not b.rad() <= abs(b).abs_lower() * ARB.mpf(10) ** (-dps):
                 raise CheckFailed(f"the ball of {k} is wider than 10^-{dps} relative "
                                   f"({b}); raise dps")
     return CertifiedAvalanche(sf=value, dps=dps, regime="underdamped", quantities=quantities,
-                              balls=balls, roots=roots, onset=onset,
+                              balls=balls, roots=roots, onset=onset, arrest=proof,
                               seconds=time.perf_counter() - started)
 

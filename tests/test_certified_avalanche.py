@@ -1,10 +1,12 @@
-"""The certified avalanche (series.certified): proven balls from failure to t_d*.
+"""The certified avalanche (series.certified): proven balls from failure to arrest.
 
 Expected values: the uncertified solver (slump.avalanche, an independent code path:
-mpmath roots, heuristic tails, a float scan for t_d*) at twice the digits, at S_f*
-values that are not in the paper; every printed ball (enclosure rule, compared in exact
-rationals) must hold it and be tight (radius below 10^-dps relative).  Refusals: below
-and too close to S_c.  The zero finder on a manufactured series with known zeros.
+mpmath roots, heuristic tails, a float scan for t_d*, GBS extrapolation for t_a*) at
+twice the digits, at S_f* values that are not in the paper; every printed ball
+(enclosure rule, compared in exact rationals) must hold it and be tight (radius below
+10^-dps relative).  Refusals: below and too close to S_c.  The zero finder on a
+manufactured series with known zeros; the Taylor recurrences of the arrest system
+against arb_series arithmetic on the generated right-hand sides.
 """
 
 import math
@@ -34,7 +36,7 @@ def _holds(estimate, reference, digits):
 def _check_against(av, reference):
     assert av.roots.complete and av.roots.count.proven
     assert av.roots.count.count == len(av.roots.modes)
-    for name in QUANTITIES:
+    for name in av.quantities:
         est, ref = getattr(av, name), getattr(reference, name).value
         assert _holds(est, ref, av.dps), (name, est, ref)
         assert est.error <= mpmath.mpf(10) ** -av.dps * abs(est.value), name
@@ -45,16 +47,28 @@ def _check_against(av, reference):
 
 @pytest.mark.parametrize("sf", ["1.7", "2.6", "5.3"])
 def test_printed_balls_hold_the_double_precision_solution(sf):
-    """dps 20 certified against slump.avalanche at dps 40 for every quantity."""
-    _check_against(certify_avalanche(sf, dps=DPS), slump.avalanche(sf, dps=2 * DPS))
+    """dps 20 certified against slump.avalanche at dps 40, failure to t_d*."""
+    av = certify_avalanche(sf, dps=DPS, arrest=False)
+    assert av.ta is None and set(av.quantities) == set(QUANTITIES[:8])
+    _check_against(av, slump.avalanche(sf, dps=2 * DPS))
+
+
+def test_arrest_balls_hold_the_double_precision_solution():
+    """t_a*, S_a* certified at 12 digits against slump.avalanche at 24 (S_f* = 2.6)."""
+    av = certify_avalanche("2.6", dps=12)
+    assert set(av.quantities) == set(QUANTITIES)
+    assert av.arrest.steps > 0 and av.arrest.length > 10
+    _check_against(av, slump.avalanche("2.6", dps=24))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sf, dps", [("25", 30), ("2.6", 50)])
-def test_printed_balls_hold_the_double_precision_solution_slow(sf, dps):
-    """A brittle slope (41 certified roots) at dps 30 and 2.6 at dps 50, against twice
-    the digits."""
-    _check_against(certify_avalanche(sf, dps=dps), slump.avalanche(sf, dps=2 * dps))
+@pytest.mark.parametrize("sf, dps, arrest", [("25", 30, False), ("2.6", 50, False),
+                                             ("1.7", 20, True), ("5.3", 20, True)])
+def test_printed_balls_hold_the_double_precision_solution_slow(sf, dps, arrest):
+    """A brittle slope (41 certified roots) at dps 30, 2.6 at dps 50, and the arrest at
+    1.7 and 5.3 (dps 20), against twice the digits."""
+    _check_against(certify_avalanche(sf, dps=dps, arrest=arrest),
+                   slump.avalanche(sf, dps=2 * dps))
 
 
 def test_regime_must_be_proven_underdamped():
@@ -77,7 +91,7 @@ def test_just_above_critical_damping_is_certified():
     a = 3.9554674, K = −0.5709208), certified with a few thousand positivity steps."""
     sc = slump.critical(dps=40).sf_crit.value
     sf = mpmath.nstr(sc + mpmath.mpf("1e-4"), 40)
-    av = certify_avalanche(sf, dps=DPS)
+    av = certify_avalanche(sf, dps=DPS, arrest=False)
     tau = av.td.value - av.te.value
     assert abs(tau - (math.pi / (3.9554674 * 1e-2) - 0.5709208)) < 0.01
     _check_against(av, slump.avalanche(sf, dps=2 * DPS))
@@ -111,7 +125,7 @@ def test_sum_rule_tail_matches_the_next_modes():
     """The exterior sum Σ_{n>k}|C_n| given by the sum rule S*(0) = 1 is at least the next
     30 mpmath coefficients' sum and exceeds it by less than their own size (|C_n| decays
     like λ_n^{-4})."""
-    av = certify_avalanche("2.6", dps=DPS)
+    av = certify_avalanche("2.6", dps=DPS, arrest=False)
     k = len(av.roots.modes)
     with workprec(av.roots.bits):
         excess = BallSeries(av.roots).excess["S"]
@@ -124,11 +138,12 @@ def test_threads_give_the_same_balls():
     """Two certificates computed at once in threads (different precisions) equal the ones
     computed one after the other, and flint's precision is left as it was."""
     before = flint.ctx.prec
-    sequential = {d: certify_avalanche("2.6", dps=d).quantities for d in (20, 26)}
+    sequential = {d: certify_avalanche("2.6", dps=d, arrest=False).quantities
+                  for d in (20, 26)}
     results = {}
 
     def run(d):
-        results[d] = certify_avalanche("2.6", dps=d).quantities
+        results[d] = certify_avalanche("2.6", dps=d, arrest=False).quantities
 
     threads = [threading.Thread(target=run, args=(d,)) for d in (20, 26)]
     for t in threads:
@@ -137,3 +152,40 @@ def test_threads_give_the_same_balls():
         t.join()
     assert results == sequential
     assert flint.ctx.prec == before
+
+
+def test_arrest_recurrences_match_the_generated_right_hand_sides():
+    """The Taylor coefficients of series.ball_arrest (hand-written recurrences in
+    (t, S, P = S w)) equal those from arb_series arithmetic on the generated arrest_*
+    right-hand sides in (t, S, w), to 40 digits, for 30 orders."""
+    from flint import arb_series
+    from slump.eigen.arb import ARB
+    from slump.series.ball_arrest import _taylor
+    from slump.symbolic import generated as gen
+
+    order = 30
+    with workprec(200):
+        cap, flint.ctx.cap = flint.ctx.cap, order + 2
+        try:
+            S0, w0, s0 = arb(-1), arb("9.84"), arb("0.3")
+            constants = [arb("1.56"), arb("3.647"), arb("0.1212")]
+            ours = _taylor([arb(0), S0, S0 * w0] + constants, s0, order)
+            ref = [[arb(0)], [S0], [w0]]
+            for n in range(order):
+                length = n + 1
+                decay = arb_series([(-s0).exp()], prec=length) * arb_series(
+                    [0, -1], prec=length).exp()
+                S, w = (arb_series(c, prec=length) for c in ref[1:])
+                phi, psi, ubd = constants
+                rates = (-gen.arrest_dt_dxi(ARB, S, w, ubd * decay, phi, psi),
+                         -gen.arrest_dS_dxi(ARB, S, w, ubd * decay, phi, psi),
+                         -gen.arrest_dw_dxi(ARB, S, w, phi, psi))
+                for c, r in zip(ref, rates):
+                    coeffs = r.coeffs()
+                    c.append((coeffs[n] if n < len(coeffs) else arb(0)) / (n + 1))
+            P = (arb_series(ref[1], prec=order + 1) * arb_series(ref[2], prec=order + 1)).coeffs()
+            for mine, theirs in zip(ours[:3], (ref[0], ref[1], P)):
+                for a, b in zip(mine, theirs):
+                    assert abs(a - b) <= arb(10) ** -40 * (abs(b) + arb(10) ** -30)
+        finally:
+            flint.ctx.cap = cap
