@@ -66,10 +66,12 @@ from .errors import CheckFailed
 from .estimate import Estimate
 
 __all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox", "as_estimate",
-           "certify_critical", "certify_modes", "certify_root", "certify_roots",
-           "krawczyk_root", "to_acb", "to_arb"]
+           "certify_critical", "certify_first", "certify_modes", "certify_root",
+           "certify_roots", "krawczyk_root", "place_circle", "to_acb", "to_arb"]
 
 GUARD = 20
+#: digits of the private context that places circles and extrapolates starting points.
+START_DIGITS = 20
 #: box half-widths tried, as multiples of the root's error estimate.
 _WIDENINGS = (10**3, 10**6, 10**12)
 #: box half-widths tried about a refined root, as multiples of the first one.
@@ -301,14 +303,30 @@ def _exterior(modes):
 
 
 def certify_modes(sf, values, radius, dps):
-    """Certify the roots near ``values`` (mpmath numbers, ascending real part, a conjugate
-    pair as α + iβ, α − iβ) of (3.25) at the exact input ``sf`` (an ExactReal) as all the
-    roots in |λ| < ``radius`` (an exact mpf).  Each is refined by Newton's method in Arb
-    before its Krawczyk test, so starting points of a few digits serve.
+    """Every root of (3.25) in |λ| < radius, with C_n, C'_n (3.28) and B_n, as balls.
 
-    Returns :class:`CertifiedRoots`.  Raises CheckFailed when a Krawczyk test fails,
-    two discs overlap, a disc leaves the circle or the proven count of the circle
-    differs from ``len(values)``.
+    Parameters
+    ----------
+    sf : ExactReal
+        S_f* as given (:func:`slump.eigen.inputs.read_real`); enclosed exactly.
+    values : list of mpmath numbers
+        Starting points of the roots, ascending real part, a conjugate pair as
+        α + iβ, α − iβ; each is refined by Newton's method in Arb before its Krawczyk
+        test, so a few correct digits serve.
+    radius : mpf
+        The circle; it must hold exactly these roots.
+    dps : int
+        Digits of the balls (working bits :func:`slump.eigen.arb.bits` (dps, 20)).
+
+    Returns
+    -------
+    CertifiedRoots
+
+    Raises
+    ------
+    CheckFailed
+        When a Krawczyk test fails, two discs overlap, a disc reaches the circle or the
+        proven count of the circle differs from ``len(values)``.
     """
     ctx = _context(dps + GUARD)
     prec = _prec_bits(dps)
@@ -343,6 +361,82 @@ def _imag(z):
 
 def _is_conjugate(z, previous):
     return _imag(previous) > 0 and z == previous.conjugate()
+
+
+# --- where the circle goes: between two real roots beyond the ones asked for ------------
+def _real(z):
+    return _imag(z) == 0
+
+
+def _circle(values, n):
+    """(k, R): the smallest k ≥ n with λ_{k+1} real beyond every |λ_j|, j ≤ k, and R
+    halfway (an exact mpf), or None when ``values`` is too short."""
+    for k in range(n, len(values)):
+        nxt = values[k]
+        inner = max(abs(v) for v in values[:k])
+        if _real(nxt) and nxt > inner:
+            return k, (inner + nxt) / 2
+    return None
+
+
+def _next_real_root(last, h, ctx):
+    """The real root after the real root ``last`` (a starting point only): κ = (4/3)h^{3/4}λ^{1/2}
+    advances by about π per root (the zeros of J_{-1/3}), then Newton's method on E."""
+    if not _real(last):
+        raise CheckFailed("the starting roots end with a complex root; give more of them")
+    kappa = 4 * ctx.sqrt(ctx.mpf(last)) * h ** (ctx.mpf(3) / 4) / 3
+    lam = (3 * (kappa + ctx.pi) / 4) ** 2 / h ** (ctx.mpf(3) / 2)
+    for _ in range(40):
+        step = gen.E(ctx, lam, h) / gen.dE(ctx, lam, h)
+        lam -= step
+        if abs(step) <= lam * ctx.eps * 16:
+            return lam
+    raise CheckFailed(f"no starting point for the root after {ctx.nstr(last, 10)}")
+
+
+def place_circle(sf, values, n, radius_needed=0):
+    """(values, k, R): a circle |λ| = R halfway between two real roots that holds the first
+    k ≥ n of ``values`` (starting points, ascending real part) and has R ≥
+    ``radius_needed``; ``values`` is extended by real roots extrapolated one at a time
+    (κ advancing by π, Newton's method in a 20-digit private context) where it is too
+    short.  Only a placement: :func:`certify_modes` proves what the circle holds."""
+    values = list(values)
+    ctx = _context(START_DIGITS)
+    h = gen.he(ctx, sf.at(START_DIGITS))
+    k = n
+    while True:
+        placed = _circle(values, k)
+        if placed is not None and placed[1] >= radius_needed:
+            return values, placed[0], placed[1]
+        if placed is not None:
+            k = placed[0] + 1
+        values.append(_next_real_root(values[-1], h, ctx))
+
+
+def certify_first(sf, values, n, dps, radius_needed=0):
+    """The first ``n`` roots of (3.25) certified, with every further root up to a circle
+    (:func:`place_circle`, :func:`certify_modes`): the set a table row, ``roots
+    --certify`` or a certified series needs.
+
+    Parameters
+    ----------
+    sf : ExactReal
+        S_f* as given.
+    values : list of mpmath numbers
+        Starting points of at least the first ``n`` roots (ascending real part).
+    n : int
+        Roots that must lie in the certified disc.
+    dps : int
+        Digits of the balls.
+    radius_needed : number, optional
+        Smallest radius of the circle.
+
+    Returns
+    -------
+    CertifiedRoots
+    """
+    values, k, R = place_circle(sf, values, n, radius_needed)
+    return certify_modes(sf, values[:k], R, dps)
 
 
 # --- the double root ------------------------------------------------------------------

@@ -128,13 +128,28 @@ def count_bits(h, radius):
 
 
 def count_zeros(h, radius, ctx):
-    """The proven number of zeros of E in |λ| < ``radius`` (an exact mpf or int).
+    """The proven number of roots of (3.25) (zeros of its entire form E) in |λ| < radius.
 
-    ``h`` is a zero-argument function returning the ball of h_e* at the current flint
-    precision (so it can be re-made at the count's precision).  Returns a
-    :class:`Count` whose radius is ``radius`` as an mpf of ``ctx``.  Raises CheckFailed
-    when a zero of E lies on (or too near) the circle or the precision does not
-    resolve the winding number.
+    Parameters
+    ----------
+    h : callable
+        No arguments; returns the ball of h_e* (3.7) at the current flint precision (so
+        that the count can make it again at its own precision).
+    radius : mpf
+        The circle's radius (exact).
+    ctx : mpmath context
+        For the messages and the returned centre.
+
+    Returns
+    -------
+    Count
+        ``count`` with ``proven=True``, the circle, the arcs evaluated and the bits used.
+
+    Raises
+    ------
+    CheckFailed
+        When a zero of E lies on (or very near) the circle, or the winding number is
+        not resolved to one integer.
     """
     with workprec(MIN_BITS):
         prec = count_bits(h(), radius)

@@ -352,13 +352,26 @@ def initial_state(Sd, he, qd, phi, psi):
 
 
 def arrest(td, Sd, he, qd, phi, psi, digits):
-    """Proven balls of t_a* and S_a* from the detrainment inputs (balls at the current
-    flint precision): t_d*, S_d*, h_e*, q_d* (ū_d* = q_d*/h_e*), φ, ψ (3.38).
+    """Proven balls of t_a* and S_a*, the arrest of (3.32), (3.36), (3.37) from (3.38).
 
-    ``digits`` sets the local tolerance 10^-(digits + 5) per step and the end L of the
-    integration (the widths of the tails beyond it below that).  Raises CheckFailed when
-    the domain conditions fail (S_d* < 0, q_d* > 0, 5/4 < φ < 2) or a step cannot be
-    validated.
+    Parameters
+    ----------
+    td, Sd, he, qd, phi, psi : arb
+        t_d*, S_d*, h_e*, q_d* (ū_d* = q_d*/h_e*), φ, ψ (3.35), balls at the current flint
+        precision.
+    digits : int
+        The local tolerance per step is 10^-(digits + 5); the end L of the integration
+        makes the widths of the tails beyond it as small.
+
+    Returns
+    -------
+    ProvenArrest
+
+    Raises
+    ------
+    CheckFailed
+        When S_d* < 0, q_d* > 0, 5/4 < φ < 2 are not proven, the state leaves the arrest
+        variables' domain, or a step cannot be validated.
     """
     Y, k = initial_state(Sd, he, qd, phi, psi)
     ubd = qd / he

@@ -140,11 +140,25 @@ def _monotone_start(series, X):
 
 
 def first_zero(series, guess):
-    """The proven first zero of γ* after τ = 0, as a :class:`ProvenOnset`.
+    """The proven first zero τ_d of γ* (3.27) after τ = 0 (t_d* = t_e* + τ_d).
 
-    ``guess`` is an approximation of it (a number); the proof does not depend on it.
-    Raises CheckFailed when γ* cannot be proven positive before the zero (for
-    instance an earlier zero, or S_f* so close to S_c that the scan is too long).
+    Parameters
+    ----------
+    series : BallSeries
+        γ* over every mode (:mod:`series.ball_series`), at the current flint precision.
+    guess : float
+        An approximation of τ_d; the proof does not depend on it.
+
+    Returns
+    -------
+    ProvenOnset
+
+    Raises
+    ------
+    CheckFailed
+        When the zero near ``guess`` is not a downward crossing or γ* cannot be proven
+        positive before it (an earlier zero, or S_f* so close to S_c that the scan is
+        too long).
     """
     X = isolate(series, newton_zero(series, guess))
     end, pieces = _monotone_start(series, X)

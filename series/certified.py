@@ -34,7 +34,7 @@ import mpmath
 import numpy as np
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.arb import ARB, exact_ball, workprec
-from slump.eigen.certify import as_estimate, certify_modes
+from slump.eigen.certify import as_estimate, certify_first, place_circle
 from slump.eigen.count import count_zeros
 from slump.eigen.errors import CheckFailed
 from slump.eigen.inputs import read_real
@@ -80,22 +80,7 @@ def _context(dps):
     return ctx
 
 
-# --- the root set: circle placement from the mpmath roots -------------------------------
-def _circle(values, n):
-    """(k, R): the smallest k ≥ n with λ_{k+1} real beyond every |λ_j|, j ≤ k, and R
-    between them (exact mpf), or None when ``values`` is too short."""
-    for k in range(n, len(values)):
-        nxt = values[k]
-        inner = max(abs(v) for v in values[:k])
-        if _real(nxt) and nxt > inner:
-            return k, (inner + nxt) / 2
-    return None
-
-
-def _real(z):
-    return not hasattr(z, "_mpc_") or z.imag == 0
-
-
+# --- the root set ------------------------------------------------------------------
 def _mpmath_roots(sf, n, dps):
     from .api import roots
 
@@ -103,38 +88,12 @@ def _mpmath_roots(sf, n, dps):
         return roots(sf, n, dps=dps)
 
 
-def _next_real_root(last, h, ctx):
-    """The real root after the real root ``last`` (a starting point only): κ = (4/3)h^{3/4}λ^{1/2}
-    advances by about π per root (the zeros of J_{-1/3}), then Newton's method on E."""
-    if not _real(last):
-        raise CheckFailed("the starting roots end with a complex root; ask for more")
-    kappa = 4 * ctx.sqrt(ctx.mpf(last)) * h ** (ctx.mpf(3) / 4) / 3
-    lam = (3 * (kappa + ctx.pi) / 4) ** 2 / h ** (ctx.mpf(3) / 2)
-    for _ in range(40):
-        step = gen.E(ctx, lam, h) / gen.dE(ctx, lam, h)
-        lam -= step
-        if abs(step) <= lam * ctx.eps * 16:
-            return lam
-    raise CheckFailed(f"no starting point for the root after {ctx.nstr(last, 10)}")
-
-
-def _starting_points(sf, n, radius_needed, start):
-    """(values, k, R): starting points of the roots (:func:`slump.roots`, extended one real
-    root at a time by :func:`_next_real_root`) and a circle |λ| = R holding the first k ≥ n
-    of them, R ≥ ``radius_needed`` (:func:`_circle`)."""
-    result = start if start is not None else _mpmath_roots(sf, max(n + 2, FIRST_ROOTS),
+def _starting_values(value, n, start):
+    """Starting points of at least the first n + 2 roots: ``start`` (a RootsResult) or
+    a new :func:`slump.roots` call at START_DPS digits."""
+    result = start if start is not None else _mpmath_roots(value, max(n + 2, FIRST_ROOTS),
                                                            START_DPS)
-    values = [m.lam.value for m in result.modes]
-    ctx = _context(START_DPS + 5)
-    h = gen.he(ctx, sf.at(START_DPS + 5))
-    k = n
-    while True:
-        placed = _circle(values, k)
-        if placed is not None and placed[1] >= radius_needed:
-            return values, placed[0], placed[1]
-        if placed is not None:
-            k = placed[0] + 1
-        values.append(_next_real_root(values[-1], h, ctx))
+    return [m.lam.value for m in result.modes]
 
 
 def certified_roots(sf, n, dps=None, start=None, radius_needed=0):
@@ -160,12 +119,22 @@ def certified_roots(sf, n, dps=None, start=None, radius_needed=0):
         with the proven count of the circle (``.count``: ``count_proven`` and the contour).
     """
     value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
-    values, k, R = _starting_points(value, n, radius_needed, start)
-    return certify_modes(value, values[:k], R, dps)
+    return certify_first(value, _starting_values(value, n, start), n, dps, radius_needed)
 
 
 def prove_count(sf, n, dps=None, start=None):
     """A proven count of the roots of (3.25) in a circle holding at least the first ``n``.
+
+    Parameters
+    ----------
+    sf : str, int, Fraction, Decimal, mpf or float
+        Failure slope S_f* > 1 (read exactly).
+    n : int
+        Roots the circle must hold (it is placed between two real roots beyond them).
+    dps : int, optional
+        Digits of the starting roots' request (default 20).
+    start : RootsResult, optional
+        The mpmath roots from :func:`slump.roots` (computed if not given).
 
     Returns
     -------
@@ -174,9 +143,8 @@ def prove_count(sf, n, dps=None, start=None):
         entire form E in ball arithmetic, :mod:`slump.eigen.count`).
     """
     value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
-    _, _, R = _starting_points(value, n, 0, start)
-    ctx = _context(dps + 20)
-    return count_zeros(lambda: gen.he(ARB, exact_ball(value)), R, ctx)
+    _, _, R = place_circle(value, _starting_values(value, n, start), n)
+    return count_zeros(lambda: gen.he(ARB, exact_ball(value)), R, _context(dps + 20))
 
 
 # --- the avalanche ----------------------------------------------------------------------
@@ -244,7 +212,7 @@ class CertifiedAvalanche:
         c = self.roots.count
         head = (f"CertifiedAvalanche(S_f*={self.sf}, dps={self.dps}, regime={self.regime!r}, "
                 f"{len(self.roots.modes)} certified roots, count {c.count} proven in "
-                f"|λ| < {mpmath.nstr(c.radius, 6)}, {self.onset.steps} positivity steps)")
+                f"|λ| < {float(c.radius):.6g}, {self.onset.steps} positivity steps)")
         return head + "\n" + table_text(rows, ["quantity", "value ± radius", "proven by"])
 
 
@@ -275,9 +243,11 @@ def certify_avalanche(sf, dps=None, arrest=True):
 
     Examples
     --------
-    >>> av = certify_avalanche("2.6", dps=20)
-    >>> av.td.printed(12)["value"]
-    '1.33045292439'
+    >>> av = certify_avalanche("2.6", dps=20, arrest=False)
+    >>> av.td.printed(12)
+    {'value': '1.33045292439', 'error': '1.7e-12'}
+    >>> av.roots.count.proven, av.roots.count.count == len(av.roots.modes)
+    (True, True)
     """
     started = time.perf_counter()
     value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps

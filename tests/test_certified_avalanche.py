@@ -189,3 +189,14 @@ def test_arrest_recurrences_match_the_generated_right_hand_sides():
                     assert abs(a - b) <= arb(10) ** -40 * (abs(b) + arb(10) ** -30)
         finally:
             flint.ctx.cap = cap
+
+
+def test_examples():
+    """The Examples section of certify_avalanche runs (values from the library itself,
+    checked above against the independent solver)."""
+    import doctest
+
+    import slump.series.certified as module
+
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0

@@ -65,3 +65,15 @@ def test_count_is_the_same_at_another_precision(ctx):
     with workprec(1000):
         high = count_zeros(_h("5.3"), ctx.mpf(300), ctx)
     assert low.count == high.count and low.bits == high.bits
+
+
+def test_prove_count_holds_the_first_n_roots():
+    """prove_count at S_f* = 5.3 (not in the paper): a proven circle holding at least the
+    first 5 roots and exactly as many mpmath roots as it counts."""
+    from slump.series.certified import prove_count
+
+    count = prove_count("5.3", 5, dps=20)
+    values = [m.lam.value for m in slump.roots("5.3", count.count + 3, dps=20).modes]
+    assert count.proven and count.count >= 5
+    assert sum(1 for v in values if abs(v) < count.radius) == count.count
+    assert all(abs(v) < count.radius for v in values[:5])
