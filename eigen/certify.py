@@ -72,6 +72,8 @@ __all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox"
 GUARD = 20
 #: digits of the private context that places circles and extrapolates starting points.
 START_DIGITS = 20
+#: most roots a certified circle may hold.
+MAX_ROOTS = 200
 #: box half-widths tried, as multiples of the root's error estimate.
 _WIDENINGS = (10**3, 10**6, 10**12)
 #: box half-widths tried about a refined root, as multiples of the first one.
@@ -410,6 +412,12 @@ def place_circle(sf, values, n, radius_needed=0):
             return values, placed[0], placed[1]
         if placed is not None:
             k = placed[0] + 1
+        kappa = (4 * h ** (ctx.mpf(3) / 4) / 3) * (ctx.sqrt(ctx.mpf(radius_needed))
+                                                    - ctx.sqrt(abs(ctx.mpf(values[-1]))))
+        if len(values) + max(0, int(kappa / ctx.pi)) > MAX_ROOTS:  # κ advances by ≈ π a root
+            raise CheckFailed(f"a circle of radius {ctx.nstr(ctx.mpf(radius_needed), 5)} would "
+                              f"hold more than {MAX_ROOTS} roots at S_f* = {sf}: too many modes "
+                              "for a certified series (brittle slope or too many digits)")
         values.append(_next_real_root(values[-1], h, ctx))
 
 

@@ -48,6 +48,8 @@ MIN_ORDER = 24
 #: bits of working precision at least this for the count (more for large |aλ|, where
 #: the 0F1 values grow like e^{2(a|λ|)^{1/2}} on the negative axis).
 MIN_BITS = 128
+#: most bits a count may use (a larger circle at a brittle slope is refused).
+MAX_BITS = 1500
 
 
 @dataclass(frozen=True)
@@ -153,6 +155,9 @@ def count_zeros(h, radius, ctx):
     """
     with workprec(MIN_BITS):
         prec = count_bits(h(), radius)
+    if prec > MAX_BITS:
+        raise CheckFailed(f"the count on |λ| = {ctx.nstr(radius, 8)} would need {prec} bits "
+                          f"(more than {MAX_BITS}): the circle is too large at this slope")
     with workprec(prec):
         hb, R = h(), to_arb(radius)
         arcs = [(Fraction(i, START_ARCS), Fraction(i + 1, START_ARCS)) for i in range(START_ARCS)]

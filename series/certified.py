@@ -58,6 +58,8 @@ START_DPS = 15
 _ROOTS_LOCK = threading.Lock()
 #: points of the float64 search for the first sign change of γ* (starting point only).
 GUESS_POINTS = 4000
+#: circles tried: the second from the proven τ_d when the first guess was too late.
+ATTEMPTS = 2
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 #: what each quantity's ball rests on (the README table).
 PROVEN = {
@@ -175,6 +177,25 @@ def _guess_onset(result):
     return (lo + hi) / 2
 
 
+def _onset_balls(value, roots, series, tau):
+    """The balls of h_e*, t_e*, q_e* (closed forms) and of t_d*, S_d*, q_d*, φ, ψ at τ_d."""
+    sf_ball = exact_ball(value)
+    balls = {"he": roots.h, "te": gen.te(ARB, sf_ball), "qe": gen.qe(ARB, sf_ball)}
+    balls["td"] = balls["te"] + tau
+    balls["Sd"] = series.value("S", tau)
+    balls["qd"] = series.value("q", tau)
+    balls["phi"], balls["psi"] = series.shape(tau)
+    return balls
+
+
+def _wide(balls, dps):
+    """The first quantity whose ball is wider than 10^-dps relative, or None."""
+    for k, b in balls.items():
+        if not b.rad() <= abs(b).abs_lower() * ARB.mpf(10) ** (-dps):
+            return k
+    return None
+
+
 @dataclass(frozen=True, repr=False)
 class CertifiedAvalanche:
     """Proven enclosures of one avalanche from failure to the onset of detrainment.
@@ -254,29 +275,32 @@ def certify_avalanche(sf, dps=None, arrest=True):
     if value.compare(1) <= 0:
         raise CheckFailed(f"no avalanche for S_f* = {value} ≤ 1: nothing to certify")
     start = _mpmath_roots(value, FIRST_ROOTS, START_DPS)
-    guess = _guess_onset(start)
-    needed = (dps + TAIL_DIGITS) * math.log(10) / (0.9 * guess)
-    roots = certified_roots(value, 2, dps, start=start, radius_needed=needed)
+    guess, he = _guess_onset(start), float(start.he.value)
+    for _ in range(ATTEMPTS):
+        # the exterior modes below 10^-(dps + TAIL_DIGITS) at 0.9 τ_d, and R² > 8h (their sign)
+        needed = max((dps + TAIL_DIGITS) * math.log(10) / (0.9 * guess), 1.1 * math.sqrt(8 * he))
+        roots = certified_roots(value, 2, dps, start=start, radius_needed=needed)
+        with workprec(roots.bits):
+            series = BallSeries(roots)
+            onset = first_zero(series, guess)
+            balls = _onset_balls(value, roots, series, onset.tau)
+            wide = _wide(balls, dps)
+            proven = float(onset.tau.lower())
+        if not wide or proven >= 0.99 * guess:  # a better guess would not move the circle
+            break
+        guess = proven  # the first guess (few modes) was too late: a larger circle
     ctx = _context(dps + 20)
     with workprec(roots.bits):
-        series = BallSeries(roots)
-        onset = first_zero(series, guess)
-        sf_ball, tau = exact_ball(value), onset.tau
-        balls = {"he": roots.h, "te": gen.te(ARB, sf_ball), "qe": gen.qe(ARB, sf_ball)}
-        balls["td"] = balls["te"] + tau
-        balls["Sd"] = series.value("S", tau)
-        balls["qd"] = series.value("q", tau)
-        balls["phi"], balls["psi"] = series.shape(tau)
         proof = None
-        if arrest:
+        if arrest and not wide:
             proof = arrest_proof(balls["td"], balls["Sd"], balls["he"], balls["qd"],
                                  balls["phi"], balls["psi"], dps)
             balls["ta"], balls["Sa"] = proof.ta, proof.Sa
+            wide = _wide(balls, dps)
+        if wide:
+            raise CheckFailed(f"the ball of {wide} is wider than 10^-{dps} relative "
+                              f"({balls[wide]}); raise dps")
         quantities = {k: as_estimate(b, ctx) for k, b in balls.items()}
-        for k, b in balls.items():
-            if not b.rad() <= abs(b).abs_lower() * ARB.mpf(10) ** (-dps):
-                raise CheckFailed(f"the ball of {k} is wider than 10^-{dps} relative "
-                                  f"({b}); raise dps")
     return CertifiedAvalanche(sf=value, dps=dps, regime="underdamped", quantities=quantities,
                               balls=balls, roots=roots, onset=onset, arrest=proof,
                               seconds=time.perf_counter() - started)

@@ -79,6 +79,13 @@ def test_regime_must_be_proven_underdamped():
         certify_avalanche("1.3", dps=DPS)
 
 
+def test_brittle_slope_needing_too_many_modes_is_refused():
+    """S_f* = 1000: t_d* − t_e* ≈ 0.012, so the exterior modes are negligible only beyond
+    |λ| ≈ 1.6e3 at 20 digits, more than 200 roots (λ_n ≈ 0.037 n²): refused at once."""
+    with pytest.raises(CheckFailed, match="too many modes"):
+        certify_avalanche("1000", dps=DPS, arrest=False)
+
+
 def test_too_close_to_critical_damping_is_refused():
     """S_c + 1e-8: t_d* ≈ 7.9e3, the scan that proves γ* > 0 before it is refused."""
     sc = slump.critical(dps=40).sf_crit.value
