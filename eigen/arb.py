@@ -135,11 +135,3 @@ def interval(lo, hi):
     mid = ((lo + hi) / 2).mid()
     return arb(mid, max((hi - mid).abs_upper(), (mid - lo).abs_upper()))
 
-
-def sign(x):
-    """+1 or -1 when the real ball ``x`` excludes 0, else 0 (undecided)."""
-    if x > 0:
-        return 1
-    if x < 0:
-        return -1
-    return 0

@@ -65,11 +65,6 @@ class Count:
     arcs: int = 0
     bits: int = 0
 
-    @property
-    def contour(self):
-        """The contour in words."""
-        return f"|λ - {self.centre}| = {self.radius}"
-
 
 def _taylor(b, a, m, order):
     """Taylor coefficients t_0 .. t_order of F_b(-a(m + x)) about x = 0."""
