@@ -21,7 +21,7 @@ arrest is an attracting fixed point at ξ → -∞ (``check_arrest``).
 
 import sympy as sp
 
-from .symbols import S, h, phi, psi, ub, w
+from .symbols import S, h, phi, psi, t, ub, w
 
 R = sp.Rational
 _hd, _ud = sp.symbols("hd ud")
@@ -77,3 +77,82 @@ def check_arrest():
         sp.simplify(arrest_rate - 5 * (4 * phi - 5) / (3 * phi)),
         sp.simplify(arrest_deceleration - R(3, 5) * S),
     ]
+
+
+# --- the arrest system in s = ln(ub_d/ub), integrated by Taylor series -----------------
+#: U = ub^{8/3} carried as a state of its own (dU/ds = -(8/3) U), so that the only
+#: fractional power left in the right-hand sides is w^{5/3}.
+U = sp.Symbol("U", positive=True)
+#: the states of the arrest system, in order: t, S, w, ub, U.
+ARREST_STATES = (t, S, w, ub, U)
+#: d/ds of each state (s = ξ_d - ξ grows from 0 at t_d to ∞ at arrest); every right-hand
+#: side is regular at the fixed point ub = 0, w = w*.
+arrest_rhs = (
+    sp.factor(-dt_dxi),
+    sp.factor(-dS_dxi).subs(ub ** R(8, 3), U),
+    sp.factor(-dw_dxi),
+    -ub,
+    -R(8, 3) * U,
+)
+#: the input sensitivities carried by the Taylor integrator: a unit change of the initial
+#: w, of the initial ub (with U = ub^{8/3} following it), of φ and of ψ.  A change of the
+#: initial S needs no direction of its own: the scaling below gives it from these.
+SENSITIVITIES = {"w0": {w: 1}, "ub0": {ub: 1, U: R(8, 3) * U / ub}, "phi": phi, "psi": psi}
+
+
+#: the arrest system is invariant under S -> λS, ub -> λub, U -> λ^{8/3}U, w -> w/λ
+#: (t unchanged); each state's degree under that scaling.
+scaling_degrees = {t: 0, S: 1, w: -1, ub: 1, U: R(8, 3)}
+
+
+def check_arrest_system():
+    """The s-system is -d/dξ of (t, S, w, ub) (with U = ub^{8/3}) and is invariant under
+    the scaling of :data:`scaling_degrees`; each entry must simplify to 0."""
+    back = [f.subs(U, ub ** R(8, 3)) for f in arrest_rhs]
+    out = [sp.simplify(back[0] + dt_dxi), sp.simplify(back[1] + dS_dxi),
+           sp.simplify(back[2] + dw_dxi), sp.simplify(back[3] + ub),
+           sp.simplify(sp.diff(ub ** R(8, 3), ub) * back[3] - back[4].subs(U, ub ** R(8, 3)))]
+    lam_ = sp.Symbol("lambda", positive=True)
+    scaled = {x: lam_ ** scaling_degrees[x] * x for x in ARREST_STATES}
+    for x, f in zip(ARREST_STATES, arrest_rhs):
+        out.append(sp.simplify(f.subs(scaled, simultaneous=True)
+                               - lam_ ** scaling_degrees[x] * f))
+    return out
+
+
+# --- the same system for Newton's method on truncated power series ---------------------
+#: v = w^{1/3} and Q = 1/D, D the common denominator, make every right-hand side and
+#: Jacobian entry a polynomial: power-series arithmetic then needs products only (and
+#: one reciprocal, Q, refined by Newton's iteration Q <- Q(2 - DQ) alongside).
+v, Q = sp.symbols("v Q", positive=True)
+newton_D = sp.expand(sp.denom(sp.together(arrest_rhs[0])).subs(w, v**3))
+
+
+def _polynomial(rate):
+    """rate(S, w = v^3, ub, U) as a polynomial in v, S, ub, U and Q = 1/D."""
+    numerator = sp.cancel(rate.subs(w, v**3) * newton_D)
+    return sp.expand(numerator * Q)
+
+
+#: d/ds of t, S and v (dv/ds = (dw/ds)/(3v^2)), polynomials in (S, v, ub, U, Q).
+newton_rhs = (_polynomial(arrest_rhs[0]), _polynomial(arrest_rhs[1]),
+              _polynomial(arrest_rhs[2] / (3 * w ** R(2, 3))))
+#: ∂(dS/ds, dv/ds)/∂(S, v) with Q = 1/D differentiated too (dQ = -Q^2 dD).
+newton_jacobian = tuple(
+    sp.expand(sp.diff(f, y) - sp.diff(f, Q) * Q**2 * sp.diff(newton_D, y))
+    for f in newton_rhs[1:] for y in (S, v))
+#: one Newton step for Q = 1/D from an approximation Q0 (doubles its correct orders).
+Q0 = sp.Symbol("Q0", positive=True)
+newton_Q = Q0 * (2 - newton_D * Q0)
+
+
+def check_newton_form():
+    """The v-form rates equal the arrest system at w = v^3 (dv/ds = (dw/ds)/(3v^2)), and
+    the Jacobian equals that of the rates with Q = 1/D; each entry must simplify to 0."""
+    at = {Q: 1 / newton_D}
+    rates = [arrest_rhs[0], arrest_rhs[1], arrest_rhs[2] / (3 * w ** R(2, 3))]
+    out = [sp.simplify(f.subs(at) - g.subs(w, v**3)) for f, g in zip(newton_rhs, rates)]
+    exact = [g.subs(w, v**3) for g in rates[1:]]
+    out += [sp.simplify(jac.subs(at) - sp.diff(f, y))
+            for jac, (f, y) in zip(newton_jacobian, [(f, y) for f in exact for y in (S, v)])]
+    return out

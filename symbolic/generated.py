@@ -466,3 +466,403 @@ def rate_group_f(ctx, Sf):
 def rate_group_printed(ctx, Sf):
     """(5.7) as printed."""
     return -ctx.mpf(1)/ctx.mpf(2)*ctx.sqrt(ctx.pi)*(Sf - 1)*ctx.gamma(ctx.mpf(3)/ctx.mpf(8))/ctx.gamma(ctx.mpf(7)/ctx.mpf(8))
+
+
+def arrest_newton_rates(ctx, S, v, U, Q0, phi, psi):
+    """Q = 1/D refined from Q0, and d/ds of (S, v = w^{1/3})."""
+    v_2 = v*v
+    v_3 = v*v_2
+    v_4 = v_2*v_2
+    v_5 = v*v_4
+    x0 = 2*Q0
+    x1 = S*v_3
+    x2 = phi*x1
+    Q = -Q0*(Q0*x2 + psi*x0 - x0*x1 - 2)
+    return Q, (-8*phi)*v_5*Q*U, (ctx.mpf(1)/ctx.mpf(3))*Q*v*(5*psi + (-5)*x1 + 4*x2),
+
+
+def arrest_newton_time_rate(ctx, S, v, ub, Q0, phi, psi):
+    """Q = 1/D refined from Q0, and dt/ds."""
+    v_2 = v*v
+    v_3 = v*v_2
+    x0 = 2*Q0
+    x1 = S*v_3
+    Q = -Q0*(phi*x1*Q0 + psi*x0 - x0*x1 - 2)
+    return Q, phi*v_3*Q*ub,
+
+
+def arrest_newton_jacobian(ctx, S, v, U, Q0, phi, psi):
+    """Q = 1/D refined from Q0, and ∂(dS/ds, dv/ds)/∂(S, v), rows S then v."""
+    v_2 = v*v
+    v_3 = v*v_2
+    v_4 = v_2*v_2
+    v_8 = v_4*v_4
+    v_6 = v_3*v_3
+    S_2 = S*S
+    x0 = 2*Q0
+    x1 = S*v_3
+    x2 = phi*x1
+    x3 = 8*U
+    x7 = 5*psi
+    x9 = phi**2
+    x11 = S_2*v_6
+    Q = -Q0*(Q0*x2 + psi*x0 - x0*x1 - 2)
+    Q_2 = Q*Q
+    x4 = Q*x1
+    x5 = phi*Q
+    x6 = 10*Q
+    x8 = Q*x2
+    x10 = (ctx.mpf(1)/ctx.mpf(3))*Q
+    x12 = Q*x11
+    return Q, (phi*(phi - 2))*Q_2*v_8*x3, v_4*x3*x5*((3*phi)*v_3*S*Q + (-6)*x4 - 5), -v_4*x10*(-4*phi + (-psi)*x6 + x1*x6 + (4*x9)*x4 + x7*x5 + (-13)*x8 + 5), -x10*((-30*psi)*x4 + (15*psi)*x8 + 20*x1 + (-39)*x11*x5 + (12*x9)*x12 + 30*x12 + (-16)*x2 - x7),
+
+
+def arrest_taylor(ctx, order, t, S, w, ub, U, phi, psi):
+    """Taylor coefficients of the arrest system d/ds of (t, S, w, ub, U = ub^{8/3}), s = ln(ub_d/ub), order 0 … ``order``.
+
+    Returns the coefficient lists of (t, S, w, ub, U).
+    """
+    c0 = phi - 2
+    c1 = 2*psi
+    c2 = -8*phi
+    c3 = ctx.mpf(5)/ctx.mpf(3)
+    c4 = ctx.mpf(8)/ctx.mpf(3)
+    c5 = 4*phi - 5
+    c6 = 5*psi
+    c7 = ctx.mpf(-8)/ctx.mpf(3)
+    t_c = [t]
+    S_c = [S]
+    w_c = [w]
+    ub_c = [ub]
+    U_c = [U]
+    x0 = []
+    x1 = []
+    x2 = []
+    x3 = []
+    x4 = []
+    x5 = []
+    x6 = []
+    x7 = []
+    x8 = []
+    x9 = []
+    x10 = []
+    x11 = []
+    x12 = []
+    x13 = []
+    dw_c = []
+    for k in range(order):
+        x0.append(ctx.fdot(ub_c[:k + 1], w_c[k::-1]))
+        x1.append(ctx.fdot(S_c[:k + 1], w_c[k::-1]))
+        x2.append(c0 * x1[k] + (c1 if not k else 0))
+        x3.append((x0[k] - ctx.fdot(x2[1:k + 1], x3[k - 1::-1])) / x2[0])
+        x4.append(phi * x3[k])
+        dw_c.append(k * w_c[k])
+        x5.append(w_c[0] ** c3 if not k else (c4 * ctx.fdot(dw_c[1:k + 1], x5[k - 1::-1]) - k * ctx.fdot(w_c[1:k + 1], x5[k - 1::-1])) / (k * w_c[0]))
+        x6.append(ctx.fdot(U_c[:k + 1], x5[k::-1]))
+        x7.append((x6[k] - ctx.fdot(x2[1:k + 1], x7[k - 1::-1])) / x2[0])
+        x8.append(c2 * x7[k])
+        x9.append(c5 * x1[k] + (c6 if not k else 0))
+        x10.append(ctx.fdot(w_c[:k + 1], x9[k::-1]))
+        x11.append((x10[k] - ctx.fdot(x2[1:k + 1], x11[k - 1::-1])) / x2[0])
+        x12.append(-ub_c[k])
+        x13.append(c7 * U_c[k])
+        t_c.append(x4[k] / (k + 1))
+        S_c.append(x8[k] / (k + 1))
+        w_c.append(x11[k] / (k + 1))
+        ub_c.append(x12[k] / (k + 1))
+        U_c.append(x13[k] / (k + 1))
+    return t_c, S_c, w_c, ub_c, U_c,
+
+
+arrest_taylor_outputs = ('t', 'S', 'w', 'ub', 'U',)
+
+
+def arrest_sensitivity_taylor(ctx, order, t, S, w, ub, U, t_w0, S_w0, w_w0, t_ub0, S_ub0, w_ub0, ub_ub0, U_ub0, t_phi, S_phi, w_phi, t_psi, S_psi, w_psi, phi, psi):
+    """Taylor coefficients of the arrest system and its variations in the directions w0, ub0, φ, ψ, order 0 … ``order``.
+
+    Returns the coefficient lists of (t, S, w, ub, U, t_w0, S_w0, w_w0, t_ub0, S_ub0, w_ub0, ub_ub0, U_ub0, t_phi, S_phi, w_phi, t_psi, S_psi, w_psi).
+    """
+    c0 = phi - 2
+    c1 = 2*psi
+    c2 = -8*phi
+    c3 = ctx.mpf(5)/ctx.mpf(3)
+    c4 = ctx.mpf(8)/ctx.mpf(3)
+    c5 = 4*phi - 5
+    c6 = 5*psi
+    c7 = ctx.mpf(-8)/ctx.mpf(3)
+    t_c = [t]
+    S_c = [S]
+    w_c = [w]
+    ub_c = [ub]
+    U_c = [U]
+    t_w0_c = [t_w0]
+    S_w0_c = [S_w0]
+    w_w0_c = [w_w0]
+    t_ub0_c = [t_ub0]
+    S_ub0_c = [S_ub0]
+    w_ub0_c = [w_ub0]
+    ub_ub0_c = [ub_ub0]
+    U_ub0_c = [U_ub0]
+    t_phi_c = [t_phi]
+    S_phi_c = [S_phi]
+    w_phi_c = [w_phi]
+    t_psi_c = [t_psi]
+    S_psi_c = [S_psi]
+    w_psi_c = [w_psi]
+    x0 = []
+    x1 = []
+    x2 = []
+    x3 = []
+    x4 = []
+    x5 = []
+    x6 = []
+    x7 = []
+    x8 = []
+    x9 = []
+    x10 = []
+    x11 = []
+    x12 = []
+    x13 = []
+    x14 = []
+    x15 = []
+    x16 = []
+    x17 = []
+    x18 = []
+    x19 = []
+    x20 = []
+    x21 = []
+    x22 = []
+    x23 = []
+    x24 = []
+    x25 = []
+    x26 = []
+    x27 = []
+    x28 = []
+    x29 = []
+    x30 = []
+    x31 = []
+    x32 = []
+    x33 = []
+    x34 = []
+    x35 = []
+    x36 = []
+    x37 = []
+    x38 = []
+    x39 = []
+    x40 = []
+    x41 = []
+    x42 = []
+    x43 = []
+    x44 = []
+    x45 = []
+    x46 = []
+    x47 = []
+    x48 = []
+    x49 = []
+    x50 = []
+    x51 = []
+    x52 = []
+    x53 = []
+    x54 = []
+    x55 = []
+    x56 = []
+    x57 = []
+    x58 = []
+    x59 = []
+    x60 = []
+    x61 = []
+    x62 = []
+    x63 = []
+    x64 = []
+    x65 = []
+    x66 = []
+    x67 = []
+    x68 = []
+    x69 = []
+    x70 = []
+    x71 = []
+    x72 = []
+    x73 = []
+    x74 = []
+    x75 = []
+    x76 = []
+    x77 = []
+    x78 = []
+    x79 = []
+    x80 = []
+    x81 = []
+    x82 = []
+    x83 = []
+    x84 = []
+    x85 = []
+    x86 = []
+    x87 = []
+    x88 = []
+    x89 = []
+    x90 = []
+    x91 = []
+    x92 = []
+    x93 = []
+    x94 = []
+    x95 = []
+    x96 = []
+    x97 = []
+    x98 = []
+    x99 = []
+    x100 = []
+    x101 = []
+    x102 = []
+    x103 = []
+    x104 = []
+    x105 = []
+    x106 = []
+    x107 = []
+    x108 = []
+    x109 = []
+    x110 = []
+    x111 = []
+    x112 = []
+    dw_c = []
+    for k in range(order):
+        x0.append(ctx.fdot(ub_c[:k + 1], w_c[k::-1]))
+        x1.append(ctx.fdot(S_c[:k + 1], w_c[k::-1]))
+        x2.append(c0 * x1[k] + (c1 if not k else 0))
+        x3.append((x0[k] - ctx.fdot(x2[1:k + 1], x3[k - 1::-1])) / x2[0])
+        x4.append(phi * x3[k])
+        dw_c.append(k * w_c[k])
+        x5.append(w_c[0] ** c3 if not k else (c4 * ctx.fdot(dw_c[1:k + 1], x5[k - 1::-1]) - k * ctx.fdot(w_c[1:k + 1], x5[k - 1::-1])) / (k * w_c[0]))
+        x6.append(ctx.fdot(U_c[:k + 1], x5[k::-1]))
+        x7.append((x6[k] - ctx.fdot(x2[1:k + 1], x7[k - 1::-1])) / x2[0])
+        x8.append(c2 * x7[k])
+        x9.append(c5 * x1[k] + (c6 if not k else 0))
+        x10.append(ctx.fdot(w_c[:k + 1], x9[k::-1]))
+        x11.append((x10[k] - ctx.fdot(x2[1:k + 1], x11[k - 1::-1])) / x2[0])
+        x12.append(-ub_c[k])
+        x13.append(c7 * U_c[k])
+        x14.append(ctx.fdot(ub_c[:k + 1], w_w0_c[k::-1]))
+        x15.append(ctx.fdot(S_w0_c[:k + 1], w_c[k::-1]))
+        x16.append(ctx.fdot(S_c[:k + 1], w_w0_c[k::-1]))
+        x17.append(x15[k] + x16[k])
+        x18.append(c0 * x17[k])
+        x19.append(ctx.fdot(x3[:k + 1], x18[k::-1]))
+        x20.append(x14[k] - x19[k])
+        x21.append((x20[k] - ctx.fdot(x2[1:k + 1], x21[k - 1::-1])) / x2[0])
+        x22.append(phi * x21[k])
+        x23.append((x5[k] - ctx.fdot(w_c[1:k + 1], x23[k - 1::-1])) / w_c[0])
+        x24.append(ctx.fdot(x23[:k + 1], w_w0_c[k::-1]))
+        x25.append(c3 * x24[k])
+        x26.append(ctx.fdot(U_c[:k + 1], x25[k::-1]))
+        x27.append(ctx.fdot(x7[:k + 1], x18[k::-1]))
+        x28.append(x26[k] - x27[k])
+        x29.append((x28[k] - ctx.fdot(x2[1:k + 1], x29[k - 1::-1])) / x2[0])
+        x30.append(c2 * x29[k])
+        x31.append(c5 * x17[k])
+        x32.append(ctx.fdot(w_w0_c[:k + 1], x9[k::-1]))
+        x33.append(ctx.fdot(w_c[:k + 1], x31[k::-1]))
+        x34.append(x32[k] + x33[k])
+        x35.append(ctx.fdot(x11[:k + 1], x18[k::-1]))
+        x36.append(x34[k] - x35[k])
+        x37.append((x36[k] - ctx.fdot(x2[1:k + 1], x37[k - 1::-1])) / x2[0])
+        x38.append(ctx.fdot(ub_ub0_c[:k + 1], w_c[k::-1]))
+        x39.append(ctx.fdot(ub_c[:k + 1], w_ub0_c[k::-1]))
+        x40.append(x38[k] + x39[k])
+        x41.append(ctx.fdot(S_ub0_c[:k + 1], w_c[k::-1]))
+        x42.append(ctx.fdot(S_c[:k + 1], w_ub0_c[k::-1]))
+        x43.append(x41[k] + x42[k])
+        x44.append(c0 * x43[k])
+        x45.append(ctx.fdot(x3[:k + 1], x44[k::-1]))
+        x46.append(x40[k] - x45[k])
+        x47.append((x46[k] - ctx.fdot(x2[1:k + 1], x47[k - 1::-1])) / x2[0])
+        x48.append(phi * x47[k])
+        x49.append(ctx.fdot(x23[:k + 1], w_ub0_c[k::-1]))
+        x50.append(c3 * x49[k])
+        x51.append(ctx.fdot(U_ub0_c[:k + 1], x5[k::-1]))
+        x52.append(ctx.fdot(U_c[:k + 1], x50[k::-1]))
+        x53.append(x51[k] + x52[k])
+        x54.append(ctx.fdot(x7[:k + 1], x44[k::-1]))
+        x55.append(x53[k] - x54[k])
+        x56.append((x55[k] - ctx.fdot(x2[1:k + 1], x56[k - 1::-1])) / x2[0])
+        x57.append(c2 * x56[k])
+        x58.append(c5 * x43[k])
+        x59.append(ctx.fdot(w_ub0_c[:k + 1], x9[k::-1]))
+        x60.append(ctx.fdot(w_c[:k + 1], x58[k::-1]))
+        x61.append(x59[k] + x60[k])
+        x62.append(ctx.fdot(x11[:k + 1], x44[k::-1]))
+        x63.append(x61[k] - x62[k])
+        x64.append((x63[k] - ctx.fdot(x2[1:k + 1], x64[k - 1::-1])) / x2[0])
+        x65.append(-ub_ub0_c[k])
+        x66.append(c7 * U_ub0_c[k])
+        x67.append(ctx.fdot(ub_c[:k + 1], w_phi_c[k::-1]))
+        x68.append(ctx.fdot(S_phi_c[:k + 1], w_c[k::-1]))
+        x69.append(ctx.fdot(S_c[:k + 1], w_phi_c[k::-1]))
+        x70.append(x68[k] + x69[k])
+        x71.append(c0 * x70[k] + x1[k])
+        x72.append(ctx.fdot(x3[:k + 1], x71[k::-1]))
+        x73.append(x67[k] - x72[k])
+        x74.append((x73[k] - ctx.fdot(x2[1:k + 1], x74[k - 1::-1])) / x2[0])
+        x75.append(phi * x74[k] + x3[k])
+        x76.append(ctx.fdot(x23[:k + 1], w_phi_c[k::-1]))
+        x77.append(c3 * x76[k])
+        x78.append(ctx.fdot(U_c[:k + 1], x77[k::-1]))
+        x79.append(ctx.fdot(x7[:k + 1], x71[k::-1]))
+        x80.append(x78[k] - x79[k])
+        x81.append((x80[k] - ctx.fdot(x2[1:k + 1], x81[k - 1::-1])) / x2[0])
+        x82.append(c2 * x81[k] - 8 * x7[k])
+        x83.append(c5 * x70[k] + 4 * x1[k])
+        x84.append(ctx.fdot(w_phi_c[:k + 1], x9[k::-1]))
+        x85.append(ctx.fdot(w_c[:k + 1], x83[k::-1]))
+        x86.append(x84[k] + x85[k])
+        x87.append(ctx.fdot(x11[:k + 1], x71[k::-1]))
+        x88.append(x86[k] - x87[k])
+        x89.append((x88[k] - ctx.fdot(x2[1:k + 1], x89[k - 1::-1])) / x2[0])
+        x90.append(ctx.fdot(ub_c[:k + 1], w_psi_c[k::-1]))
+        x91.append(ctx.fdot(S_psi_c[:k + 1], w_c[k::-1]))
+        x92.append(ctx.fdot(S_c[:k + 1], w_psi_c[k::-1]))
+        x93.append(x91[k] + x92[k])
+        x94.append(c0 * x93[k] + (2 if not k else 0))
+        x95.append(ctx.fdot(x3[:k + 1], x94[k::-1]))
+        x96.append(x90[k] - x95[k])
+        x97.append((x96[k] - ctx.fdot(x2[1:k + 1], x97[k - 1::-1])) / x2[0])
+        x98.append(phi * x97[k])
+        x99.append(ctx.fdot(x23[:k + 1], w_psi_c[k::-1]))
+        x100.append(c3 * x99[k])
+        x101.append(ctx.fdot(U_c[:k + 1], x100[k::-1]))
+        x102.append(ctx.fdot(x7[:k + 1], x94[k::-1]))
+        x103.append(x101[k] - x102[k])
+        x104.append((x103[k] - ctx.fdot(x2[1:k + 1], x104[k - 1::-1])) / x2[0])
+        x105.append(c2 * x104[k])
+        x106.append(c5 * x93[k] + (5 if not k else 0))
+        x107.append(ctx.fdot(w_psi_c[:k + 1], x9[k::-1]))
+        x108.append(ctx.fdot(w_c[:k + 1], x106[k::-1]))
+        x109.append(x107[k] + x108[k])
+        x110.append(ctx.fdot(x11[:k + 1], x94[k::-1]))
+        x111.append(x109[k] - x110[k])
+        x112.append((x111[k] - ctx.fdot(x2[1:k + 1], x112[k - 1::-1])) / x2[0])
+        t_c.append(x4[k] / (k + 1))
+        S_c.append(x8[k] / (k + 1))
+        w_c.append(x11[k] / (k + 1))
+        ub_c.append(x12[k] / (k + 1))
+        U_c.append(x13[k] / (k + 1))
+        t_w0_c.append(x22[k] / (k + 1))
+        S_w0_c.append(x30[k] / (k + 1))
+        w_w0_c.append(x37[k] / (k + 1))
+        t_ub0_c.append(x48[k] / (k + 1))
+        S_ub0_c.append(x57[k] / (k + 1))
+        w_ub0_c.append(x64[k] / (k + 1))
+        ub_ub0_c.append(x65[k] / (k + 1))
+        U_ub0_c.append(x66[k] / (k + 1))
+        t_phi_c.append(x75[k] / (k + 1))
+        S_phi_c.append(x82[k] / (k + 1))
+        w_phi_c.append(x89[k] / (k + 1))
+        t_psi_c.append(x98[k] / (k + 1))
+        S_psi_c.append(x105[k] / (k + 1))
+        w_psi_c.append(x112[k] / (k + 1))
+    return t_c, S_c, w_c, ub_c, U_c, t_w0_c, S_w0_c, w_w0_c, t_ub0_c, S_ub0_c, w_ub0_c, ub_ub0_c, U_ub0_c, t_phi_c, S_phi_c, w_phi_c, t_psi_c, S_psi_c, w_psi_c,
+
+
+arrest_sensitivity_taylor_outputs = ('t', 'S', 'w', 'ub', 'U', 't_w0', 'S_w0', 'w_w0', 't_ub0', 'S_ub0', 'w_ub0', 'ub_ub0', 'U_ub0', 't_phi', 'S_phi', 'w_phi', 't_psi', 'S_psi', 'w_psi',)
+
+
+def arrest_sensitivity_taylor_start(ctx, t, S, w, ub, U):
+    """Initial variations (t_w0, S_w0, w_w0, t_ub0, S_ub0, w_ub0, ub_ub0, U_ub0, t_phi, S_phi, w_phi, t_psi, S_psi, w_psi) for arrest_sensitivity_taylor."""
+    return ctx.mpf(0), ctx.mpf(0), ctx.mpf(1), ctx.mpf(0), ctx.mpf(0), ctx.mpf(0), ctx.mpf(1), (ctx.mpf(8)/ctx.mpf(3))*U/ub, ctx.mpf(0), ctx.mpf(0), ctx.mpf(0), ctx.mpf(0), ctx.mpf(0), ctx.mpf(0)
