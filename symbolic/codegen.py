@@ -509,7 +509,7 @@ def _power_chains(exprs, series):
                 and p.exp >= 2]
         return expr.xreplace({p: power(p.base, int(p.exp)) for p in pows})
 
-    out = [replace(sp.factor(e)) for e in exprs]
+    out = [replace(e) for e in exprs]
     return defs, out
 
 

@@ -123,24 +123,22 @@ def check_arrest_system():
 # --- the same system for Newton's method on truncated power series ---------------------
 #: v = w^{1/3} and Q = 1/D, D the common denominator, make every right-hand side and
 #: Jacobian entry a polynomial: power-series arithmetic then needs products only (and
-#: one reciprocal, Q, refined by Newton's iteration Q <- Q(2 - DQ) alongside).
+#: one reciprocal, Q, refined by Newton's iteration Q <- Q(2 - DQ) alongside).  The
+#: forms below are written to share products (p = S v^3, X, Q X); check_newton_form
+#: compares them with the arrest system and its derivatives.
 v, Q = sp.symbols("v Q", positive=True)
 newton_D = sp.expand(sp.denom(sp.together(arrest_rhs[0])).subs(w, v**3))
-
-
-def _polynomial(rate):
-    """rate(S, w = v^3, ub, U) as a polynomial in v, S, ub, U and Q = 1/D."""
-    numerator = sp.cancel(rate.subs(w, v**3) * newton_D)
-    return sp.expand(numerator * Q)
-
-
+_p = S * v**3
+_X = (4 * phi - 5) * _p + 5 * psi
 #: d/ds of t, S and v (dv/ds = (dw/ds)/(3v^2)), polynomials in (S, v, ub, U, Q).
-newton_rhs = (_polynomial(arrest_rhs[0]), _polynomial(arrest_rhs[1]),
-              _polynomial(arrest_rhs[2] / (3 * w ** R(2, 3))))
+newton_rhs = (phi * ub * v**3 * Q, -8 * phi * U * v**5 * Q, Q * v * _X / 3)
 #: ∂(dS/ds, dv/ds)/∂(S, v) with Q = 1/D differentiated too (dQ = -Q^2 dD).
-newton_jacobian = tuple(
-    sp.expand(sp.diff(f, y) - sp.diff(f, Q) * Q**2 * sp.diff(newton_D, y))
-    for f in newton_rhs[1:] for y in (S, v))
+newton_jacobian = (
+    8 * phi * (phi - 2) * U * v**8 * Q**2,
+    -8 * phi * U * v**4 * Q * (5 - 3 * (phi - 2) * _p * Q),
+    v**4 * Q / 3 * ((4 * phi - 5) - (phi - 2) * Q * _X),
+    Q / 3 * (_X + 3 * _p * ((4 * phi - 5) - (phi - 2) * Q * _X)),
+)
 #: one Newton step for Q = 1/D from an approximation Q0 (doubles its correct orders).
 Q0 = sp.Symbol("Q0", positive=True)
 newton_Q = Q0 * (2 - newton_D * Q0)

@@ -474,20 +474,17 @@ def arrest_newton_rates(ctx, S, v, U, Q0, phi, psi):
     v_3 = v*v_2
     v_4 = v_2*v_2
     v_5 = v*v_4
-    x0 = 2*Q0
-    x1 = S*v_3
-    x2 = phi*x1
-    Q = -Q0*(Q0*x2 + psi*x0 - x0*x1 - 2)
-    return Q, (-8*phi)*v_5*Q*U, (ctx.mpf(1)/ctx.mpf(3))*Q*v*(5*psi + (-5)*x1 + 4*x2),
+    x0 = S*v_3
+    Q = Q0*(-Q0*(phi*x0 + 2*psi + (-2)*x0) + 2)
+    return Q, (-8*phi)*v_5*Q*U, (ctx.mpf(1)/ctx.mpf(3))*Q*v*(5*psi + (4*phi - 5)*x0),
 
 
 def arrest_newton_time_rate(ctx, S, v, ub, Q0, phi, psi):
     """Q = 1/D refined from Q0, and dt/ds."""
     v_2 = v*v
     v_3 = v*v_2
-    x0 = 2*Q0
-    x1 = S*v_3
-    Q = -Q0*(phi*x1*Q0 + psi*x0 - x0*x1 - 2)
+    x0 = S*v_3
+    Q = Q0*(-Q0*(phi*x0 + 2*psi + (-2)*x0) + 2)
     return Q, phi*v_3*Q*ub,
 
 
@@ -497,24 +494,15 @@ def arrest_newton_jacobian(ctx, S, v, U, Q0, phi, psi):
     v_3 = v*v_2
     v_4 = v_2*v_2
     v_8 = v_4*v_4
-    v_6 = v_3*v_3
-    S_2 = S*S
-    x0 = 2*Q0
-    x1 = S*v_3
-    x2 = phi*x1
-    x3 = 8*U
-    x7 = 5*psi
-    x9 = phi**2
-    x11 = S_2*v_6
-    Q = -Q0*(Q0*x2 + psi*x0 - x0*x1 - 2)
+    x0 = S*v_3
+    x1 = phi - 2
+    x2 = (8*phi)*U
+    x3 = 5*psi + (4*phi - 5)*x0
+    Q = Q0*(-Q0*(phi*x0 + 2*psi + (-2)*x0) + 2)
     Q_2 = Q*Q
-    x4 = Q*x1
-    x5 = phi*Q
-    x6 = 10*Q
-    x8 = Q*x2
-    x10 = (ctx.mpf(1)/ctx.mpf(3))*Q
-    x12 = Q*x11
-    return Q, (phi*(phi - 2))*Q_2*v_8*x3, v_4*x3*x5*((3*phi)*v_3*S*Q + (-6)*x4 - 5), -v_4*x10*(-4*phi + (-psi)*x6 + x1*x6 + (4*x9)*x4 + x7*x5 + (-13)*x8 + 5), -x10*((-30*psi)*x4 + (15*psi)*x8 + 20*x1 + (-39)*x11*x5 + (12*x9)*x12 + 30*x12 + (-16)*x2 - x7),
+    x4 = (-x1)*x3*Q + 4*phi - 5
+    x5 = (ctx.mpf(1)/ctx.mpf(3))*Q
+    return Q, x1*Q_2*v_8*x2, -v_4*x2*Q*((6 - 3*phi)*x0*Q + 5), v_4*x4*x5, x5*(3*x0*x4 + x3),
 
 
 def arrest_taylor(ctx, order, t, S, w, ub, U, phi, psi):
