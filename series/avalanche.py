@@ -23,6 +23,7 @@ import numpy as np
 from slump.eigen import find_roots
 from slump.eigen.critical import find_critical
 from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.estimate import Estimate as Ball
 from slump.eigen.float64 import FLOAT64
 from slump.eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
 from slump.symbolic import generated as gen
@@ -30,7 +31,6 @@ from slump.symbolic import generated as gen
 from . import onset as onset_search
 from .bypass import Series
 from .detrainment import DetrainmentStart, integrate
-from .detrainment import state_at as detrainment_state
 from .entrainment import Entrainment
 from .estimate import Estimate, exact
 from .pair import build_pair
@@ -50,8 +50,6 @@ MODES_MAX_MPMATH = 64
 PAIR_WINDOW = mpmath.mpf("1e-3")
 #: bypass times below which a state is the initial state (3.21) with a drift error.
 BYPASS_START = mpmath.mpf("1e-12")
-#: bound on the log-sensitivities of the arrest to the detrainment inputs (see detrainment).
-INPUT_SENSITIVITY = 3
 #: S_f,crit* to 5 digits, only to decide whether to look for the exact value.
 SF_CRIT_APPROX = 1.4976
 SCAN_DPS = 20
@@ -394,26 +392,18 @@ class Avalanche:
     # --- detrainment -------------------------------------------------------------
     @cached_property
     def detrainment(self):
-        """(trajectory, t_a*, S_a*) or None when the avalanche never detrains."""
+        """(arrest, t_a*, S_a*) or None when the avalanche never detrains; ``arrest`` is the
+        :class:`~series.detrainment.Arrest` (input errors propagated by its sensitivities)."""
         if self.td is None:
             return None
         self._mark("detrainment")
+        ball = lambda e: Ball(e.value, e.error)  # noqa: E731
         with self._wp():
-            start = DetrainmentStart(td=self.td.value, Sd=self.Sd.value, he=self.he.value,
-                                     ubd=self.qd.value / self.he.value, phi=self.phi.value,
-                                     psi=self.psi.value)
-            rtol = None if self.path == "mpmath" else self.rtol / 100
-            traj, ta, Sa = integrate(start, self.dps, rtol)
-            # the stage is homogeneous of degree 1 in (S, ū): S_a* scales with the
-            # initial state, t_a* - t_d* depends on its shape.  The log-sensitivities
-            # of S_a* and t_a* - t_d* to S_d*, ū_d*, φ, ψ are below 2 in magnitude
-            # (measured for S_f* = 1.6 ... 100, largest ∂ln(t_a-t_d)/∂ln φ = 1.9),
-            # so relative input errors are propagated with the factor INPUT_SENSITIVITY
-            rel = INPUT_SENSITIVITY * sum(v.error / abs(v.value)
-                                          for v in (self.Sd, self.qd, self.phi, self.psi))
-            duration = abs(ta.value - self.td.value)
-            return (traj, Estimate(ta.value, ta.error + self.td.error + rel * duration),
-                    Estimate(Sa.value, Sa.error + rel * abs(Sa.value)))
+            start = DetrainmentStart(td=ball(self.td), Sd=ball(self.Sd), he=ball(self.he),
+                                     ubd=ball(self.qd) / ball(self.he), phi=ball(self.phi),
+                                     psi=ball(self.psi))
+        arrest = integrate(start, self.accuracy, self.ctx)
+        return arrest, arrest.ta, arrest.Sa
 
     @property
     def ta(self):
@@ -494,14 +484,12 @@ class Avalanche:
                      gamma=widen(start.gamma), u_surface=widen(start.u_surface))
 
     def _detrainment_state(self, t):
-        traj = self.detrainment[0]
-        S, h, ub = detrainment_state(traj, t, self.ctx)
-        err = self.ta.error
+        S, h, ub = self.detrainment[0].state_at(t)
         s = self._onset_evaluator
         u_top = s.profile(0, self.onset.tau.value) / (self.qd.value / self.he.value)
         zero = exact(self.ctx.mpf(0), self.ctx, self.dps)
-        return State(t=t, stage="detrainment", S=Estimate(S, err), q=Estimate(h * ub, err),
-                     h=Estimate(h, err), gamma=zero, u_surface=Estimate(u_top * ub, err))
+        return State(t=t, stage="detrainment", S=S, q=h * ub, h=h, gamma=zero,
+                     u_surface=ub * u_top)
 
     def sample(self, times):
         """The states at an array of times t* (arrays in, arrays out).

@@ -12,8 +12,8 @@ last two terms of every controlled component are at most its absolute tolerance
 coefficients").  With K ≈ 1.15·D for a tolerance of 10^-D the terms then shrink
 by about e^{-2} per order, so the omitted remainder is below the larger of the last
 two terms; that term is the step's truncation estimate.  Its rounding estimate is
-ε·(2|y_{n+1}| + Σ (k+1)|a_k| h^k) (one rounding of the sum and of every
-coefficient, each coefficient's recurrence error growing like its order).
+u·(|y_{n+1}| + Σ (k+1)|a_k| h^k), u = ε/2 the unit roundoff (one rounding of the sum,
+and of every term, each coefficient's recurrence error growing like its order).
 
 Nothing here reads or changes global precision: ``ctx`` is a private mpmath context
 (or :data:`FLOAT_SERIES`), and the step polynomials are numbers of it.
@@ -160,7 +160,7 @@ def integrate(expand, y0, order, controlled, atol, stop, ctx, exact=None):
             terms = _terms(coefficients[i], h)
             truncation.append(max(abs(terms[-2]), abs(terms[-1])))
             size = sum((k + 1) * abs(a) for k, a in enumerate(terms))
-            rounding.append(ctx.eps * (2 * abs(new[i]) + size))
+            rounding.append(ctx.eps / 2 * (abs(new[i]) + size))
         run.steps.append(Step(s, h, y, tuple(truncation), tuple(rounding)))
         s, y = s + h, tuple(new)
     run.end, run.s_end = y, s

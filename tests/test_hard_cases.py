@@ -29,8 +29,11 @@ from decimal import Decimal, getcontext
 import mpmath
 import pytest
 from slump.eigen import find_roots
+from slump.eigen.accuracy import Accuracy
 from slump.eigen.critical import find_critical, puiseux_pair
 from slump.eigen.errors import InputError
+from slump.eigen.estimate import Estimate as Ball
+from slump.eigen.float64 import FLOAT64
 from slump.eigen.validate import N_MAX
 from slump.series.avalanche import Avalanche
 from slump.series.bypass import Series, pair_numerator
@@ -210,8 +213,9 @@ def jordan_limit(dps=25):
         h = av.he.value
         # just above S_c the pair at τ_d ≈ π/β + K is -e^{-cτ}(m_0 - m_1 K): flip the sign
         Sd, ubd = -only_pair.value("S", K), -only_pair.value("q", K) / h
-        start = DetrainmentStart(td=0, Sd=Sd, he=h, ubd=ubd, phi=shape.phi, psi=shape.psi)
-        _, ta, Sa = integrate(start, dps)
+        start = DetrainmentStart(*(Ball(x, 0) for x in (0, Sd, h, ubd, shape.phi, shape.psi)))
+        arrest = integrate(start, Accuracy.of(dps=dps), None)
+        ta, Sa = arrest.ta, arrest.Sa
         return dict(K=K, gamma_at_K=only_pair.value("gamma", K), phi=shape.phi,
                     psi=shape.psi, duration=ta.value, Sa_over_Sd=Sa.value / Sd)
 
@@ -527,22 +531,27 @@ ARREST = ("2.2", "3.0", "4.6")
 
 def start_of(av):
     """The DetrainmentStart the Avalanche builds (same expressions as series.avalanche)."""
+    ball = lambda e: Ball(e.value, e.error)  # noqa: E731
     with mpmath.workdps(av.dps + 10):
-        return DetrainmentStart(td=av.td.value, Sd=av.Sd.value, he=av.he.value,
-                                ubd=av.qd.value / av.he.value, phi=av.phi.value,
-                                psi=av.psi.value)
+        return DetrainmentStart(td=ball(av.td), Sd=ball(av.Sd), he=ball(av.he),
+                                ubd=ball(av.qd) / ball(av.he), phi=ball(av.phi),
+                                psi=ball(av.psi))
 
 
 @pytest.mark.parametrize("sf", ARREST)
 def test_arrest_twelve_digits(sf):
-    """From the same 30-digit start: t_a*, S_a* by DOP853 (dps 15, rtol 1e-14 → clipped
-    to 1e-13) against GBS at dps 30: relative 1e-12 and within the float run's reported
-    error; the float runs at rtol 1e-8 and 1e-14 agree to 1e-8 relative."""
+    """From the same 30-digit start: t_a*, S_a* on the float64 backend (the Taylor
+    recurrences in float64, asked for rtol 1e-14) against the mpmath backend at dps 30:
+    relative 1e-12 and within the float run's reported error; the float runs asked for
+    rtol 1e-8 and 1e-14 agree to 1e-8 relative and within their errors."""
     av = avalanche(sf, 30)
     start = start_of(av)
-    _, ta_ref, Sa_ref = integrate(start, 30)
-    _, ta14, Sa14 = integrate(start, 15, rtol=1e-14)
-    _, ta8, Sa8 = integrate(start, 15, rtol=1e-8)
+    ref_run = integrate(start, Accuracy.of(dps=30), None)
+    runs = {rtol: integrate(start, Accuracy.of(rtol=rtol, backend="float64"), FLOAT64)
+            for rtol in (1e-14, 1e-8)}
+    assert all(r.backend == "float64" for r in runs.values())
+    ta_ref, Sa_ref = ref_run.ta, ref_run.Sa
+    ta14, Sa14, ta8, Sa8 = runs[1e-14].ta, runs[1e-14].Sa, runs[1e-8].ta, runs[1e-8].Sa
     for fine, coarse, ref in ((ta14, ta8, ta_ref), (Sa14, Sa8, Sa_ref)):
         assert rel(fine.value, ref.value) <= 1e-12
         assert abs(fine.value - ref.value) <= fine.error + ref.error

@@ -2,10 +2,11 @@
 
 Stage switches: t_e* (entrainment → bypass), t_d* (bypass → detrainment), t_a*
 (detrainment → rest).  Algorithm switches: the confluent-pair window |S_f* - S_c| =
-PAIR_WINDOW, the float64/mpmath rtol switch at FLOAT64_RTOL, the integrator switch at
-dps 15 (DOP853 ≤ 15 < GBS), the Rouché core / annulus boundary of find_roots.  Each test
-first asserts that it exercises the branch it claims (``ran``, ``path``, ``confluent``,
-``RootSet.count``/``radius``, the trajectory type); each states reference and tolerance.
+PAIR_WINDOW, the float64/mpmath rtol switch at FLOAT64_RTOL, the integrator's switch from
+the generated Taylor recurrences to Newton's iteration on power series at NEWTON_DPS
+digits, the Rouché core / annulus boundary of find_roots.  Each test first asserts that it
+exercises the branch it claims (``ran``, ``path``, ``confluent``, ``RootSet.count``/
+``radius``, the expansion used); each states reference and tolerance.
 """
 
 import functools
@@ -14,11 +15,12 @@ from decimal import Decimal, getcontext
 import mpmath
 import pytest
 from slump.eigen import find_roots
+from slump.eigen.accuracy import Accuracy
 from slump.eigen.errors import CheckFailed
+from slump.eigen.estimate import Estimate as Ball
 from slump.series.avalanche import FLOAT64_RTOL, PAIR_WINDOW, Avalanche, solve
 from slump.series.bypass import Series
-from slump.series.detrainment import DetrainmentStart, integrate
-from slump.series.ode import Solution
+from slump.series.detrainment import NEWTON_DPS, DetrainmentStart, integrate
 from slump.series.projection import project
 from slump.symbolic import generated as gen
 
@@ -256,24 +258,36 @@ def test_float64_mpmath_switch(sf):
 def start_of(sf):
     av = avalanche(sf, 25)
     with mpmath.workdps(35):
-        return DetrainmentStart(td=av.td.value, Sd=av.Sd.value, he=av.he.value,
-                                ubd=av.qd.value / av.he.value, phi=av.phi.value,
-                                psi=av.psi.value)
+        return DetrainmentStart(td=Ball(av.td.value, av.td.error),
+                                Sd=Ball(av.Sd.value, av.Sd.error),
+                                he=Ball(av.he.value, av.he.error),
+                                ubd=Ball(av.qd.value, av.qd.error) / Ball(av.he.value,
+                                                                          av.he.error),
+                                phi=Ball(av.phi.value, av.phi.error),
+                                psi=Ball(av.psi.value, av.psi.error))
 
 
 @pytest.mark.parametrize("sf", ["2.2", "3"])
-def test_integrator_switch_dps15_16(sf):
-    """integrate(start, 15) runs DOP853 (dense-output callable), integrate(start, 16) runs
-    GBS (series.ode.Solution); from the same 35-digit start t_a*, S_a* agree within the
-    sum of the reported errors and to 1e-12 relative; the Avalanche at dps 15 and 16
-    agree the same way."""
+def test_integrator_switch_newton(sf):
+    """integrate at NEWTON_DPS - 1 digits expands by the generated recurrences, at
+    NEWTON_DPS and NEWTON_DPS + 1 by Newton's iteration on power series; from the same
+    25-digit start (errors about 1e-25) t_a*, S_a* agree within the sum of the reported
+    errors and to 1e-12 relative (the runs agree to their numerical errors, about
+    10^-(dps+5): also checked, to 1e-50 relative); the float64 backend (rtol 1e-12) against
+    16 digits the same way; the Avalanche at dps 15 and 16 agree within their errors."""
     start = start_of(sf)
-    f15, ta15, Sa15 = integrate(start, 15)
-    f16, ta16, Sa16 = integrate(start, 16)
-    assert not isinstance(f15.at, Solution) and isinstance(f16.at, Solution)
-    for x, y in ((ta15, ta16), (Sa15, Sa16)):
-        assert abs(x.value - y.value) <= x.error + y.error
-        assert abs(x.value - y.value) <= 1e-12 * abs(y.value)
+    runs = [integrate(start, Accuracy.of(dps=d), None)
+            for d in (NEWTON_DPS - 1, NEWTON_DPS, NEWTON_DPS + 1)]
+    assert [r._path.newton for r in runs] == [False, True, True]
+    float_run = integrate(start, Accuracy.of(rtol=1e-12), None)
+    run16 = integrate(start, Accuracy.of(dps=16), None)
+    assert float_run.backend == "float64" and run16.backend == "mpmath"
+    for a, b in ((runs[0], runs[1]), (runs[1], runs[2]), (float_run, run16)):
+        for x, y in ((a.ta, b.ta), (a.Sa, b.Sa)):
+            assert abs(x.value - y.value) <= x.error + y.error
+            assert abs(x.value - y.value) <= 1e-12 * abs(y.value)
+    for x, y in zip((runs[0].ta, runs[0].Sa), (runs[1].ta, runs[1].Sa)):
+        assert abs(x.value - y.value) <= mpmath.mpf("1e-50") * abs(y.value)
     a15, a16 = avalanche(sf, 15), avalanche(sf, 16)
     for q in ("ta", "Sa"):
         x, y = getattr(a15, q), getattr(a16, q)
