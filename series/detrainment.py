@@ -26,7 +26,7 @@ Errors (all a posteriori, none from a second run):
 * the tail beyond the last step (the neglected terms of the local expansion);
 * the inputs t_d*, S_d*, h_e*, ū_d*, φ, ψ: their errors times the sensitivities
   ∂(t_a*, S_a*)/∂(input), from the variational equations integrated with the same
-  Taylor method (in float64 to 10 digits: a sensitivity needs only a few), with a
+  Taylor method (in float64 to 6 digits: a sensitivity needs only a few), with a
   relative margin :data:`SENSITIVITY_MARGIN` for the second-order terms.
 """
 
@@ -47,9 +47,10 @@ TOLERANCE_DIGITS = 5
 #: smallest step tolerance on the float64 backend, relative (a few ulps).
 FLOAT_TOLERANCE = 4e-16
 #: digits of the variational (sensitivity) run.
-SENSITIVITY_DIGITS = 10
-#: relative margin on the first-order propagation of the input errors (second-order
-#: terms and the 1e-8 accuracy of the sensitivities themselves).
+SENSITIVITY_DIGITS = 6
+#: relative margin on the first-order propagation of the input errors: second-order
+#: terms, and the accuracy of the sensitivities themselves (2e-5 at 6 digits, measured
+#: against 13 for the five slopes of tests/data/arrest_gbs.json).
 SENSITIVITY_MARGIN = 1e-3
 #: digits of the private context that scales and unscales on the float64 backend.
 SCALE_DPS = 30
@@ -63,6 +64,8 @@ NEWTON_DPS = 60
 NEWTON_ORDER_PER_DIGIT = math.log(10) / 1.3
 #: order of the float64 expansion that estimates the first radius of convergence.
 PILOT_ORDER = 20
+#: times this close below t_d* (relatively: a float64 rounding of it) count as t_d*.
+START_ROUNDING = 2.0 ** -50
 #: states of the arrest system, in the order of :func:`symbolic.generated.arrest_taylor`.
 T, S, W, UB, U = range(5)
 CONTROLLED = (T, S, W)
@@ -99,7 +102,8 @@ class Arrest:
     Work counters: ``steps`` and ``order`` of the Taylor run; ``series_evaluations``,
     the Taylor expansions computed (one per step); ``rhs_evaluations``, passes through
     the right-hand side's recurrence graph (order + 1 per expansion, the unit of cost);
-    ``sensitivity_steps``, steps of the variational run.
+    ``sensitivity_steps``, steps of the variational run.  ``expansion`` says how the
+    coefficients were computed: "recurrences" or "newton" (power series).
     """
 
     start: DetrainmentStart
@@ -111,6 +115,7 @@ class Arrest:
     rhs_evaluations: int
     sensitivity_steps: int
     backend: str
+    expansion: str
     _path: object = field(compare=False)
 
     @property
@@ -181,6 +186,11 @@ def _private(dps):
     return ctx
 
 
+#: the float64 backend's scaling context (made once: a new context costs milliseconds; its
+#: precision is never changed).
+_SCALE_CONTEXT = _private(SCALE_DPS)
+
+
 def _tail(ctx, y, phi, psi):
     """(t* to go, its error, S* to go, its error) beyond the state ``y`` (scaled).
 
@@ -208,7 +218,7 @@ class _Path:
     def __init__(self, start, accuracy):
         self.start, self.accuracy = start, accuracy
         if accuracy.backend == "float64":
-            self.ctx, self.wide = taylor.FLOAT_SERIES, _private(SCALE_DPS)
+            self.ctx, self.wide = taylor.FLOAT_SERIES, _SCALE_CONTEXT
             self.tol = max(accuracy.target * 10.0 ** -TOLERANCE_DIGITS, FLOAT_TOLERANCE)
             digits = -math.log10(self.tol)
         else:
@@ -246,7 +256,10 @@ class _Path:
 
     # --- the runs -----------------------------------------------------------------------
     def _expand(self, y, order):
-        return gen.arrest_taylor(self.ctx, order, *y, self.phi, self.psi)
+        """The generated recurrences: in float64, or on balls for an mpmath context."""
+        if self.ctx is taylor.FLOAT_SERIES:
+            return gen.arrest_taylor(self.ctx, order, *y, self.phi, self.psi)
+        return taylor.on_balls(gen.arrest_taylor, self.ctx, order, (*y, self.phi, self.psi))
 
     @staticmethod
     def _exact(ctx, y0, tangents=None):
@@ -270,6 +283,8 @@ class _Path:
 
     @staticmethod
     def _stop(ctx, tol, phi, psi):
+        """Stop once the tail's errors are below the tolerance (at the working precision:
+        g - g* is a difference of nearly equal numbers)."""
         def stop(s, y):
             _, t_error, _, S_error = _tail(ctx, y, phi, psi)
             return t_error <= tol * abs(y[T]) and S_error <= tol * abs(y[S])
@@ -344,6 +359,23 @@ class _Path:
         d["S0"] = (degree * tangents[x] - y0[UB] * d["ub0"] + y0[W] * d["w0"]) / y0[S]
         return d
 
+    def _end_tangents(self):
+        """The variational run's end with the tail added: T = t + ū* g(S*, w) (its
+        derivative δT = δt + δū* g + ū* (g_S δS + g_w δw + ∂g/∂p), g = -1/A, A = dū*/dt*
+        = S(2/φ - 1) - 2ψ/(φw)); σ = S + (3/8) dS/ds, whose change is of order U."""
+        run, names = self.sens
+        end = dict(zip(names, run.end))
+        S_, w_, ub = end["S"], end["w"], end["ub"]
+        phi, psi = float(self.phi), float(self.psi)
+        A = S_ * (2 / phi - 1) - 2 * psi / (phi * w_)
+        g = -1 / A
+        dA = {"S": 2 / phi - 1, "w": 2 * psi / (phi * w_ * w_),
+              "phi": -2 * S_ / phi**2 + 2 * psi / (phi**2 * w_), "psi": -2 / (phi * w_)}
+        for d in ("w0", "ub0", "phi", "psi"):
+            dg = (dA["S"] * end[f"S_{d}"] + dA["w"] * end[f"w_{d}"] + dA.get(d, 0.0)) * g * g
+            end[f"t_{d}"] += end.get(f"ub_{d}", 0.0) * g + ub * dg
+        return end
+
     def _propagated(self, gradient, scale=1):
         """Σ |∂(scale·x)/∂input| · error(input) over S_d*, h_e*, ū_d*, φ, ψ (mpf), for a
         scaled gradient of x; the scale k = |S_d*| is held fixed (by the scaling symmetry
@@ -380,7 +412,7 @@ class _Path:
         self.g_end = w.mpf(-1 / gen.arrest_dub_dt(self.ctx, run.end[S], run.end[W], self.phi,
                                                    self.psi))
         numerical = [w.mpf(run.truncation(i) + run.rounding(i)) for i in range(3)]
-        end = self.tangents_at(run.s_end)
+        end = self._end_tangents()
         adjoint = self._adjoint_bound(end)
         self.num = {"t": numerical[0] + w.mpf(t_error)
                     + w.mpf(adjoint["T"][0]) * numerical[1] + w.mpf(adjoint["T"][1]) * numerical[2],
@@ -397,7 +429,7 @@ class _Path:
                       series_evaluations=run.expansions,
                       rhs_evaluations=run.expansions * (run.order + 1),
                       sensitivity_steps=len(self.sens[0].steps), backend=self.accuracy.backend,
-                      _path=self)
+                      expansion="newton" if self.newton else "recurrences", _path=self)
 
     def sample(self, s):
         """(t*, S*, h*, ū*) at s, unscaled (numbers of ``wide``)."""
@@ -425,9 +457,11 @@ class _Path:
     def state_at(self, t):
         w, ctx = self.wide, self.ctx
         tau = w.mpf(t) - self.v["td"]
-        if tau < 0:
-            raise InputError(f"t* = {w.nstr(w.mpf(t), 8)} is before t_d* = "
-                             f"{w.nstr(self.v['td'], 8)}")
+        if tau < 0:  # t_d* rounded by the caller (to float64, say) is still t_d*
+            if -tau > START_ROUNDING * abs(self.v["td"]):
+                raise InputError(f"t* = {w.nstr(w.mpf(t), 8)} is before t_d* = "
+                                 f"{w.nstr(self.v['td'], 8)}")
+            tau = w.mpf(0)
         if tau < w.mpf(self.run.end[T]):
             s = self._s_of(ctx.mpf(tau))
             y, coefficients, step = self._main_at(s)

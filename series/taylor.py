@@ -16,7 +16,10 @@ u·(|y_{n+1}| + Σ (k+1)|a_k| h^k), u = ε/2 the unit roundoff (one rounding of 
 and of every term, each coefficient's recurrence error growing like its order).
 
 Nothing here reads or changes global precision: ``ctx`` is a private mpmath context
-(or :data:`FLOAT_SERIES`), and the step polynomials are numbers of it.
+(or :data:`FLOAT_SERIES`), and the step polynomials are numbers of it.  The generated
+recurrences run on any context; :func:`on_balls` runs them on python-flint balls (C
+arithmetic, several times faster than mpf in Python) under
+:func:`slump.eigen.arb.workprec` and returns the midpoints as numbers of ``ctx``.
 """
 
 import math
@@ -24,12 +27,22 @@ import operator
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
+from flint import arb
+from slump.eigen.arb import workprec
 from slump.eigen.errors import CheckFailed
 from slump.eigen.float64 import FLOAT64
 
+
+def _dot(a, b):
+    return sum(map(operator.mul, a, b))
+
+
 #: the float64 context plus the dot product the recurrences use.
-FLOAT_SERIES = SimpleNamespace(**vars(FLOAT64),
-                               fdot=lambda a, b: sum(map(operator.mul, a, b)))
+FLOAT_SERIES = SimpleNamespace(**vars(FLOAT64), fdot=_dot)
+#: a context of python-flint balls for the generated recurrences.
+BALLS = SimpleNamespace(mpf=arb, fdot=_dot, exp=lambda x: x.exp())
+#: bits beyond the context's precision of the ball arithmetic.
+BALL_GUARD_BITS = 32
 #: order per decimal digit of the tolerance: ln(10)/2 (Jorba & Zou), plus one.
 ORDER_PER_DIGIT = math.log(10) / 2
 #: steps after which an integration is abandoned (the arrest needs about 10 ln(D) + 30).
@@ -72,6 +85,26 @@ class Run:
         return sum(st.rounding[i] for st in self.steps)
 
 
+def to_arb(x):
+    """An mpf as a ball, exactly."""
+    sign, man, exp, _ = x._mpf_
+    return arb((-int(man) if sign else int(man), int(exp)))
+
+
+def to_mpf(ctx, a):
+    """The midpoint of a ball as a number of ``ctx``."""
+    man, exp = a.mid().man_exp()
+    return ctx.mpf((int(man), int(exp)))
+
+
+def on_balls(recurrences, ctx, order, values):
+    """``recurrences(ctx, order, *values)`` (a generated recurrence function) computed on
+    balls at ``ctx``'s precision plus BALL_GUARD_BITS; coefficient lists of mpf."""
+    with workprec(ctx.prec + BALL_GUARD_BITS):
+        out = recurrences(BALLS, order, *(to_arb(v) for v in values))
+    return tuple([to_mpf(ctx, a) for a in c] for c in out)
+
+
 def horner(coefficients, x):
     """Σ a_k x^k."""
     value = coefficients[-1]
@@ -80,13 +113,17 @@ def horner(coefficients, x):
     return value
 
 
-def _terms(coefficients, h):
-    """[a_k h^k]."""
-    out, power = [], 1
-    for a in coefficients:
-        out.append(a * power)
+def _weighted_size(coefficients, h):
+    """Σ (k+1)|a_k| h^k, to a few digits: the terms shrink about geometrically, so the sum
+    stops once a term is below 1/1000 of the total (the rest adds about as much again)."""
+    power, total = 1, 0
+    for k, a in enumerate(coefficients):
+        term = (k + 1) * abs(a) * power
+        total += term
+        if k >= 2 and 1000 * term < total:
+            return total * (1 + 2 / 1000)
         power *= h
-    return out
+    return total
 
 
 def derivative_at(coefficients, x):
@@ -157,10 +194,9 @@ def integrate(expand, y0, order, controlled, atol, stop, ctx, exact=None):
         new = [known[i] if i in known else horner(c, h) for i, c in enumerate(coefficients)]
         truncation, rounding = [], []
         for i in controlled:
-            terms = _terms(coefficients[i], h)
-            truncation.append(max(abs(terms[-2]), abs(terms[-1])))
-            size = sum((k + 1) * abs(a) for k, a in enumerate(terms))
-            rounding.append(ctx.eps / 2 * (abs(new[i]) + size))
+            c, K = coefficients[i], len(coefficients[i]) - 1
+            truncation.append(max(abs(c[K - 1]) * h ** (K - 1), abs(c[K]) * h ** K))
+            rounding.append(ctx.eps / 2 * (abs(new[i]) + _weighted_size(c, h)))
         run.steps.append(Step(s, h, y, tuple(truncation), tuple(rounding)))
         s, y = s + h, tuple(new)
     run.end, run.s_end = y, s

@@ -278,7 +278,7 @@ def test_integrator_switch_newton(sf):
     start = start_of(sf)
     runs = [integrate(start, Accuracy.of(dps=d), None)
             for d in (NEWTON_DPS - 1, NEWTON_DPS, NEWTON_DPS + 1)]
-    assert [r._path.newton for r in runs] == [False, True, True]
+    assert [r.expansion for r in runs] == ["recurrences", "newton", "newton"]
     float_run = integrate(start, Accuracy.of(rtol=1e-12), None)
     run16 = integrate(start, Accuracy.of(dps=16), None)
     assert float_run.backend == "float64" and run16.backend == "mpmath"

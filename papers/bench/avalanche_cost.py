@@ -7,29 +7,29 @@ Cases (column ``case``):
   same rtol (method ``baseline``), one after the other in the same process;
 * ``paths``: the float64 path (``Avalanche(rtol=1e-11)``) against the mpmath path
   at the same accuracy (``Avalanche(dps=15)``);
-* ``unit``: ``Avalanche(dps=15)`` and ``Avalanche(dps=50)`` (full run only: the
-  50-digit run takes about 2.5 min and its 56-digit reference about 5 min with the
-  current integrator) with their cost in units of one mpmath E evaluation at the same
-  precision (``cost_in_E``).
+* ``unit``: ``Avalanche(dps=15)``, ``Avalanche(dps=50)`` and (full run only)
+  ``Avalanche(dps=100)``, with their cost in units of one mpmath E evaluation at the
+  same precision (``cost_in_E``); their ratios are the cost of digits;
+* ``critical`` (full run only): the same at S_c + 1e-6 (:func:`papers.bench.honesty.
+  near_critical`), 15 and 60 digits.
 
 Every run starts from a fresh object (no cached stage).  ``error`` is the largest
 relative error of t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a* (``worst`` names it) against an
 Avalanche at ``reference_dps`` digits; ``estimate`` is the run's own largest error
-estimate (None for the baseline).  Runtime: about 8 s (full: about 8 min more).
+estimate (None for the baseline).  Runtime: about 15 s (full: about 1 min more).
 """
 
 import mpmath
 from slump.series.avalanche import Avalanche, solve
 
-from . import baseline
+from . import baseline, honesty
 from .common import measure, reference_avalanche, rel_error, seconds_per_E, write_csv
 
 SF = "3.0"
 RTOL = 1e-12
 QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
-#: digits of the reference of the 50-digit run (its achieved errors are about 1e-56;
-#: the extrapolation integrator makes every further digit expensive).
-UNIT50_REF = 56
+#: extra digits of the reference of the ``unit`` and ``critical`` runs.
+REFERENCE_EXTRA = 20
 
 COLUMNS = ("case", "method", "path", "dps", "rtol", "reference_dps", "error", "worst",
            "estimate", "seconds", "evaluations", "derivative_evaluations", "float_samples",
@@ -71,6 +71,12 @@ def _ours(case, method, ref, ref_dps, make, rtol=None):
     return _row(case, method, run, ref, ref_dps, av.path, av.dps, rtol or av.rtol, estimate)
 
 
+def _digits(case, sf, dps):
+    ref_dps = dps + REFERENCE_EXTRA
+    ref = _values(reference_avalanche(sf, ref_dps))
+    return _ours(case, f"dps{dps}", ref, ref_dps, lambda: Avalanche(sf, dps=dps))
+
+
 def rows(quick=False):
     out, ref30 = [], _reference(30)
     out.append(_ours("baseline", "ours", ref30, 30, lambda: solve(SF, RTOL), RTOL))
@@ -79,9 +85,11 @@ def rows(quick=False):
     out.append(_ours("paths", "float64", ref30, 30, lambda: Avalanche(SF, rtol=1e-11)))
     out.append(_ours("paths", "mpmath", ref30, 30, lambda: Avalanche(SF, dps=15)))
     out.append(_ours("unit", "dps15", ref30, 30, lambda: Avalanche(SF, dps=15)))
+    out.append(_digits("unit", SF, 50))
     if not quick:
-        out.append(_ours("unit", "dps50", _reference(UNIT50_REF), UNIT50_REF,
-                         lambda: Avalanche(SF, dps=50)))
+        out.append(_digits("unit", SF, 100))
+        sf = honesty.near_critical()
+        out += [_digits("critical", sf, 15), _digits("critical", sf, 60)]
     return out
 
 

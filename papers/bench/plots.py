@@ -4,7 +4,8 @@ without touching pyplot's global backend): plotting only reads the data.
 * ``precision.png``: achieved error against seconds, and seconds against digits
   with the D² slope for comparison (``precision.csv``);
 * ``modes.png``: error of the N-term series against N (``modes.csv``);
-* ``integrator.png``: t_a*, S_a* error against the integrator tolerance (``integrator.csv``);
+* ``integrator.png``: t_a*, S_a* error (and estimates) against the accuracy asked for,
+  per integrator (``integrator.csv``);
 * ``comparisons.png``: seconds of each method, side by side (``roots.csv``,
   ``avalanche.csv``).
 """
@@ -79,15 +80,17 @@ def integrator(out_dir):
     fig = Figure(figsize=(6.5, 4.2))
     ax = fig.subplots()
     for method, rs in _groups(rows, "method").items():
-        tol = [_num(r["tol"]) for r in rs]
+        tol = [_log10(r["tol"]) for r in rs]
         for column, style in (("ta_error", "o-"), ("Sa_error", "s--")):
-            ax.loglog(tol, [_err(r[column]) for r in rs], style, label=f"{method} {column}")
+            ax.plot(tol, [_log10(r[column]) for r in rs], style, label=f"{method} {column}")
         if rs[0]["ta_estimate"]:
-            ax.loglog(tol, [_err(r["ta_estimate"]) for r in rs], ":", label=f"{method} estimate")
-    ax.loglog(tol, tol, "k-", lw=0.5, label="error = tol")
-    ax.set(xlabel="integrator tolerance", ylabel="relative error", title="t_a*, S_a* (S_f* = 3)")
+            ax.plot(tol, [_log10(r["ta_estimate"]) for r in rs], ":", label=f"{method} estimate")
+    lo = min(_log10(r["tol"]) for r in rows)
+    ax.plot([lo, -4], [lo, -4], "k-", lw=0.5, label="error = tol")
+    ax.set(xlabel="log10 accuracy asked for", ylabel="log10 relative error",
+           title="t_a*, S_a* from exact inputs (S_f* = 3)")
     ax.invert_xaxis()
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6)
     return _save(fig, out_dir / "integrator.png")
 
 

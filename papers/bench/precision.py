@@ -10,13 +10,17 @@ seconds of :data:`REPEAT` runs, mpmath calls of E and dE/dλ (counted by patchin
 evaluations), and the seconds expressed in units of one E evaluation at D digits.
 
 The growth exponent of cost with digits is the least-squares slope of log(seconds)
-against log(D) over 100 ≤ D ≤ 1000 (:func:`exponents`).
+against log(D) over 100 ≤ D ≤ 1000 (:func:`exponents`); for t_a* (the whole avalanche)
+over 30 ≤ D ≤ 300 (:data:`ARREST_FIT`).
 
-Digits: λ, C, S_c at 15, 20, 30, 50, 100, 200, 300, 500, 1000; t_d* up to 300 (its cost
-grows faster, see the report); t_a*, S_a* at 15, 20, 30 (the extrapolation
-integrator at 40 digits takes about 45 s, and its 55-digit reference minutes).
-``quick``: 15, 30, 60 (t_d*: 15, 30; t_a*, S_a*: 15).  Runtime: about 3 min (quick:
-about 8 s) on one core.
+Digits: λ, C, S_c at 15, 20, 30, 50, 100, 200, 300, 500, 1000; t_d* up to 300; t_a*,
+S_a* (one Avalanche computing every stage, Taylor integration to arrest) at 15, 20, 30,
+50, 100, 200, 300, 500, 1000, their references at D + :data:`ARREST_EXTRA` digits (the
+achieved errors are about 10^-(D+3): twenty more digits resolve them, and a reference at
+D + D/4 would cost more than the whole study at 1000 digits).  ``quick``: 15, 30, 60
+(t_d*, t_a*, S_a*: 15, 30).  Runtime: dominated by the 1000- and 1020-digit avalanches
+(the onset stage t_d* takes most of it at 1000 digits; about 25 min in all on one core;
+quick: about 10 s).
 """
 
 import mpmath
@@ -37,18 +41,25 @@ SF = "3.0"
 N_ROOTS = 8
 REPEAT = 2
 DIGITS = {"lambda": (15, 20, 30, 50, 100, 200, 300, 500, 1000),
-          "td": (15, 20, 30, 50, 100, 200, 300), "ta": (15, 20, 30)}
-QUICK = {"lambda": (15, 30, 60), "td": (15, 30), "ta": (15,)}
+          "td": (15, 20, 30, 50, 100, 200, 300),
+          "ta": (15, 20, 30, 50, 100, 200, 300, 500, 1000)}
+QUICK = {"lambda": (15, 30, 60), "td": (15, 30), "ta": (15, 30)}
 #: range of digits of the fitted growth exponent.
 FIT_RANGE = (100, 1000)
+#: range of digits of the fitted growth exponent of the t_a* cost (one avalanche).
+ARREST_FIT = (30, 300)
+#: extra digits of the reference avalanche of t_a*, S_a*.
+ARREST_EXTRA = 20
 
 COLUMNS = ("quantity", "dps", "reference_dps", "error", "estimate", "seconds",
            "evaluations", "derivative_evaluations", "float_samples", "seconds_per_E",
            "cost_in_E")
 
 
-def reference_dps(dps):
+def reference_dps(dps, compute=None):
     """Digits of the independent reference run for a run at ``dps`` digits."""
+    if compute is _arrest:
+        return dps + ARREST_EXTRA
     return dps + max(15, dps // 4)
 
 
@@ -120,17 +131,16 @@ def rows(quick=False):
     for quantity, (compute, values, pairs, counter) in STUDIES.items():
         for dps in _digits(quantity, quick):
             key = (compute, dps)
+            ref_dps = reference_dps(dps, compute)
             if key not in cache:
                 repeat = REPEAT if compute in (_roots, _modes, _critical) else 1
-                cache[key] = (_timed(compute, dps, repeat),
-                              _reference(compute, reference_dps(dps)))
+                cache[key] = (_timed(compute, dps, repeat), _reference(compute, ref_dps))
             run, ref = cache[key]
             if dps not in unit:
                 unit[dps] = seconds_per_E(dps)
             evaluations = counter(run.value) if counter else run.evaluations
-            out.append({"quantity": quantity, "dps": dps, "reference_dps": reference_dps(dps),
-                        "error": max_rel_error(values(run.value), values(ref),
-                                               reference_dps(dps) + 10),
+            out.append({"quantity": quantity, "dps": dps, "reference_dps": ref_dps,
+                        "error": max_rel_error(values(run.value), values(ref), ref_dps + 10),
                         "estimate": _relative_estimate(pairs(run.value)),
                         "seconds": run.seconds, "evaluations": evaluations,
                         "derivative_evaluations": run.derivative_evaluations,

@@ -22,14 +22,15 @@ care): :func:`eigen.continuation.track` at 15 digits against cxroots at every po
 Errors: the largest relative distance of the 8 reference roots (find_roots at 40
 digits) to the method's nearest root; ``found`` counts roots within 1e-6 of a
 reference root.  Cost: seconds; ``evaluations`` = mpmath E calls (and, for the
-float64 methods, ``float_samples`` = float64 E and dE/dλ values).
-Runtime: about 30 s (quick: 2 sweep points, about 6 s).
+float64 methods, ``float_samples`` = float64 E and dE/dλ values).  cxroots is an
+optional package (the ``bench`` extra): without it its rows are skipped
+(:func:`cxroots_missing`).  Runtime: about 30 s (quick: 2 sweep points, about 6 s).
 """
 
+import importlib
 import warnings
 
 import mpmath
-from cxroots import Circle
 from slump.eigen import find_roots
 from slump.eigen.continuation import track
 from slump.eigen.float64 import FLOAT64
@@ -56,8 +57,23 @@ def _radius(h):
     return float(kappa_to_lambda((j[N - 2] + j[N - 1]) / 2, float(h)))
 
 
+#: what to install for the comparisons with cxroots.
+CXROOTS_EXTRA = "pip install slump[bench]"
+
+
+def cxroots_missing():
+    """None when cxroots imports, otherwise the reason (and the extra that installs it)."""
+    try:
+        importlib.import_module("cxroots")
+    except ImportError:
+        return f"skipped: cxroots is not installed ({CXROOTS_EXTRA})"
+    return None
+
+
 def cxroots_roots(sf):
     """All roots of E in |λ| < R by cxroots (float64), sorted like eigen.roots."""
+    from cxroots import Circle
+
     with mpmath.workdps(30):
         h = float(gen.he(mpmath.mp, mpmath.mpf(sf)))
     with warnings.catch_warnings():
@@ -92,6 +108,8 @@ def single_rows():
             ("findroot-15", 15): lambda: cold_roots(SF, N, 15),
             ("ours-30", 30): lambda: find_roots(SF, N, dps=30).values(),
             ("findroot-30", 30): lambda: cold_roots(SF, N, 30)}
+    if cxroots_missing():
+        del runs[("cxroots", 15)]
     out = []
     for (method, dps), run in runs.items():
         m = measure(run)
@@ -112,6 +130,8 @@ def sweep_rows(points):
     errs = [match(p.values(), r) for p, r in zip(cont.value.points, refs, strict=True)]
     out = [_row("sweep", "continuation-15", 15, points, cont, max(e for e, _ in errs),
                 min(f for _, f in errs))]
+    if cxroots_missing():
+        return out
     cx = measure(lambda: [cxroots_roots(sf) for sf in grid])
     errs = [match(f, r) for f, r in zip(cx.value, refs, strict=True)]
     out.append(_row("sweep", "cxroots", 15, points, cx, max(e for e, _ in errs),

@@ -5,17 +5,31 @@ from pathlib import Path
 
 import mpmath
 
-from . import avalanche_cost, integrator, modes, plots, precision, roots_compare, startup, targets
+from . import (
+    avalanche_cost,
+    honesty,
+    integrator,
+    modes,
+    plots,
+    precision,
+    roots_compare,
+    startup,
+    targets,
+)
 
 #: study name -> module with ``write(out_dir, quick) -> rows``, in running order.
 STUDIES = {"startup": startup, "precision": precision, "modes": modes,
-           "integrator": integrator, "roots": roots_compare, "avalanche": avalanche_cost}
+           "integrator": integrator, "roots": roots_compare, "avalanche": avalanche_cost,
+           "honesty": honesty}
 
 
 def run(out, quick=False, log=print):
     """Run the suite into directory ``out``; return the list of :class:`Target`."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    missing = roots_compare.cxroots_missing()
+    if missing:
+        log(f"cxroots comparisons {missing}")
     results = {}
     for name, module in STUDIES.items():
         t0 = time.perf_counter()

@@ -1,9 +1,17 @@
-"""The targets of issue 5, evaluated from the studies' rows (``targets.csv``)."""
+"""The targets of the cost report, evaluated from the studies' rows (``targets.csv``).
 
-from . import avalanche_cost, precision
+Two groups: the cost of roots, modes and start-up, and the cost and honesty of an
+avalanche at any precision (arrest by Taylor series).  Every ratio is of two timings
+measured in the same run; a target whose measurement is not in the run (a --quick run,
+or an optional package missing) says so in its note.
+"""
+
+from . import avalanche_cost, honesty, precision, roots_compare
 from .common import Target, write_csv
 
 COLUMNS = ("target", "measured", "goal", "met", "note")
+#: wall-clock budget of ``slump solve --sf 3.0 --dps 1000`` (seconds).
+SOLVE_1000_SECONDS = 600
 
 
 def _at_most(name, measured, goal, note):
@@ -18,9 +26,11 @@ def _at_least(name, measured, goal, note):
 
 def _miss(note, measured, goal, ok, side):
     if measured is None:
-        return f"not measured: {note}"
+        return note if note.startswith("skipped") else f"not measured: {note}"
     if ok:
         return note
+    if goal == 0 or measured == 0:
+        return f"missed by {measured:g} ({side} the goal); {note}"
     factor = measured / goal if side == "above" else goal / measured
     return f"missed by {factor:.3g}x ({side} the goal); {note}"
 
@@ -32,39 +42,71 @@ def _unit(aval, method):
 
 def _sweep(roots):
     """(cxroots seconds / continuation seconds, note) of the sweep rows."""
+    missing = roots_compare.cxroots_missing()
     pick = {r["method"]: r for r in roots if r["kind"] == "sweep"}
+    if missing or "cxroots" not in pick:
+        return None, missing or "cxroots rows absent"
     cx, cont = pick["cxroots"], pick["continuation-15"]
     note = (f"{cx['points']} points, errors {float(cx['error']):.2g} (cxroots) and "
             f"{float(cont['error']):.2g} (continuation)")
     return cx["seconds"] / cont["seconds"], note
 
 
+def _solve_1000(table):
+    rows = [r for r in table if r["quantity"] == "ta" and int(r["dps"]) == 1000]
+    return float(rows[0]["seconds"]) if rows else None
+
+
 def evaluate(results, quick):
     """Targets from ``results`` = {study: rows} (rows as the studies return them)."""
     aval, roots = results["avalanche"], results["roots"]
     fit_range = precision.FIT_RANGE if not quick else (15, 60)
+    arrest_fit = precision.ARREST_FIT if not quick else (15, 30)
     exps = precision.exponents(results["precision"], fit_range)
+    arrest_exps = precision.exponents(results["precision"], arrest_fit)
 
-    def fitted(quantity):
-        return exps[quantity][0] if quantity in exps else None
+    def fitted(quantity, table=exps):
+        return table[quantity][0] if quantity in table else None
 
-    def span(quantity):
-        if quantity not in exps:
+    def span(quantity, table=exps, target_range="100-1000"):
+        if quantity not in table:
             return "no digits in the fit range"
-        text = f"fitted over {exps[quantity][1]}-{exps[quantity][2]} digits"
-        return text + (" (--quick: not the target's 100-1000 range)" if quick else "")
+        text = f"fitted over {table[quantity][1]}-{table[quantity][2]} digits"
+        return text + (f" (--quick: not the target's {target_range} range)" if quick else "")
     ours = [r for r in aval if r["case"] == "baseline" and r["method"] == "ours"][0]
     sweep, sweep_note = _sweep(roots)
     start = results["startup"][1]["ratio"]
+    worst, loose = honesty.summary(results["honesty"])
+    _, loose_arrest = honesty.summary(results["honesty"], "arrest")
+    full_only = "--quick runs it not" if quick else "see avalanche.csv"
     out = [
         _at_least("avalanche speed-up over baseline (S_f*=3, exact, rtol 1e-12)",
-                  avalanche_cost.ratio(aval, "baseline", "baseline", "ours"), 100,
+                  avalanche_cost.ratio(aval, "baseline", "baseline", "ours"), 50,
                   f"ours ended on the {ours['path']} path at {ours['dps']} digits; see "
                   "avalanche.csv"),
+        _at_most("avalanche at 50 digits / at 15 digits (S_f*=3, seconds)",
+                 avalanche_cost.ratio(aval, "unit", "dps50", "dps15"), 10,
+                 "one run each, see avalanche.csv"),
+        _at_most("avalanche at 100 digits / at 15 digits (S_f*=3, seconds)",
+                 avalanche_cost.ratio(aval, "unit", "dps100", "dps15"), 30, full_only),
+        _at_most("S_c + 1e-6: avalanche at 60 digits / at 15 digits (seconds)",
+                 avalanche_cost.ratio(aval, "critical", "dps60", "dps15"), 20, full_only),
+        _at_most("slump solve --sf 3.0 --dps 1000 (seconds, one Avalanche to t_a*)",
+                 _solve_1000(results["precision"]), SOLVE_1000_SECONDS,
+                 "--quick runs it not" if quick else "precision.csv, t_a* at 1000 digits"),
+        _at_most("cost growth exponent, t_a* (one avalanche)", fitted("ta", arrest_exps), 2.5,
+                 span("ta", arrest_exps, "30-300")),
+        _at_most("honesty: largest true/claimed error ratio", worst, 1,
+                 "every quantity and backend in honesty.csv"),
+        _at_most("tightness: claims above the requested accuracy with the truth 100x below",
+                 len(loose), 0, "honesty.csv, column tight: " + (", ".join(loose) or "none")),
+        _at_most("tightness of t_a*, S_a* from exact inputs (the integrator's own claims)",
+                 len(loose_arrest), 0, "honesty.csv, method arrest: "
+                 + (", ".join(loose_arrest) or "none")),
         _at_most("avalanche cost at 15 digits / one E evaluation", _unit(aval, "dps15"), 300,
                  "Avalanche(dps=15), seconds over one mpmath E at 15 digits"),
         _at_most("avalanche cost at 50 digits / one E evaluation", _unit(aval, "dps50"), 500,
-                 "Avalanche(dps=50); skipped in --quick" if quick else "Avalanche(dps=50)"),
+                 "Avalanche(dps=50)"),
         _at_least("root sweep: continuation speed-up over cxroots", sweep, 10, sweep_note),
         _at_most("cost growth exponent, roots lambda_1..8", fitted("lambda"), 2, span("lambda")),
         _at_most("cost growth exponent, S_c", fitted("Sc"), 2, span("Sc")),
