@@ -10,8 +10,9 @@ with the coefficients from an ``expand(y, K)`` function (the recurrences generat
 last two terms of every controlled component are at most its absolute tolerance
 (Jorba & Zou 2005, *Experiment. Math.* 14: the step "from the decay of the
 coefficients").  With K ≈ 1.15·D for a tolerance of 10^-D the terms then shrink
-by about e^{-2} per order, so the omitted remainder is below the larger of the last
-two terms; that term is the step's truncation estimate.  Its rounding estimate is
+by about e^{-2} per order (e^{-1.3} with the longer series of Newton's iteration), so
+the omitted remainder is below the larger of the last two terms; that term is the
+step's truncation estimate.  Its rounding estimate is
 u·(|y_{n+1}| + Σ (k+1)|a_k| h^k), u = ε/2 the unit roundoff (one rounding of the sum,
 and of every term, each coefficient's recurrence error growing like its order).
 

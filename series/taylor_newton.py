@@ -32,7 +32,25 @@ from slump.symbolic import generated as gen
 GUARD_BITS = 64
 
 
-class _Scalar:
+class _Ring:
+    """Subtraction and the reflected operators from +, unary - and * (both kinds below)."""
+
+    __slots__ = ()
+
+    def __radd__(self, o):
+        return self + o
+
+    def __sub__(self, o):
+        return self + (-o)
+
+    def __rsub__(self, o):
+        return (-self) + o
+
+    def __rmul__(self, o):
+        return self * o
+
+
+class _Scalar(_Ring):
     """A fixed-point number v·2^-P (series-independent factors of the closed forms)."""
 
     __slots__ = ("v", "P")
@@ -48,16 +66,8 @@ class _Scalar:
             return o + self
         return _Scalar(self.v + self._other(o), self.P)
 
-    __radd__ = __add__
-
     def __neg__(self):
         return _Scalar(-self.v, self.P)
-
-    def __sub__(self, o):
-        return self + (-o)
-
-    def __rsub__(self, o):
-        return (-self) + o
 
     def __mul__(self, o):
         if isinstance(o, _Series):
@@ -65,8 +75,6 @@ class _Scalar:
         if isinstance(o, _Scalar):
             return _Scalar((self.v * o.v) >> self.P, self.P)
         return _Scalar(self.v * o, self.P)
-
-    __rmul__ = __mul__
 
     def __truediv__(self, o):
         if isinstance(o, _Scalar):
@@ -80,7 +88,7 @@ class _Scalar:
         return out
 
 
-class _Series:
+class _Series(_Ring):
     """A power series truncated to n coefficients, coefficient k = p_k·2^-P."""
 
     __slots__ = ("p", "n", "P")
@@ -98,16 +106,8 @@ class _Series:
             return self._new(self.p + o.p, min(self.n, o.n))
         return self._new(self.p + (o.v if isinstance(o, _Scalar) else o << self.P), self.n)
 
-    __radd__ = __add__
-
     def __neg__(self):
         return _Series(-self.p, self.n, self.P)
-
-    def __sub__(self, o):
-        return self + (-o)
-
-    def __rsub__(self, o):
-        return (-self) + o
 
     def __mul__(self, o):
         if isinstance(o, _Series):
@@ -116,8 +116,6 @@ class _Series:
         if isinstance(o, _Scalar):
             return _Series((self.p * o.v) // fmpz(1 << self.P), self.n, self.P)
         return _Series(self.p * o, self.n, self.P)
-
-    __rmul__ = __mul__
 
     def __truediv__(self, o):
         return _Series(self.p // o, self.n, self.P)

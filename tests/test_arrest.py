@@ -213,3 +213,18 @@ def test_counters():
     assert arrest.series_evaluations == arrest.steps > 10
     assert arrest.rhs_evaluations == arrest.steps * (arrest.order + 1)
     assert arrest.sensitivity_steps > 5 and "steps=" in repr(arrest)
+
+
+@pytest.mark.parametrize("phi", ["1.27", "1.6", "1.99"])
+def test_shape_factor_range(phi):
+    """Synthetic starts across 5/4 < φ < 2 (slow approach to w* near 5/4, fast near 2):
+    at rtol 1e-12 (float64) and 20 digits the true errors against a 50-digit run of the
+    same start are within the claimed ones, and the claims below the accuracy asked for."""
+    st = DetrainmentStart(*(Estimate(REF.mpf(v), 0) for v in
+                            ("1.2", "-1.1", "1.25", "0.15", phi, "3.6")))
+    ref = integrate(st, Accuracy.of(dps=50), None)
+    for acc, ctx in ((Accuracy.of(rtol=1e-12), FLOAT64), (Accuracy.of(dps=20), None)):
+        arrest = integrate(st, acc, ctx)
+        for q in ("ta", "Sa"):
+            got, want = getattr(arrest, q), getattr(ref, q).value
+            assert abs(got.value - want) <= got.error <= REF.mpf(acc.target) * abs(want), q

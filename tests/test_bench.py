@@ -1,18 +1,20 @@
 """``slump bench --quick``: the files, their documented columns, and the bench helpers.
 
-One quick run of the suite (about 40 s) is shared by the module; no timing is
+One quick run of the suite (about 45 s) is shared by the module; no timing is
 asserted, only that every documented file exists with exactly its documented
-columns, that errors and costs are numbers, and that targets.csv is well formed.
-The helpers are tested on manufactured data.
+columns, that errors and costs are numbers, that the claimed errors in the honesty and
+integrator studies cover the measured ones, and that targets.csv is well formed.  The
+helpers are tested on manufactured data; the run without cxroots by hiding it.
 """
 
 import csv
 import importlib
+import sys
 
 import mpmath
 import pytest
 import slump.papers.bench as bench
-from slump.papers.bench import common, startup
+from slump.papers.bench import common, roots_compare, startup, suite, targets
 from slump.series.cli import main
 from slump.symbolic import generated as gen
 
@@ -66,13 +68,63 @@ def test_precision_errors_measured(out):
 def test_targets_well_formed(out):
     rows = _read(out / "targets.csv")
     names = " ".join(r["target"] for r in rows)
-    for word in ("baseline", "15 digits", "50 digits", "cxroots", "S_c", "start-up",
-                 "float64"):
+    for word in ("baseline", "15 digits", "50 digits", "100 digits", "cxroots", "S_c",
+                 "start-up", "float64", "--dps 1000", "t_a*", "honesty", "tightness"):
         assert word in names, word
     for r in rows:
         assert r["met"] in ("True", "False")
         if r["met"] == "False":
             assert r["note"].startswith(("missed by", "not measured")), r
+
+
+def test_honesty_table(out):
+    """Every claimed error covers the true one (ratio ≤ 1, against a run 20 digits higher),
+    and the integrator's own claims from exact inputs are tight (≤ the accuracy asked for)."""
+    rows = _read(out / "honesty.csv")
+    assert {r["backend"] for r in rows} == {"float64", "mpmath"}
+    for r in rows:
+        assert mpmath.mpf(r["ratio"]) <= 1 and r["honest"] == "True", r
+        if r["method"] == "arrest":
+            assert mpmath.mpf(r["claimed"]) <= mpmath.mpf(r["target"]), r
+
+
+def test_integrator_study(out):
+    """The Taylor rows: error ≤ own estimate ≤ the accuracy asked for; the DOP853 rows have
+    no estimate; Taylor orders grow with the digits."""
+    rows = _read(out / "integrator.csv")
+    assert {r["method"] for r in rows} >= {"dop853", "taylor-float64", "taylor-recurrences"}
+    for r in rows:
+        if r["method"] == "dop853":
+            assert r["ta_estimate"] == "" and r["order"] == ""
+            continue
+        for q in ("ta", "Sa"):
+            error, estimate = mpmath.mpf(r[f"{q}_error"]), mpmath.mpf(r[f"{q}_estimate"])
+            assert error <= estimate <= mpmath.mpf(r["tol"]), r
+    orders = [int(r["order"]) for r in rows if r["method"] == "taylor-recurrences"]
+    assert orders == sorted(orders) and len(set(orders)) == len(orders)
+
+
+def test_without_cxroots(monkeypatch, tmp_path):
+    """With cxroots hidden (as after a plain ``pip install .``): its root rows are skipped,
+    the sweep target is "not measured" naming the extra, and the suite says so on its log."""
+    monkeypatch.setitem(sys.modules, "cxroots", None)
+    message = roots_compare.cxroots_missing()
+    assert message and "pip install slump[bench]" in message
+    sweep = [{"kind": "sweep", "method": "continuation-15", "points": 2, "error": 1e-26,
+              "seconds": 1.0}]
+    measured, note = targets._sweep(sweep)
+    target = targets._at_least("root sweep: continuation speed-up over cxroots", measured,
+                               10, note)
+    assert not target.met and target.note.startswith("not measured")
+    assert "pip install slump[bench]" in target.note
+    assert all(r["method"] != "cxroots" for r in roots_compare.sweep_rows(2))
+    logged = []
+    monkeypatch.setattr(suite, "STUDIES", {})
+    monkeypatch.setattr(suite.plots, "write_all", lambda out: [])
+    monkeypatch.setattr(suite.targets, "evaluate", lambda results, quick: [])
+    monkeypatch.setattr(suite.targets, "write", lambda out, found: None)
+    suite.run(tmp_path, quick=True, log=logged.append)
+    assert message in logged
 
 
 def test_side_by_side_found_the_same_roots(out):

@@ -13,7 +13,7 @@ higher.
 
 Cases: S_f* = 3 at rtol 1e-12 and 1e-10 (float64 backend), dps 15, 30 and 60, and 1e-6
 above S_c (where the amplitudes are ~1e-685) at dps 20 and 40; quick: S_f* = 3 at rtol
-1e-12, dps 15 and 30.  Runtime: about 1 min (quick: about 5 s).
+1e-12 and dps 15.  Runtime: about 1 min (quick: about 3 s).
 """
 
 import mpmath
@@ -30,7 +30,7 @@ REFERENCE_EXTRA = 20
 CASES = (("3.0", "3.0", 1e-12, None), ("3.0", "3.0", 1e-10, None), ("3.0", "3.0", None, 15),
          ("3.0", "3.0", None, 30), ("3.0", "3.0", None, 60),
          ("Sc+1e-6", None, None, 20), ("Sc+1e-6", None, None, 40))
-QUICK = CASES[:1] + CASES[2:4]
+QUICK = (CASES[0], CASES[2])
 #: offset of the near-critical case above S_c.
 NEAR_CRITICAL = "1e-6"
 

@@ -66,7 +66,7 @@ def cxroots_missing():
     try:
         importlib.import_module("cxroots")
     except ImportError:
-        return f"skipped: cxroots is not installed ({CXROOTS_EXTRA})"
+        return f"cxroots is not installed, comparison skipped ({CXROOTS_EXTRA})"
     return None
 
 

@@ -29,7 +29,7 @@ def run(out, quick=False, log=print):
     out.mkdir(parents=True, exist_ok=True)
     missing = roots_compare.cxroots_missing()
     if missing:
-        log(f"cxroots comparisons {missing}")
+        log(missing)
     results = {}
     for name, module in STUDIES.items():
         t0 = time.perf_counter()

@@ -26,7 +26,7 @@ def _at_least(name, measured, goal, note):
 
 def _miss(note, measured, goal, ok, side):
     if measured is None:
-        return note if note.startswith("skipped") else f"not measured: {note}"
+        return f"not measured: {note}"
     if ok:
         return note
     if goal == 0 or measured == 0:
