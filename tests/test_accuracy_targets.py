@@ -54,11 +54,6 @@ def test_solve_meets_rtol(reference, rtol):
     _check_grid(SF, reference, rtol)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "at rtol = 1e-12 the float64 path's own estimate for S_a* (3.4e-12) exceeds 1e-12 "
-    "although the achieved error is about 2e-14, so solve() escalates to the mpmath path "
-    "(18 digits, about 8x the time); the arrest estimates add 10x the summed input "
-    "errors (q_d* estimate 3.6e-13, achieved 5e-14)"))
 def test_float64_path_at_its_limit(reference):
     """rtol = FLOAT64_RTOL (1e-12) is documented as a float64 target."""
     av = solve(SF, FLOAT64_RTOL)
