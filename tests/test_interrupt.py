@@ -203,7 +203,7 @@ def _no_leftovers(parent, name):
 
 def test_reference_ctrl_c_writes_nothing(tmp_path):
     out = tmp_path / "ref"
-    proc = start(["reference", "--sf", "2.2", "--grid", "64", "--levels", "4", "--quiet",
+    proc = start(["reference", "--sf", "2.2", "--grid", "256", "--levels", "6", "--quiet",
                   "--out", str(out)], tmp_path)
     wait_for(lambda: (tmp_path / ".ref.lock").exists(), what="the run to start")
     time.sleep(1.0)
@@ -249,7 +249,7 @@ def test_reference_full_disk_leaves_the_directory_as_it_was(tmp_path):
 
 def test_reference_second_writer_is_refused(tmp_path):
     out = tmp_path / "ref"
-    args = ["reference", "--sf", "2.2", "--grid", "64", "--levels", "4", "--quiet", "--out",
+    args = ["reference", "--sf", "2.2", "--grid", "256", "--levels", "6", "--quiet", "--out",
             str(out)]
     first = start(args, tmp_path)
     try:
@@ -268,7 +268,9 @@ def test_direct_commands_stop_on_ctrl_c(command, tmp_path):
     series = tmp_path / "s.csv"
     series.write_text("t,S\n0,2.2\n0.5,1.9\n", encoding="utf-8")
     args = {"verify": ["verify"], "compare": ["compare", str(series)]}[command]
-    proc = start([*args, "--sf", "2.2", "--grid", "64", "--levels", "4", "--quiet"], tmp_path)
+    # grid 256 over 6 levels runs for over a minute on any machine, so the signal
+    # at 3 s always lands inside the work.
+    proc = start([*args, "--sf", "2.2", "--grid", "256", "--levels", "6", "--quiet"], tmp_path)
     time.sleep(3.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=EXIT_WITHIN)
