@@ -40,6 +40,8 @@ RTOL_DIGITS = 3
 RTOL_MAX = 1e-2
 FLOAT64_RTOL = 1e-12
 BACKENDS = ("float64", "mpmath")
+#: a private 53-bit context for the targets (10^-dps to 15 digits, at any exponent).
+_EXACT = mpmath.MPContext()
 
 
 @dataclass(frozen=True)
@@ -88,8 +90,11 @@ class Accuracy:
 
     @property
     def target(self):
-        """The relative accuracy promised: rtol, or 10^-dps."""
-        return self.rtol if self.rtol is not None else 10.0 ** (-self.dps)
+        """The relative accuracy promised: rtol, or 10^-dps (an mpf, so that it stays
+        nonzero beyond the float range, dps > 307)."""
+        if self.rtol is not None:
+            return _EXACT.mpf(self.rtol)
+        return _EXACT.mpf(10) ** -self.dps
 
     def context(self, dps=None):
         """A new private context at ``dps`` (default :attr:`working_dps`) digits; the

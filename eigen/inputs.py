@@ -107,6 +107,15 @@ def _decimal_length(n):
     return guess if n >= 10 ** (guess - 1) else guess - 1
 
 
+def _digits_to_int(digits):
+    """The int of a string of ASCII digits of any length (split in halves below
+    Python's int-from-str limit, which is 4300 digits by default)."""
+    if len(digits) <= 4000:
+        return int(digits)
+    half = len(digits) // 2
+    return _digits_to_int(digits[:half]) * 10 ** (len(digits) - half) + _digits_to_int(digits[half:])
+
+
 def parse_decimal(text, name="value"):
     """An :class:`ExactReal` from a decimal string, or InputError naming ``name``."""
     if not isinstance(text, str):
@@ -125,7 +134,7 @@ def parse_decimal(text, name="value"):
         raise InputError(f"{name} has the decimal exponent {exponent}; at most "
                          f"{MAX_EXPONENT} in magnitude is accepted")
     digits = (whole + frac).lstrip("0")
-    coefficient = int(digits) if digits else 0
+    coefficient = _digits_to_int(digits) if digits else 0
     numerator = -coefficient if sign == "-" else coefficient
     return ExactReal(numerator, 1, exponent - len(frac), max(len(digits), 1), text)
 

@@ -219,14 +219,11 @@ class _Path:
         self.start, self.accuracy = start, accuracy
         if accuracy.backend == "float64":
             self.ctx, self.wide = taylor.FLOAT_SERIES, _SCALE_CONTEXT
-            self.tol = max(accuracy.target * 10.0 ** -TOLERANCE_DIGITS, FLOAT_TOLERANCE)
+            self.tol = max(float(accuracy.target) * 10.0 ** -TOLERANCE_DIGITS, FLOAT_TOLERANCE)
             digits = -math.log10(self.tol)
         else:
             self.ctx = self.wide = accuracy.context()
-            # (Accuracy.target is a float: 0.0 beyond 308 digits)
-            target = (self.ctx.mpf(accuracy.rtol) if accuracy.rtol is not None
-                      else self.ctx.mpf(10) ** -accuracy.dps)
-            self.tol = target * self.ctx.mpf(10) ** -TOLERANCE_DIGITS
+            self.tol = self.ctx.mpf(accuracy.target) * self.ctx.mpf(10) ** -TOLERANCE_DIGITS
             digits = -float(self.ctx.log10(self.tol))
         w = self.wide
         self.v = {name: w.mpf(getattr(start, name).value) for name in INPUTS}
