@@ -113,7 +113,8 @@ def _digits_to_int(digits):
     if len(digits) <= 4000:
         return int(digits)
     half = len(digits) // 2
-    return _digits_to_int(digits[:half]) * 10 ** (len(digits) - half) + _digits_to_int(digits[half:])
+    high, low = _digits_to_int(digits[:half]), _digits_to_int(digits[half:])
+    return high * 10 ** (len(digits) - half) + low
 
 
 def parse_decimal(text, name="value"):
