@@ -9,7 +9,9 @@ Writes ``DIR/bench_continuation.csv`` with one row per measurement:
   point (:func:`eigen.roots.find_roots`, same checks).  Columns: seconds, mpmath E
   evaluations (each method's own counter: E calls, Taylor expansions of E, and the
   E_sf_ij calls of the critical point), derivative evaluations, mpmath ``hyp0f1``
-  calls (the common unit of work: every E-family value is a sum of 0F1 values),
+  calls inside the generated closed forms on any mpmath context (the common unit of
+  work: every E-family value is a sum of 0F1 values; counted by
+  :class:`papers.bench.common.Counted`),
   float64 samples, corrector iterations per root per accepted step, and the
   ratios cold/continuation;
 * ``critical``: S_c and λ_c at D and 2D digits for D = 50, 200, 1000, the number
@@ -25,10 +27,10 @@ import csv
 import time
 from pathlib import Path
 
-import mpmath
 from slump.eigen import critical
 from slump.eigen.continuation import track
 from slump.eigen.roots import find_roots
+from slump.papers.bench.common import HYP0F1_CALLS, Counted, context
 
 FIELDS = ("kind", "dps", "n", "points", "seconds_continuation", "seconds_cold",
           "evaluations_continuation", "evaluations_cold",
@@ -39,42 +41,21 @@ FIELDS = ("kind", "dps", "n", "points", "seconds_continuation", "seconds_cold",
           "sf_crit", "digits_agree_sf", "digits_agree_lambda", "seconds_D", "seconds_2D")
 
 
-class _Counter:
-    """Counts mpmath.mp.hyp0f1 calls (the generated E family evaluates through it)."""
-
-    def __init__(self):
-        self.calls, self._orig = 0, None
-
-    def __enter__(self):
-        self._orig = mpmath.mp.hyp0f1
-
-        def counted(*args, **kwargs):
-            self.calls += 1
-            return self._orig(*args, **kwargs)
-
-        mpmath.mp.hyp0f1 = counted
-        return self
-
-    def __exit__(self, *exc):
-        del mpmath.mp.hyp0f1
-        return False
-
-
 def _grid(points):
-    with mpmath.workdps(30):
-        return [mpmath.nstr(mpmath.mpf("1.2") + mpmath.mpf("0.8") * k / (points - 1), 20)
-                for k in range(points)]
+    ctx = context(30)
+    return [ctx.nstr(ctx.mpf("1.2") + ctx.mpf("0.8") * k / (points - 1), 20)
+            for k in range(points)]
 
 
 def sweep(dps, n, points):
     """One side-by-side row; the critical point is computed inside the timing."""
     grid = _grid(points)
     critical.find_critical.cache_clear()
-    with _Counter() as hc:
+    with Counted(tuple(HYP0F1_CALLS)) as hc:
         t0 = time.perf_counter()
         path = track(grid, n, dps)
         t1 = time.perf_counter()
-    with _Counter() as hk:
+    with Counted(tuple(HYP0F1_CALLS)) as hk:
         t2 = time.perf_counter()
         sets = [find_roots(sf, n, dps) for sf in grid]
         t3 = time.perf_counter()
@@ -85,20 +66,26 @@ def sweep(dps, n, points):
             "evaluations_continuation": path.evaluations, "evaluations_cold": cold,
             "derivative_evaluations_continuation": path.derivative_evaluations,
             "derivative_evaluations_cold": sum(rs.derivative_evaluations for rs in sets),
-            "hyp0f1_continuation": hc.calls, "hyp0f1_cold": hk.calls,
+            "hyp0f1_continuation": hc.hyp0f1, "hyp0f1_cold": hk.hyp0f1,
             "float_evaluations_continuation": path.float_evaluations,
             "float_evaluations_cold": sum(rs.float_evaluations for rs in sets),
             "ratio_seconds": f"{cold_s / cont:.2f}",
             "ratio_evaluations": f"{cold / path.evaluations:.2f}",
-            "ratio_hyp0f1": f"{hk.calls / hc.calls:.2f}",
-            "mean_iterations": mpmath.nstr(path.mean_iterations(), 3),
+            "ratio_hyp0f1": f"{hk.hyp0f1 / hc.hyp0f1:.2f}",
+            "mean_iterations": _nstr(path.mean_iterations(), 3),
             "accepted": path.accepted, "rejected": path.rejected}
 
 
+def _nstr(x, digits):
+    """An mpf to ``digits`` digits, printed by its own context."""
+    return x.context.nstr(x, digits)
+
+
 def _digits(a, b, dps):
-    with mpmath.workdps(2 * dps + 20):
-        diff = abs(a - b) / abs(b)
-        return "all" if diff == 0 else mpmath.nstr(-mpmath.log10(diff), 5)
+    ctx = context(2 * dps + 20)
+    a, b = ctx.mpmathify(a), ctx.mpmathify(b)
+    diff = abs(a - b) / abs(b)
+    return "all" if diff == 0 else ctx.nstr(-ctx.log10(diff), 5)
 
 
 def precision_pair(dps):
@@ -108,7 +95,7 @@ def precision_pair(dps):
     t1 = time.perf_counter()
     hi = critical.find_critical(2 * dps)
     t2 = time.perf_counter()
-    return {"kind": "critical", "dps": dps, "sf_crit": mpmath.nstr(lo.sf_crit, 50),
+    return {"kind": "critical", "dps": dps, "sf_crit": _nstr(lo.sf_crit, 50),
             "digits_agree_sf": _digits(lo.sf_crit, hi.sf_crit, dps),
             "digits_agree_lambda": _digits(lo.lambda_crit, hi.lambda_crit, dps),
             "seconds_D": f"{t1 - t0:.3f}", "seconds_2D": f"{t2 - t1:.3f}"}

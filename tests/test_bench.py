@@ -12,9 +12,11 @@ import importlib
 import sys
 
 import mpmath
+import numpy as np
 import pytest
 import slump.papers.bench as bench
 from slump.__main__ import main
+from slump.eigen.float64 import FLOAT64
 from slump.papers.bench import common, roots_compare, startup, suite, targets
 from slump.symbolic import generated as gen
 
@@ -145,12 +147,18 @@ def test_write_csv_asserts_its_header(tmp_path):
 
 
 def test_counter_counts_and_restores():
+    """Calls on any mpmath context count as mpmath evaluations (E: 2 hyp0f1, dE: 3, as
+    generated); float64 calls count their array sizes."""
     original = gen.E
-    with mpmath.workdps(20), common.Counted() as c:
-        h = gen.he(mpmath.mp, mpmath.mpf(3))
+    ctx = common.context(20)
+    h = gen.he(ctx, ctx.mpf(3))
+    with common.Counted() as c:
+        gen.E(ctx, ctx.mpf(2), h)
+        gen.dE(ctx, ctx.mpf(2), h)
         gen.E(mpmath.mp, mpmath.mpf(2), h)
-        gen.dE(mpmath.mp, mpmath.mpf(2), h)
-    assert (c.evaluations, c.derivative_evaluations) == (1, 1)
+        gen.E(FLOAT64, np.array([1.0, 2.0, 3.0]), float(h))
+    assert (c.evaluations, c.derivative_evaluations, c.float_samples) == (2, 1, 3)
+    assert c.hyp0f1 == 2 + 3 + 2
     assert gen.E is original
 
 

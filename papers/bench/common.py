@@ -4,11 +4,16 @@ The machine-independent unit of cost is one evaluation of the entire root functi
 (:func:`symbolic.generated.E`) in mpmath.  :class:`Counted` counts calls of any
 generated function by patching :mod:`symbolic.generated` for the duration of a
 ``with`` block (every caller reaches the expressions through the module, so all are
-seen); mpmath calls and float64 samples (array sizes) are counted apart.
+seen); calls on an mpmath context (any ``mpmath.MPContext``, private or global) and
+float64 samples (array sizes on :data:`eigen.float64.FLOAT64`) are counted apart.
+
+Numbers computed here use private contexts (:func:`context`), never the global
+mpmath context.
 """
 
 import csv
 import functools
+import inspect
 import math
 import time
 from dataclasses import dataclass, field
@@ -16,28 +21,42 @@ from pathlib import Path
 
 import mpmath
 import numpy as np
+from slump.eigen.float64 import FLOAT64
 from slump.symbolic import generated as gen
 
 #: generated functions counted as "E evaluations" (E itself and its λ-derivative).
 E_FAMILY = ("E", "dE")
+#: generated function -> its ``ctx.hyp0f1`` calls per call (read off the generated text;
+#: each function is one expression, so every call makes exactly these).
+HYP0F1_CALLS = {name: n for name, fn in vars(gen).items() if inspect.isfunction(fn)
+                and (n := inspect.getsource(fn).count("ctx.hyp0f1(")) > 0}
+
+
+def context(dps):
+    """A new private mpmath context at ``dps`` digits."""
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx
 
 
 @dataclass
 class Counted:
     """``with Counted(names) as c:`` counts calls of ``symbolic.generated.<name>``.
 
-    ``mp[name]`` counts calls with the mpmath context, ``float64[name]`` the float64
-    values computed (the size of the array argument).
+    ``mp[name]`` counts calls on an mpmath context (any ``MPContext`` instance),
+    ``float64[name]`` the float64 values computed on :data:`FLOAT64` (the size of the
+    array argument), ``other[name]`` calls on any other context (e.g. arb balls).
     """
 
     names: tuple = E_FAMILY
     mp: dict = field(default_factory=dict)
     float64: dict = field(default_factory=dict)
+    other: dict = field(default_factory=dict)
     _saved: dict = field(default_factory=dict)
 
     def __enter__(self):
         for name in self.names:
-            self.mp[name], self.float64[name] = 0, 0
+            self.mp[name], self.float64[name], self.other[name] = 0, 0, 0
             original = getattr(gen, name)
             self._saved[name] = original
             setattr(gen, name, self._wrap(name, original))
@@ -45,10 +64,12 @@ class Counted:
 
     def _wrap(self, name, original):
         def counted(ctx, *args):
-            if ctx is mpmath.mp:
+            if isinstance(ctx, mpmath.MPContext):
                 self.mp[name] += 1
-            else:
+            elif ctx is FLOAT64:
                 self.float64[name] += int(np.size(args[0])) if args else 1
+            else:
+                self.other[name] += 1
             return original(ctx, *args)
         return counted
 
@@ -69,6 +90,11 @@ class Counted:
     @property
     def float_samples(self):
         return sum(self.float64.values())
+
+    @property
+    def hyp0f1(self):
+        """mpmath ``hyp0f1`` calls made inside the counted functions."""
+        return sum(HYP0F1_CALLS.get(name, 0) * calls for name, calls in self.mp.items())
 
 
 @dataclass(frozen=True)
@@ -106,10 +132,10 @@ def seconds_per_E(dps, lam="26.3155150636", h="1.25743342968294"):
 
     The default λ is λ_4 at S_f* = 3 (a typical root); values are parsed at ``dps``.
     """
-    with mpmath.workdps(dps):
-        z, hh = mpmath.mpf(lam), mpmath.mpf(h)
-        batch = max(3, int(3000 / dps))
-        return best_of(lambda: [gen.E(mpmath.mp, z, hh) for _ in range(batch)], 3) / batch
+    ctx = context(dps)
+    z, hh = ctx.mpf(lam), ctx.mpf(h)
+    batch = max(3, int(3000 / dps))
+    return best_of(lambda: [gen.E(ctx, z, hh) for _ in range(batch)], 3) / batch
 
 
 @functools.lru_cache(maxsize=8)
@@ -126,10 +152,10 @@ def reference_avalanche(sf, dps):
 def rel_error(value, reference, dps=60):
     """|value − reference| / |reference| computed at ``dps`` digits, as an mpf (errors
     of 1000-digit runs underflow a float)."""
-    with mpmath.workdps(dps):
-        ref = mpmath.mpmathify(reference)
-        diff = abs(mpmath.mpmathify(value) - ref)
-        return diff / abs(ref) if ref != 0 else diff
+    ctx = context(dps)
+    ref = ctx.mpmathify(reference)
+    diff = abs(ctx.mpmathify(value) - ref)
+    return diff / abs(ref) if ref != 0 else diff
 
 
 def max_rel_error(values, references, dps=60):
@@ -153,8 +179,8 @@ def fmt(value, digits=4):
         return str(int(value))
     if isinstance(value, str):
         return value
-    if isinstance(value, mpmath.mpf):
-        return mpmath.nstr(value, digits, min_fixed=0, max_fixed=0) if value else "0"
+    if hasattr(value, "_mpf_"):  # a real mpf of any mpmath context
+        return value.context.nstr(value, digits, min_fixed=0, max_fixed=0) if value else "0"
     v = float(value)
     return "nan" if math.isnan(v) else f"{v:.{digits}g}"
 
