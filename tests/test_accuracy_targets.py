@@ -12,6 +12,7 @@ import mpmath
 import pytest
 from slump.eigen import find_roots
 from slump.papers.bench.baseline import quadrature_C
+from slump.papers.bench.common import context
 from slump.series.avalanche import FLOAT64_RTOL, Avalanche, solve
 from slump.series.projection import project
 
@@ -109,9 +110,9 @@ def test_closed_form_projection_equals_quadrature(n):
     """C_n (closed form at a root) = B((1,u_0), φ_n)/B(φ_n, φ_n) by mpmath.quad, 30 digits;
     tolerance 1e-25 relative (tanh-sinh converges to about 1e-30 here)."""
     modes = project(find_roots(SF, 5, dps=30))
-    with mpmath.workdps(30):
-        quad = quadrature_C(modes.lam[n - 1], modes.h)
-        assert abs(quad - modes.C[n - 1]) <= mpmath.mpf(10) ** -25 * abs(quad), (n, quad)
+    ctx = context(30)
+    quad = quadrature_C(ctx, ctx.mpmathify(modes.lam[n - 1]), ctx.mpmathify(modes.h))
+    assert abs(quad - modes.C[n - 1]) <= ctx.mpf(10) ** -25 * abs(quad), (n, quad)
 
 
 @pytest.mark.slow

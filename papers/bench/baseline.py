@@ -19,21 +19,22 @@ What a careful first implementation would do, with none of the library's shortcu
 
 Working precision: ``ceil(-log10 rtol) + 5`` digits; N = :data:`MODES` modes (the
 truncation error at τ_d ≈ 0.52 for S_f* = 3 is far below 1e-12 with 10 modes, see
-``modes.csv``).  Runtime at rtol = 1e-12: about 20 s.
+``modes.csv``), on a private mpmath context.  Runtime at rtol = 1e-12: about 20 s.
 """
 
 import math
 from dataclasses import dataclass
 
-import mpmath
 import numpy as np
 from scipy.integrate import solve_ivp
 from slump.eigen.float64 import FLOAT64
 from slump.eigen.roots import bessel_zeros, kappa_to_lambda
 from slump.symbolic import generated as gen
 
+from .common import context
+
 MODES = 10
-SCAN_STEP = mpmath.mpf("0.01")
+SCAN_STEP = "0.01"
 
 
 @dataclass(frozen=True)
@@ -49,67 +50,68 @@ class BaselineResult:
     Sa: object
 
 
-def cold_roots(sf, n, dps):
-    """λ_1..λ_n by mpmath.findroot (Newton) from asymptotic seeds, one at a time."""
-    with mpmath.workdps(dps):
-        h = gen.he(mpmath.mp, mpmath.mpf(sf))
+def cold_roots(sf, n, dps, ctx=None):
+    """λ_1..λ_n by findroot (Newton) from asymptotic seeds, one at a time, on ``ctx``
+    (default: a new private context at ``dps`` digits)."""
+    ctx = ctx or context(dps)
+    h = gen.he(ctx, ctx.mpf(sf))
 
-        def f(z):
-            return gen.E(mpmath.mp, z, h)
+    def f(z):
+        return gen.E(ctx, z, h)
 
-        def df(z):
-            return gen.dE(mpmath.mp, z, h)
+    def df(z):
+        return gen.dE(ctx, z, h)
 
-        seeds = [kappa_to_lambda(mpmath.mpf(j), h) for j in bessel_zeros(n)]
-        pair = mpmath.findroot(f, seeds[0] * mpmath.mpc(1, 1), solver="newton", df=df)
-        rest = [mpmath.findroot(f, s, solver="newton", df=df) for s in seeds[1:n - 1]]
-        return [pair, mpmath.conj(pair), *rest]
-
-
-def bilinear(h, S, u, T, v):
-    """B((S,u),(T,v)) = −ST/(8h) + ∫_0^1 u v dη by mpmath.quad."""
-    return -S * T / (8 * h) + mpmath.quad(lambda eta: u(eta) * v(eta), [0, 1])
+    seeds = [kappa_to_lambda(ctx.mpf(j), h) for j in bessel_zeros(n)]
+    pair = ctx.findroot(f, seeds[0] * ctx.mpc(1, 1), solver="newton", df=df)
+    rest = [ctx.findroot(f, s, solver="newton", df=df) for s in seeds[1:n - 1]]
+    return [pair, ctx.conj(pair), *rest]
 
 
-def quadrature_C(lam, h):
+def bilinear(ctx, h, S, u, T, v):
+    """B((S,u),(T,v)) = −ST/(8h) + ∫_0^1 u v dη by ``ctx.quad``."""
+    return -S * T / (8 * h) + ctx.quad(lambda eta: u(eta) * v(eta), [0, 1])
+
+
+def quadrature_C(ctx, lam, h):
     """C_n = B((1,u_0), φ_n)/B(φ_n, φ_n) by quadrature, φ_n = (1, f_n)."""
     def fn(eta):
-        return gen.f_mode(mpmath.mp, eta, lam, h)
+        return gen.f_mode(ctx, eta, lam, h)
 
     def u0(eta):
-        return gen.u0(mpmath.mp, eta, h)
+        return gen.u0(ctx, eta, h)
 
-    return bilinear(h, 1, u0, 1, fn) / bilinear(h, 1, fn, 1, fn)
-
-
-def _series(lams, weights, tau):
-    return mpmath.re(sum(w * mpmath.exp(-lam * tau) for lam, w in zip(lams, weights)))
+    return bilinear(ctx, h, 1, u0, 1, fn) / bilinear(ctx, h, 1, fn, 1, fn)
 
 
-def _onset(lams, Cp):
+def _series(ctx, lams, weights, tau):
+    return ctx.re(sum(w * ctx.exp(-lam * tau) for lam, w in zip(lams, weights)))
+
+
+def _onset(ctx, lams, Cp):
     """First zero of γ*(τ) by a scan of step SCAN_STEP and bisection."""
-    tau = SCAN_STEP
-    while _series(lams, Cp, tau + SCAN_STEP) > 0:
-        tau += SCAN_STEP
+    step = ctx.mpf(SCAN_STEP)
+    tau = step
+    while _series(ctx, lams, Cp, tau + step) > 0:
+        tau += step
         if tau > 50:
             raise RuntimeError("baseline: no zero of the basal shear rate before τ = 50")
-    return mpmath.findroot(lambda t: _series(lams, Cp, t), (tau, tau + SCAN_STEP),
-                           solver="bisect")
+    return ctx.findroot(lambda t: _series(ctx, lams, Cp, t), (tau, tau + step),
+                        solver="bisect")
 
 
-def _shape(lams, C, h, tau):
-    amps = [c * mpmath.exp(-lam * tau) for c, lam in zip(C, lams)]
+def _shape(ctx, lams, C, h, tau):
+    amps = [c * ctx.exp(-lam * tau) for c, lam in zip(C, lams)]
 
     def u(eta):
-        return mpmath.re(sum(a * gen.f_mode(mpmath.mp, eta, lam, h) for a, lam in zip(amps, lams)))
+        return ctx.re(sum(a * gen.f_mode(ctx, eta, lam, h) for a, lam in zip(amps, lams)))
 
     def du(eta):
-        return mpmath.re(sum(a * gen.df_mode(mpmath.mp, eta, lam, h)
-                             for a, lam in zip(amps, lams)))
+        return ctx.re(sum(a * gen.df_mode(ctx, eta, lam, h) for a, lam in zip(amps, lams)))
 
-    ub = mpmath.quad(u, [0, 1])
-    return (mpmath.quad(lambda e: u(e) ** 2, [0, 1]) / ub**2,
-            mpmath.quad(lambda e: mpmath.sqrt(e) * du(e) ** 2, [0, 1]) / ub**2)
+    ub = ctx.quad(u, [0, 1])
+    return (ctx.quad(lambda e: u(e) ** 2, [0, 1]) / ub**2,
+            ctx.quad(lambda e: ctx.sqrt(e) * du(e) ** 2, [0, 1]) / ub**2)
 
 
 def _detrain(td, Sd, h, ubd, phi, psi, rtol):
@@ -135,16 +137,16 @@ def _detrain(td, Sd, h, ubd, phi, psi, rtol):
 def solve(sf, rtol=1e-12):
     """The Table 2 quantities of S_f* = ``sf`` to about ``rtol``, the straightforward way."""
     dps = math.ceil(-math.log10(rtol)) + 5
-    with mpmath.workdps(dps):
-        sfm = mpmath.mpf(sf)
-        h, te = gen.he(mpmath.mp, sfm), gen.te(mpmath.mp, sfm)
-        lams = cold_roots(sf, MODES, dps)
-        C = [quadrature_C(lam, h) for lam in lams]
-        Cp = [c * (mpmath.sqrt(h) + lam**2 / (8 * mpmath.sqrt(h))) for c, lam in zip(C, lams)]
-        tau = _onset(lams, Cp)
-        Sd = _series(lams, C, tau)
-        qd = _series(lams, [lam * c / 8 for lam, c in zip(lams, C)], tau)
-        phi, psi = _shape(lams, C, h, tau)
-        ta, Sa = _detrain(te + tau, Sd, h, qd / h, phi, psi, rtol)
-        return BaselineResult(td=te + tau, Sd=Sd, qd=qd, phi=phi, psi=psi, ta=np.float64(ta),
-                              Sa=np.float64(Sa))
+    ctx = context(dps)
+    sfm = ctx.mpf(sf)
+    h, te = gen.he(ctx, sfm), gen.te(ctx, sfm)
+    lams = cold_roots(sf, MODES, dps, ctx)
+    C = [quadrature_C(ctx, lam, h) for lam in lams]
+    Cp = [c * (ctx.sqrt(h) + lam**2 / (8 * ctx.sqrt(h))) for c, lam in zip(C, lams)]
+    tau = _onset(ctx, lams, Cp)
+    Sd = _series(ctx, lams, C, tau)
+    qd = _series(ctx, lams, [lam * c / 8 for lam, c in zip(lams, C)], tau)
+    phi, psi = _shape(ctx, lams, C, h, tau)
+    ta, Sa = _detrain(te + tau, Sd, h, qd / h, phi, psi, rtol)
+    return BaselineResult(td=te + tau, Sd=Sd, qd=qd, phi=phi, psi=psi, ta=np.float64(ta),
+                          Sa=np.float64(Sa))

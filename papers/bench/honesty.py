@@ -16,14 +16,13 @@ above S_c (where the amplitudes are ~1e-685) at dps 20 and 40; quick: S_f* = 3 a
 1e-12 and dps 15.  Runtime: about 1 min (quick: about 3 s).
 """
 
-import mpmath
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.estimate import Estimate
 from slump.eigen.float64 import FLOAT64
 from slump.series import detrainment
 from slump.series.avalanche import QUANTITIES, Avalanche, critical_point
 
-from .common import reference_avalanche, rel_error, write_csv
+from .common import context, reference_avalanche, rel_error, write_csv
 
 REFERENCE_EXTRA = 20
 #: (case name, S_f* or None for the near-critical slope, rtol, dps).
@@ -40,24 +39,23 @@ COLUMNS = ("case", "backend", "dps", "rtol", "method", "quantity", "true", "clai
 
 def near_critical():
     """S_c + 1e-6 as a 50-digit decimal string (S_c at 60 digits)."""
-    sc = critical_point(60).sf_crit
-    with mpmath.workdps(60):
-        return mpmath.nstr(sc + mpmath.mpf(NEAR_CRITICAL), 50)
+    sc, ctx = critical_point(60).sf_crit, context(60)
+    return ctx.nstr(ctx.mpmathify(sc) + ctx.mpf(NEAR_CRITICAL), 50)
 
 
 def _row(case, av, method, quantity, value, claimed_error, reference, target):
-    with mpmath.workdps(60):
-        true = rel_error(value, reference)
-        claimed = mpmath.mpf(claimed_error) / abs(mpmath.mpf(value))
-        ratio = true / claimed if claimed else mpmath.inf
-        tight = claimed <= target or true * 100 > target
+    ctx = context(60)
+    true = rel_error(value, reference)
+    claimed = ctx.mpmathify(claimed_error) / abs(ctx.mpmathify(value))
+    ratio = true / claimed if claimed else ctx.inf
+    tight = claimed <= target or true * 100 > target
     return {"case": case, "backend": av.path, "dps": av.dps, "rtol": av.rtol, "method": method,
             "quantity": quantity, "true": true, "claimed": claimed, "ratio": ratio,
             "target": target, "honest": ratio <= 1, "tight": tight}
 
 
 def _start(av):
-    with mpmath.workdps(av.dps + 10):
+    with av.ctx.workdps(av.dps + 10):
         values = (av.td.value, av.Sd.value, av.he.value, av.qd.value / av.he.value,
                   av.phi.value, av.psi.value)
     return detrainment.DetrainmentStart(*(Estimate(v, 0) for v in values))

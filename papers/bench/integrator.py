@@ -26,7 +26,6 @@ import math
 import time
 import warnings
 
-import mpmath
 import numpy as np
 from scipy.integrate import solve_ivp
 from slump.eigen.accuracy import Accuracy
@@ -35,7 +34,7 @@ from slump.eigen.float64 import FLOAT64
 from slump.series import detrainment
 from slump.symbolic import generated as gen
 
-from .common import best_of, reference_avalanche, rel_error, write_csv
+from .common import best_of, context, reference_avalanche, rel_error, write_csv
 
 SF = "3.0"
 START_DPS = 40
@@ -52,7 +51,7 @@ COLUMNS = ("method", "tol", "ta_error", "Sa_error", "ta_estimate", "Sa_estimate"
 def start(dps=START_DPS):
     """The (unscaled) detrainment start of a ``dps``-digit avalanche, inputs taken as exact."""
     av = reference_avalanche(SF, dps)
-    with mpmath.workdps(dps + 10):
+    with av.ctx.workdps(dps + 10):
         ubd = av.qd.value / av.he.value
         values = (av.td.value, av.Sd.value, av.he.value, ubd, av.phi.value, av.psi.value)
     return detrainment.DetrainmentStart(*(Estimate(v, 0) for v in values))
@@ -82,9 +81,9 @@ def dop853(st, tol):
     t, S, w = sol.y[:, -1]
     ub = u0 * math.exp(-length)
     tail = ub / -gen.arrest_dub_dt(FLOAT64, S, w, phi, psi)
-    with mpmath.workdps(30):
-        return (st.td.value + mpmath.mpf(t + tail), mpmath.mpf(S) * k, calls[0],
-                int(np.size(sol.t)) - 1)
+    ctx = context(30)
+    return (ctx.mpmathify(st.td.value) + (t + tail), ctx.mpf(S) * k, calls[0],
+            int(np.size(sol.t)) - 1)
 
 
 def _taylor(st, accuracy):

@@ -9,7 +9,6 @@ sign change of γ* on a grid of step 10^-3 in τ, refined by bisection; where th
 truncated γ* has no zero before 2τ_d the error is left empty.  Runtime: about 2 s.
 """
 
-import mpmath
 from slump.series.avalanche import Avalanche
 from slump.series.bypass import Series
 
@@ -20,19 +19,21 @@ DPS = 30
 TAUS = ("0.05", "0.2", "0.5")
 N_MAX = 12
 KINDS = ("S", "q", "gamma")
-_STEP = mpmath.mpf("0.001")
+_STEP = "0.001"
 
 COLUMNS = ("quantity", "tau", "N", "value", "reference", "error")
 
 
 def _first_zero(series, tau_max):
-    tau, prev = _STEP, series.value("gamma", _STEP)
+    ctx = series.ctx
+    step = ctx.mpf(_STEP)
+    tau, prev = step, series.value("gamma", step)
     while tau < tau_max:
-        nxt = tau + _STEP
+        nxt = tau + step
         cur = series.value("gamma", nxt)
-        if mpmath.sign(cur) != mpmath.sign(prev):
-            return mpmath.findroot(lambda t: series.value("gamma", t), (tau, nxt),
-                                   solver="bisect")
+        if ctx.sign(cur) != ctx.sign(prev):
+            return ctx.findroot(lambda t: series.value("gamma", t), (tau, nxt),
+                                solver="bisect")
         tau, prev = nxt, cur
     return None
 
@@ -40,16 +41,16 @@ def _first_zero(series, tau_max):
 def rows(quick=False):
     """One row per (quantity, τ, N); ``quick`` changes nothing (the study is cheap)."""
     av = Avalanche(SF, dps=DPS)
-    out = []
-    with mpmath.workdps(DPS + 10):
-        full = av.series(mpmath.mpf(min(TAUS, key=float)), mpmath.mpf(10) ** -(DPS + 10))
+    ctx, out = av.ctx, []
+    with ctx.workdps(DPS + 10):
+        full = av.series(ctx.mpf(min(TAUS, key=float)), ctx.mpf(10) ** -(DPS + 10))
         tau_d = av.onset.tau.value
         for n in range(1, N_MAX + 1):
             s = Series(full.modes.first(n), truncated=True)
             for tau in TAUS:
                 for kind in KINDS:
-                    ref = full.value(kind, mpmath.mpf(tau))
-                    val = s.value(kind, mpmath.mpf(tau))
+                    ref = full.value(kind, ctx.mpf(tau))
+                    val = s.value(kind, ctx.mpf(tau))
                     out.append({"quantity": kind, "tau": tau, "N": n, "value": float(val),
                                 "reference": float(ref), "error": rel_error(val, ref)})
             zero = _first_zero(s, 2 * tau_d)

@@ -10,10 +10,9 @@ without touching pyplot's global backend): plotting only reads the data.
   ``avalanche.csv``).
 """
 
-import mpmath
 from matplotlib.figure import Figure
 
-from .common import read_csv
+from .common import context, read_csv
 
 #: errors below this (including exact zeros) are drawn at it on log axes.
 FLOOR = 1e-80
@@ -30,8 +29,9 @@ def _err(text):
 
 def _log10(text):
     """log10 of an error cell (errors of 1000-digit runs underflow a float)."""
-    value = mpmath.mpf(text) if text not in ("", "nan") else None
-    return None if not value else float(mpmath.log10(value))
+    ctx = context(15)
+    value = ctx.mpf(text) if text not in ("", "nan") else None
+    return None if not value else float(ctx.log10(value))
 
 
 def _groups(rows, key):

@@ -23,12 +23,12 @@ D + D/4 would cost more than the whole study at 1000 digits).  ``quick``: 15, 30
 quick: about 10 s).
 """
 
-import mpmath
 from slump.eigen import critical, find_roots
 from slump.series.avalanche import Avalanche
 from slump.series.projection import project
 
 from .common import (
+    context,
     fit_exponent,
     max_rel_error,
     measure,
@@ -96,8 +96,8 @@ def _reference(compute, dps):
 
 def _relative_estimate(pairs):
     """Largest |error|/|value| of (value, absolute error) pairs."""
-    with mpmath.workdps(30):
-        return max(mpmath.mpmathify(e) / abs(mpmath.mpmathify(v)) for v, e in pairs)
+    ctx = context(30)
+    return max(ctx.mpmathify(e) / abs(ctx.mpmathify(v)) for v, e in pairs)
 
 
 #: quantity -> (computation at D digits, values, (value, error) pairs, E counter).

@@ -30,7 +30,6 @@ optional package (the ``bench`` extra): without it its rows are skipped
 import importlib
 import warnings
 
-import mpmath
 from slump.eigen import find_roots
 from slump.eigen.continuation import track
 from slump.eigen.float64 import FLOAT64
@@ -38,7 +37,7 @@ from slump.eigen.roots import bessel_zeros, kappa_to_lambda
 from slump.symbolic import generated as gen
 
 from .baseline import cold_roots
-from .common import measure, write_csv
+from .common import context, measure, write_csv
 
 SF = "3.0"
 N = 8
@@ -74,8 +73,8 @@ def cxroots_roots(sf):
     """All roots of E in |λ| < R by cxroots (float64), sorted like eigen.roots."""
     from cxroots import Circle
 
-    with mpmath.workdps(30):
-        h = float(gen.he(mpmath.mp, mpmath.mpf(sf)))
+    ctx = context(30)
+    h = float(gen.he(ctx, ctx.mpf(sf)))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         result = Circle(0, _radius(h)).roots(
@@ -86,11 +85,10 @@ def cxroots_roots(sf):
 
 def match(found, reference, tol=1e-6):
     """(largest relative error of the reference roots, number matched within ``tol``)."""
-    worst, hits = 0.0, 0
-    with mpmath.workdps(REF_DPS):
-        for ref in reference:
-            err = min(float(abs(mpmath.mpmathify(z) - ref) / abs(ref)) for z in found)
-            worst, hits = max(worst, err), hits + (err <= tol)
+    worst, hits, ctx = 0.0, 0, context(REF_DPS)
+    for ref in map(ctx.mpmathify, reference):
+        err = min(float(abs(ctx.mpmathify(z) - ref) / abs(ref)) for z in found)
+        worst, hits = max(worst, err), hits + (err <= tol)
     return worst, hits
 
 
@@ -118,9 +116,9 @@ def single_rows():
 
 
 def sweep_grid(points):
-    with mpmath.workdps(30):
-        a, b = (mpmath.mpf(s) for s in SWEEP)
-        return [mpmath.nstr(a + (b - a) * k / (points - 1), 20) for k in range(points)]
+    ctx = context(30)
+    a, b = (ctx.mpf(s) for s in SWEEP)
+    return [ctx.nstr(a + (b - a) * k / (points - 1), 20) for k in range(points)]
 
 
 def sweep_rows(points):

@@ -3,8 +3,6 @@
 import time
 from pathlib import Path
 
-import mpmath
-
 from . import (
     avalanche_cost,
     honesty,
@@ -33,8 +31,7 @@ def run(out, quick=False, log=print):
     results = {}
     for name, module in STUDIES.items():
         t0 = time.perf_counter()
-        with mpmath.workdps(15):
-            results[name] = module.write(out, quick)
+        results[name] = module.write(out, quick)
         log(f"{name}: {time.perf_counter() - t0:.1f} s")
     plots.write_all(out)
     found = targets.evaluate(results, quick)
