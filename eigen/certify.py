@@ -62,12 +62,13 @@ from .arb import (
     workprec,
 )
 from .count import count_zeros, growth_bits
-from .errors import CheckFailed
+from .errors import CheckFailed, InputError
 from .estimate import Estimate
 
 __all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox", "as_estimate",
            "certify_critical", "certify_first", "certify_modes", "certify_root",
-           "certify_roots", "krawczyk_root", "place_circle", "to_acb", "to_arb"]
+           "certify_roots", "check_certify", "krawczyk_root", "mode_estimates",
+           "place_circle", "to_acb", "to_arb"]
 
 GUARD = 20
 #: digits of the private context that places circles and extrapolates starting points.
@@ -78,6 +79,18 @@ MAX_ROOTS = 200
 _WIDENINGS = (10**3, 10**6, 10**12)
 #: box half-widths tried about a refined root, as multiples of the first one.
 _BOX_WIDENINGS = (1, 2**10, 2**20)
+
+
+def check_certify(rtol=None, n=None):
+    """InputError unless a certificate can be asked for: balls are proven to ``dps``
+    digits, so a relative tolerance ``rtol`` (which picks an estimated path, float64 or
+    mpmath) is refused, as is a root set of more than :data:`MAX_ROOTS` roots."""
+    if rtol is not None:
+        raise InputError("certify proves balls to a number of digits: give dps (--dps), "
+                         "not rtol (--rtol), which chooses an estimated float64/mpmath path")
+    if n is not None and n > MAX_ROOTS:
+        raise InputError(f"at most {MAX_ROOTS} roots can be certified (the proven count "
+                         f"needs a circle holding them all), got n = {n}")
 
 
 def _context(dps):
@@ -260,6 +273,18 @@ def as_estimate(ball, ctx):
     return Estimate(mid_mpf(ball, ctx), radius_mpf(ball, ctx))
 
 
+def mode_estimates(mode, ctx):
+    """(λ, C, C') of a :class:`CertifiedMode` as Estimates that enclose the balls: λ the
+    centre of its Krawczyk disc (the box's exact midpoint, an mpc of ``ctx``) with the
+    disc's radius, C and C' by :func:`as_estimate`; real numbers (mpf) for a proven
+    real root."""
+    if mode.real:
+        return (Estimate(mid_mpf(mode.lam.real, ctx), mode.radius),
+                as_estimate(mode.C.real, ctx), as_estimate(mode.Cprime.real, ctx))
+    return (Estimate(mid_mpc(mode.lam, ctx), mode.radius), as_estimate(mode.C, ctx),
+            as_estimate(mode.Cprime, ctx))
+
+
 def _mode_balls(n, lam, radius, h, real, work):
     C = gen.C_coef_root(ARB, lam, h)
     P = C * gen.Cprime_ratio(ARB, lam, h)
@@ -413,7 +438,7 @@ def place_circle(sf, values, n, radius_needed=0):
         if placed is not None:
             k = placed[0] + 1
         kappa = (4 * h ** (ctx.mpf(3) / 4) / 3) * (ctx.sqrt(ctx.mpf(radius_needed))
-                                                    - ctx.sqrt(abs(ctx.mpf(values[-1]))))
+                                                    - ctx.sqrt(ctx.mpf(abs(values[-1]))))
         if len(values) + max(0, int(kappa / ctx.pi)) > MAX_ROOTS:  # κ advances by ≈ π a root
             raise CheckFailed(f"a circle of radius {ctx.nstr(ctx.mpf(radius_needed), 5)} would "
                               f"hold more than {MAX_ROOTS} roots at S_f* = {sf}: too many modes "
@@ -451,12 +476,14 @@ def certify_first(sf, values, n, dps, radius_needed=0):
 @dataclass(frozen=True)
 class CriticalBox:
     """Certified box about (λ_c, S_c): exactly one double root with
-    |λ − lambda_crit| ≤ radius_lambda and |S_f* − sf_crit| ≤ radius_sf."""
+    |λ − lambda_crit| ≤ radius_lambda and |S_f* − sf_crit| ≤ radius_sf; ``he_crit``
+    is the ball of h_e* (3.7) over the S_c interval (None if not computed)."""
 
     lambda_crit: mpmath.mpf
     sf_crit: mpmath.mpf
     radius_lambda: mpmath.mpf
     radius_sf: mpmath.mpf
+    he_crit: arb = None
 
     @property
     def radius(self):
@@ -508,6 +535,7 @@ def certify_critical(cp):
         for widen in _WIDENINGS:
             radii = krawczyk_critical(cp.lambda_crit, cp.sf_crit, max(widen * error, floor), ctx)
             if radii is not None:
-                return CriticalBox(cp.lambda_crit, cp.sf_crit, *radii)
+                he = gen.he(ARB, to_arb(cp.sf_crit, radii[1]))
+                return CriticalBox(cp.lambda_crit, cp.sf_crit, *radii, he_crit=he)
     raise CheckFailed("Krawczyk test failed for the double root (λ_c, S_c): raise dps")
 

@@ -21,7 +21,12 @@ The table file (:class:`TableFile`) is written so that it cannot be corrupted:
 Rows are appended in the order chunks finish (sort by ``sf`` and ``n`` if needed).
 Every number is printed by the enclosure rule (:func:`eigen.enclose.enclose`): the
 truth lies within ``*_error`` of the printed λ, C, C' (and within ``radius`` of the
-printed λ when certified).  Ctrl-C cancels the queued chunks, stops the local
+printed λ when certified).  With ``certify`` each point's roots are proven
+(:func:`eigen.certify.certify_first` at the exact grid value): λ, C, C' are the
+midpoints of their balls, every ``*_error`` is a proven radius, ``radius`` is the
+radius of λ's Krawczyk disc, and ``proven`` is ``1`` (the first n roots are proven to
+be all the roots of a circle whose count is proven); uncertified rows have an empty
+``radius`` and ``proven`` ``0``.  Ctrl-C cancels the queued chunks, stops the local
 workers and keeps every row written; the local workers also exit if the parent dies.
 """
 
@@ -41,19 +46,20 @@ from pathlib import Path
 import mpmath
 from slump.series.projection import project
 
-from .certify import certify_roots
+from .certify import certify_first, check_certify, mode_estimates
 from .continuation import track
 from .enclose import enclose_complex
 from .errors import InputError
+from .estimate import Estimate
 from .files import Appender, locked
 from .inputs import read_real
 from .validate import DPS_MAX, DPS_MIN, check_count
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
-           "Cprime_re", "Cprime_im", "Cprime_error", "radius", "iterations")
+           "Cprime_re", "Cprime_im", "Cprime_error", "radius", "proven", "iterations")
 #: first characters of the settings line of a table file.
 SETTINGS_MARK = "# slump table "
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 #: digits of the grid values beyond the table's dps.
 GRID_GUARD = 10
 #: largest number of grid points.
@@ -90,6 +96,8 @@ class TableSpec:
             raise InputError(f"dps must be an integer from {DPS_MIN} to {DPS_MAX}, "
                              f"got {self.dps!r}")
         check_count(self.n)
+        if self.certify:
+            check_certify(self.rtol, self.n)
         if isinstance(self.points, bool) or not isinstance(self.points, int) or not (
                 1 <= self.points <= POINTS_MAX):
             raise InputError(f"points must be an integer from 1 to {POINTS_MAX}, "
@@ -124,32 +132,52 @@ def _exact(x):
 def _cells(value, error, digits):
     """(re, im, error) strings of a real or complex number by the enclosure rule (the parts
     taken exactly, never rounded by arithmetic)."""
-    im = value.imag if isinstance(value, (complex, mpmath.mpc)) else 0
+    im = getattr(value, "imag", 0)  # mpc of any context (a private one's is no mpmath.mpc)
     p = enclose_complex(value.real, im, error, digits)
     return p["re"], p["im"], p["error"]
 
 
-def _rows(point, modes, radii, sf_text, digits):
-    rows = []
-    for k, root in enumerate(point.roots):
-        radius = "" if radii is None else _cells(root.value, radii[k], digits)[2]
-        cells = (sf_text, str(root.n), *_cells(root.value, root.error, digits),
-                 *_cells(modes.C[k], modes.C_error[k], digits),
-                 *_cells(modes.Cprime[k], modes.Cprime_error[k], digits), radius,
-                 str(root.newton_steps))
-        rows.append(dict(zip(COLUMNS, cells, strict=True)))
-    return rows
+def _row(sf_text, n, lam, C, Cprime, radius, steps, digits):
+    """One row of Estimates λ, C, C' (``radius`` the proven disc radius of λ, or None)."""
+    proven = radius is not None
+    cells = (sf_text, str(n), *_cells(lam.value, lam.error, digits),
+             *_cells(C.value, C.error, digits), *_cells(Cprime.value, Cprime.error, digits),
+             _cells(lam.value, radius, digits)[2] if proven else "", str(int(proven)),
+             str(steps))
+    return dict(zip(COLUMNS, cells, strict=True))
+
+
+def _estimated_rows(point, sf_text, digits):
+    modes = project(point)
+    return [_row(sf_text, root.n, Estimate(root.value, root.error),
+                 Estimate(modes.C[k], modes.C_error[k]),
+                 Estimate(modes.Cprime[k], modes.Cprime_error[k]), None, root.newton_steps,
+                 digits)
+            for k, root in enumerate(point.roots)]
+
+
+def _certified_rows(point, sf_text, n, dps, digits):
+    """Rows of the first ``n`` roots proven at the exact grid value ``sf_text``, the
+    continuation roots (at least n + 2) only starting points."""
+    cert = certify_first(read_real(sf_text, "S_f*"), [r.value for r in point.roots], n, dps)
+    ctx = mpmath.MPContext()
+    ctx.dps = dps + GRID_GUARD + 10
+    return [_row(sf_text, m.n, *mode_estimates(m, ctx), m.radius, root.newton_steps, digits)
+            for m, root in zip(cert.modes[:n], point.roots)]
 
 
 def compute_chunk(sf_values, n, dps, certify=False, digits=None):
     """Rows (dicts of strings, :data:`COLUMNS`) for consecutive grid values by one
     continuation run, printed to ``digits`` (default ``dps``) significant digits; also
     the E evaluations it cost.  Picklable for executors."""
-    path = track(sf_values, n, dps)
+    # certified: two roots more as starting points, so that they end past the pair
+    path = track(sf_values, n + 2 if certify else n, dps)
     rows = []
     for sf_text, point in zip(sf_values, path.points, strict=True):
-        radii = certify_roots(point) if certify else None
-        rows += _rows(point, project(point), radii, sf_text, digits or dps)
+        if certify:
+            rows += _certified_rows(point, sf_text, n, dps, digits or dps)
+        else:
+            rows += _estimated_rows(point, sf_text, digits or dps)
     return rows, path.evaluations
 
 

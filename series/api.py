@@ -8,7 +8,9 @@ small result object whose quantities are :class:`~slump.eigen.estimate.Estimate`
 
 from dataclasses import dataclass, field
 
+import mpmath
 from slump.eigen.accuracy import Accuracy
+from slump.eigen.enclose import format_error
 from slump.eigen.estimate import Estimate
 from slump.eigen.inputs import ExactReal, read_real
 
@@ -18,17 +20,39 @@ __all__ = ["RootsResult", "Mode", "CriticalResult", "roots", "critical", "avalan
            "table", "scene", "verify"]
 
 
+#: digits beyond dps of the private context holding certified midpoints.
+_BALL_GUARD = 20
+#: digits of the mpmath starting points of a certificate (Newton's method in Arb
+#: refines them to the digits asked for).
+_START_DPS = 15
+
+
+def _context(dps):
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx
+
+
 @dataclass(frozen=True)
 class Mode:
-    """One root λ_n of K(λ) = 0 (3.25) with its coefficients C_n and C'_n (3.28);
-    ``radius`` is the certified radius of a disc about ``lam`` holding exactly that
-    root (None without certification)."""
+    """One root λ_n of K(λ) = 0 (3.25) with its coefficients C_n and C'_n (3.28).
+
+    Certified (``radius`` not None): ``ball`` is the Arb box proven to hold exactly this
+    root, ``radius`` (an mpf) the radius of a disc about ``lam.value`` (the box's exact
+    midpoint) holding it, and ``lam.error`` = ``radius``; ``C.error`` and
+    ``Cprime.error`` are proven bounds too, so every printed value ± error contains
+    the ball.  Uncertified, the errors are estimates and ``ball`` is None."""
 
     n: int
     lam: Estimate
     C: Estimate
     Cprime: Estimate
     radius: object = None
+    ball: object = field(default=None, compare=False, repr=False)
+
+    @property
+    def proven(self):
+        return self.radius is not None
 
 
 @dataclass(frozen=True, repr=False)
@@ -37,7 +61,9 @@ class RootsResult:
 
     ``count`` roots lie inside the circle |λ - centre| < ``contour_radius``
     (argument principle, equal to the Rouché count); ``count_proven`` says whether
-    that count is a proof (ball arithmetic) or numerical evidence.
+    that count is a proof (ball arithmetic, :mod:`slump.eigen.count`, with ``certify``)
+    or numerical evidence.  Certified, the count includes every root up to the circle
+    (often more than the ``n`` asked for) and every error is a proven radius.
     """
 
     sf: ExactReal
@@ -59,9 +85,10 @@ class RootsResult:
     def __repr__(self):
         head = (f"RootsResult(S_f*={self.sf}, {self.accuracy}, h_e*={self.he}, "
                 f"{self.count} roots in |λ - {float(self.centre):g}| < "
-                f"{float(self.contour_radius):.4g})")
+                f"{float(self.contour_radius):.4g}"
+                f"{', proven' if self.count_proven else ''})")
         rows = [[m.n, str(m.lam), str(m.C), str(m.Cprime)]
-                + ([] if m.radius is None else [str(m.radius)]) for m in self.modes]
+                + ([] if m.radius is None else [format_error(m.radius)]) for m in self.modes]
         header = ["n", "lambda", "C", "C'"] + (["radius"] if self.modes and
                                                 self.modes[0].radius is not None else [])
         return head + "\n" + table_text(rows, header)
@@ -79,13 +106,24 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
     dps, rtol : int or float, optional
         Significant digits, or a relative tolerance (default 20 digits).
     certify : bool
-        Add to each root the radius of a disc proven (Arb) to hold exactly that root.
+        Prove the result (:func:`slump.eigen.certify.certify_first`): each root in a
+        Krawczyk disc (``Mode.radius``, ``Mode.ball``), C_n, C'_n and h_e* as balls of
+        their closed forms, and the count of a circle holding them proven by the
+        argument principle in ball arithmetic (``count_proven``), so no root is
+        missed.  Needs ``dps`` (not ``rtol``) and n ≤ 200.
 
     Returns
     -------
     RootsResult
         Roots ordered by real part (a conjugate pair as α + iβ, α − iβ), each with the
-        absolute error of λ, C and C'.
+        absolute error of λ, C and C' (certified: proven radii).
+
+    Raises
+    ------
+    InputError
+        Bad S_f*, n, dps or rtol; ``certify`` with ``rtol`` or with n > 200.
+    CheckFailed
+        A check (certified: a step of the proof) failed.
 
     Examples
     --------
@@ -95,35 +133,63 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
     1.05308208132 2.24119166027
     >>> r[0].lam.error < 1e-20
     True
+    >>> c = slump.roots("2.2", 2, dps=20, certify=True)
+    >>> c.count_proven, c[0].lam.error == c[0].radius, c[0].radius < 1e-19
+    (True, True, True)
     """
-    from slump.eigen.certify import certify_roots
+    from slump.eigen.certify import check_certify
     from slump.eigen.roots import find_roots, roots_to_tolerance
     from slump.series.projection import project
 
     value = read_real(sf, "S_f*")
     accuracy = Accuracy.of(dps=dps, rtol=rtol)
+    if certify:
+        check_certify(rtol, n)
+        # starting points only: two roots more, so that the list ends past a pair
+        start = find_roots(value.text, n + 2, dps=_START_DPS)
+        return _certified_roots(value, accuracy, start, n)
     if rtol is not None:
         rs = roots_to_tolerance(value.text, n, rtol)
     else:
         rs = find_roots(value.text, n, dps=accuracy.dps)
     modes = project(rs)
-    radii = certify_roots(rs) if certify else [None] * len(rs.roots)
     out = tuple(Mode(n=root.n, lam=Estimate(root.value, root.error),
-                     C=Estimate(C, eC), Cprime=Estimate(P, eP), radius=rad)
-                for root, C, eC, P, eP, rad in zip(rs.roots, modes.C, modes.C_error,
-                                                  modes.Cprime, modes.Cprime_error, radii))
+                     C=Estimate(C, eC), Cprime=Estimate(P, eP))
+                for root, C, eC, P, eP in zip(rs.roots, modes.C, modes.C_error,
+                                              modes.Cprime, modes.Cprime_error))
     he_error = abs(rs.h) * 10.0 ** (-(rs.dps + 10))
     return RootsResult(sf=value, accuracy=accuracy, he=Estimate(rs.h, he_error), modes=out,
                        count=rs.count, centre=rs.centre, contour_radius=rs.radius,
                        evaluations=rs.evaluations)
 
 
+def _certified_roots(value, accuracy, rs, n):
+    """The RootsResult of the certified first ``n`` roots, from the mpmath roots ``rs``
+    (at least n + 1 of them) as starting points."""
+    from slump.eigen.certify import as_estimate, certify_first, mode_estimates
+
+    cert = certify_first(value, [r.value for r in rs.roots], n, accuracy.dps)
+    ctx = _context(accuracy.dps + _BALL_GUARD)
+    modes = []
+    for m in cert.modes[:n]:
+        lam, C, Cprime = mode_estimates(m, ctx)
+        modes.append(Mode(n=m.n, lam=lam, C=C, Cprime=Cprime, radius=m.radius, ball=m.lam))
+    return RootsResult(sf=value, accuracy=accuracy, he=as_estimate(cert.h, ctx),
+                       modes=tuple(modes),
+                       count=cert.count.count, centre=cert.count.centre,
+                       contour_radius=cert.radius, count_proven=cert.complete,
+                       evaluations=rs.evaluations)
+
+
 @dataclass(frozen=True, repr=False)
 class CriticalResult:
     """Critical damping (§3.2): S_f,crit*, λ_c, h_e*(S_c) and the Puiseux coefficients
-    (a, b, c) of λ_{1,2} ≈ λ_c ∓ a ε^{1/2} + b ε ∓ c ε^{3/2}, ε = S_c − S_f*; with
-    certification, ``radius_lambda`` and ``radius_sf`` bound a box proven to hold exactly
-    one double root."""
+    (a, b, c) of λ_{1,2} ≈ λ_c ∓ a ε^{1/2} + b ε ∓ c ε^{3/2}, ε = S_c − S_f*.
+
+    Certified (``proven``): a box |λ − λ_c| ≤ ``radius_lambda``, |S_f* − S_c| ≤
+    ``radius_sf`` is proven (Krawczyk, Arb) to hold exactly one double root, the
+    errors of ``sf_crit`` and ``lambda_crit`` are those radii and ``he_crit`` is the
+    ball of h_e* (3.7) over the S_c interval; the Puiseux coefficients stay estimates."""
 
     accuracy: Accuracy
     sf_crit: Estimate
@@ -133,14 +199,16 @@ class CriticalResult:
     radius_lambda: object = None
     radius_sf: object = None
 
+    @property
+    def proven(self):
+        return self.radius_sf is not None
+
     def __repr__(self):
         rows = [["S_c", str(self.sf_crit)], ["lambda_c", str(self.lambda_crit)],
                 ["h_e*(S_c)", str(self.he_crit)]]
         rows += [[f"puiseux {k}", str(c)] for k, c in zip("abc", self.puiseux)]
-        if self.radius_sf is not None:
-            rows += [["radius S_c", str(self.radius_sf)],
-                     ["radius lambda_c", str(self.radius_lambda)]]
-        return f"CriticalResult({self.accuracy})\n" + table_text(rows, ["quantity", "value"])
+        head = f"CriticalResult({self.accuracy}{', proven box' if self.proven else ''})"
+        return head + "\n" + table_text(rows, ["quantity", "value"])
 
 
 def critical(*, dps=None, rtol=None, certify=False):
@@ -151,7 +219,8 @@ def critical(*, dps=None, rtol=None, certify=False):
     dps, rtol : int or float, optional
         Significant digits, or a relative tolerance (default 20 digits).
     certify : bool
-        Prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one double root.
+        Prove (Krawczyk test in Arb on E = ∂E/∂λ = 0 in (λ, S_f*)) a box about
+        (λ_c, S_c) holding exactly one double root; needs ``dps`` (not ``rtol``).
 
     Returns
     -------
@@ -163,24 +232,33 @@ def critical(*, dps=None, rtol=None, certify=False):
     >>> c = slump.critical(dps=30)
     >>> c.sf_crit.printed(12)["value"]
     '1.49760057461'
+    >>> p = slump.critical(dps=30, certify=True)
+    >>> p.proven, p.sf_crit.error == p.radius_sf, p.radius_sf < 1e-30
+    (True, True, True)
     """
-    from slump.eigen.certify import certify_critical
+    from slump.eigen.certify import as_estimate, certify_critical, check_certify
     from slump.eigen.critical import find_critical
 
     accuracy = Accuracy.of(dps=dps, rtol=rtol)
+    if certify:
+        check_certify(rtol)
     cp = find_critical(accuracy.dps)
-    box = certify_critical(cp) if certify else None
+    puiseux = tuple(Estimate(c, e) for c, e in zip(cp.puiseux, cp.puiseux_error))
+    if not certify:
+        return CriticalResult(
+            accuracy=accuracy, sf_crit=Estimate(cp.sf_crit, cp.sf_error),
+            lambda_crit=Estimate(cp.lambda_crit, cp.lambda_error),
+            he_crit=Estimate(cp.he_crit, cp.he_error), puiseux=puiseux)
+    box = certify_critical(cp)
     return CriticalResult(
-        accuracy=accuracy, sf_crit=Estimate(cp.sf_crit, cp.sf_error),
-        lambda_crit=Estimate(cp.lambda_crit, cp.lambda_error),
-        he_crit=Estimate(cp.he_crit, cp.he_error),
-        puiseux=tuple(Estimate(c, e) for c, e in zip(cp.puiseux, cp.puiseux_error)),
-        radius_lambda=None if box is None else box.radius_lambda,
-        radius_sf=None if box is None else box.radius_sf)
+        accuracy=accuracy, sf_crit=Estimate(box.sf_crit, box.radius_sf),
+        lambda_crit=Estimate(box.lambda_crit, box.radius_lambda),
+        he_crit=as_estimate(box.he_crit, _context(accuracy.dps + _BALL_GUARD)),
+        puiseux=puiseux, radius_lambda=box.radius_lambda, radius_sf=box.radius_sf)
 
 
-def avalanche(sf, *, dps=None, rtol=None, variant="exact"):
-    """One avalanche from failure to arrest (paper §3), computed lazily.
+def avalanche(sf, *, dps=None, rtol=None, variant="exact", certify=False):
+    """One avalanche from failure to arrest (paper §3), computed lazily (or proven).
 
     Parameters
     ----------
@@ -193,13 +271,23 @@ def avalanche(sf, *, dps=None, rtol=None, variant="exact"):
     variant : {"exact", "paper"}
         "exact": t_d* is the first zero of the full-series γ*; "paper": the two-term
         shortcuts behind the paper's Table 2.
+    certify : bool
+        Prove every quantity (:func:`slump.series.certified.certify_avalanche`): needs
+        ``dps`` (not ``rtol``), ``variant="exact"`` and S_f* > S_c.
 
     Returns
     -------
-    Avalanche
+    Avalanche or CertifiedAvalanche
         With the quantities ``he, te, qe, td, Sd, qd, phi, psi, ta, Sa`` (Estimates, or
         None where the stage does not occur), ``regime``, ``sample(times)`` and
-        ``profile(eta, t)``.
+        ``profile(eta, t)``.  Certified: a
+        :class:`~slump.series.certified.CertifiedAvalanche`, whose errors are proven
+        radii (``.proven`` says what each rests on), without samples or profiles.
+
+    Raises
+    ------
+    InputError
+        Bad input; with ``certify``: ``rtol``, the paper variant or S_f* ≤ S_c.
 
     Examples
     --------
@@ -213,9 +301,24 @@ def avalanche(sf, *, dps=None, rtol=None, variant="exact"):
     from slump.series.avalanche import Avalanche, solve
 
     value = read_real(sf, "S_f*")
+    if certify:
+        return _certified_avalanche(value, dps, rtol, variant)
     if rtol is not None:
         return solve(value.text, rtol, mode=variant)
     return Avalanche(value.text, dps=Accuracy.of(dps=dps).dps, mode=variant)
+
+
+def _certified_avalanche(value, dps, rtol, variant):
+    from slump.eigen.certify import check_certify
+    from slump.eigen.errors import InputError
+    from slump.series.certified import certify_avalanche, check_underdamped
+
+    check_certify(rtol)
+    if variant != "exact":
+        raise InputError(f"certify proves the full-series solution (variant 'exact'), "
+                         f"not the paper's two-term shortcuts (variant {variant!r})")
+    check_underdamped(value)
+    return certify_avalanche(value, dps=Accuracy.of(dps=dps).dps)
 
 
 def table(sf_from, sf_to, points, n, *, dps=None, rtol=None, certify=False, executor=None,
@@ -233,7 +336,9 @@ def table(sf_from, sf_to, points, n, *, dps=None, rtol=None, certify=False, exec
     dps, rtol : int or float, optional
         Significant digits, or a relative tolerance (default 20 digits).
     certify : bool
-        Add the certified radius of every root.
+        Prove every row (:func:`slump.eigen.certify.certify_first` at each S_f*): the
+        errors become proven radii and the first ``n`` roots are proven to be all the
+        roots in a circle (column ``proven``); needs ``dps`` (not ``rtol``), n ≤ 200.
     executor : concurrent.futures.Executor, optional
         Where the chunks run (default: a local process pool); e.g. a
         ``distributed.Client(...).get_executor()``.

@@ -14,10 +14,12 @@
   variables, with a proven tail to s = ∞ (:mod:`series.ball_arrest`).
 
 mpmath supplies only starting points (:func:`slump.roots`); every printed digit comes
-from a ball.  The regime must be proven underdamped: a certified non-real λ_1 (which
-also proves, by the one-negative-square argument, that all other roots are real).
-Just above S_c, where λ_1, λ_2 cannot be separated at the requested precision or the
-scan before t_d* ~ π/(a(S_f* − S_c)^{1/2}) is too long, the certificate is refused with
+from a ball.  The regime must be underdamped: S_f* above :data:`SC_UPPER` (an upper
+bound of the certified S_c, checked exactly before any work, :func:`check_underdamped`),
+and a certified non-real λ_1 (which also proves, by the one-negative-square argument,
+that all other roots are real).  Just above S_c (closer than about 1e-7 at 20 digits),
+where λ_1, λ_2 cannot be separated at the requested precision or the scan before
+t_d* ~ π/(a(S_f* − S_c)^{1/2}) is too long, the certificate is refused with
 :class:`~slump.eigen.errors.CheckFailed` saying so.
 
 Each quantity is an :class:`~slump.eigen.estimate.Estimate` whose ``error`` is a proven
@@ -29,6 +31,7 @@ import math
 import threading
 import time
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import mpmath
 import numpy as np
@@ -36,7 +39,7 @@ from slump.eigen.accuracy import Accuracy
 from slump.eigen.arb import ARB, exact_ball, workprec
 from slump.eigen.certify import as_estimate, certify_first, place_circle
 from slump.eigen.count import count_zeros
-from slump.eigen.errors import CheckFailed
+from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.inputs import read_real
 from slump.symbolic import generated as gen
 
@@ -45,7 +48,14 @@ from .ball_onset import first_zero
 from .ball_series import BallSeries
 from .text_table import table_text
 
-__all__ = ["CertifiedAvalanche", "certify_avalanche", "certified_roots", "prove_count"]
+__all__ = ["CertifiedAvalanche", "SC_LOWER", "SC_UPPER", "certify_avalanche",
+           "certified_roots", "check_underdamped", "prove_count"]
+
+#: S_c lies strictly between these decimals (the certified box of the double root,
+#: :func:`slump.eigen.certify.certify_critical`, at 40 digits has radius 2.5e-52 about
+#: 1.4976005746149367145070329363497298679186; tests/test_certified_wiring.py checks it).
+SC_LOWER = "1.49760057461493671450703293634"
+SC_UPPER = "1.49760057461493671450703293635"
 
 #: digits beyond dps to which the exterior modes must be negligible at t_d*.
 TAIL_DIGITS = 8
@@ -150,6 +160,18 @@ def prove_count(sf, n, dps=None, start=None):
 
 
 # --- the avalanche ----------------------------------------------------------------------
+def check_underdamped(value):
+    """InputError unless the exact S_f* (an ExactReal) is above :data:`SC_UPPER`, hence
+    above S_c: below it there is no avalanche (S_f* ≤ 1) or no detrainment to certify
+    (overdamped).  Exact comparison, no computation."""
+    if value.compare(1) <= 0:
+        raise InputError(f"no avalanche for S_f* = {value} ≤ 1: nothing to certify")
+    if value.compare(Fraction(SC_UPPER)) <= 0:
+        raise InputError(f"S_f* = {value} ≤ S_c = {SC_LOWER[:14]}… (overdamped: γ* never "
+                         "vanishes, no t_d* or t_a*): an avalanche is certified only for "
+                         f"S_f* > {SC_UPPER}")
+
+
 def _guess_onset(result):
     """A float approximation of the first zero of γ* from the mpmath modes (a starting
     point only; the sums are scaled by e^{ατ}, α the smallest decay rate, so that they do
@@ -222,6 +244,9 @@ class CertifiedAvalanche:
             return self.quantities.get(name)
         raise AttributeError(name)
 
+    #: the certificate is of the full-series solution (``variant="exact"``).
+    variant = "exact"
+
     @property
     def proven(self):
         return {k: PROVEN[k] for k in self.quantities}
@@ -258,9 +283,11 @@ def certify_avalanche(sf, dps=None, arrest=True):
 
     Raises
     ------
+    InputError
+        S_f* ≤ S_c (decided exactly before any work, :func:`check_underdamped`).
     CheckFailed
-        If any step of the proof fails (S_f* ≤ S_c, too close to S_c, a ball wider than
-        10^-dps relative); nothing unproven is returned.
+        If any step of the proof fails (too close to S_c, too many modes, a ball wider
+        than 10^-dps relative); nothing unproven is returned.
 
     Examples
     --------
@@ -272,8 +299,7 @@ def certify_avalanche(sf, dps=None, arrest=True):
     """
     started = time.perf_counter()
     value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
-    if value.compare(1) <= 0:
-        raise CheckFailed(f"no avalanche for S_f* = {value} ≤ 1: nothing to certify")
+    check_underdamped(value)
     start = _mpmath_roots(value, FIRST_ROOTS, START_DPS)
     guess, he = _guess_onset(start), float(start.he.value)
     for _ in range(ATTEMPTS):

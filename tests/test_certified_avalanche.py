@@ -20,7 +20,7 @@ import slump
 from flint import acb, arb
 from slump.eigen.arb import workprec
 from slump.eigen.enclose import to_fraction
-from slump.eigen.errors import CheckFailed
+from slump.eigen.errors import CheckFailed, InputError
 from slump.series.ball_onset import first_zero
 from slump.series.ball_series import BallSeries
 from slump.series.certified import QUANTITIES, certify_avalanche
@@ -72,10 +72,11 @@ def test_printed_balls_hold_the_double_precision_solution_slow(sf, dps, arrest):
 
 
 def test_regime_must_be_proven_underdamped():
-    """S_f* ≤ 1 has no avalanche; 1.3 < S_c is overdamped (no complex pair): refused."""
-    with pytest.raises(CheckFailed, match="no avalanche"):
+    """S_f* ≤ 1 has no avalanche; 1.3 < S_c is overdamped (no complex pair): refused as
+    bad input, decided exactly against the certified upper bound of S_c."""
+    with pytest.raises(InputError, match="no avalanche"):
         certify_avalanche("1", dps=DPS)
-    with pytest.raises(CheckFailed, match="S_f\\* ≤ S_c"):
+    with pytest.raises(InputError, match="S_f\\* = 1.3 ≤ S_c"):
         certify_avalanche("1.3", dps=DPS)
 
 

@@ -445,3 +445,15 @@ def emit(args, command, accuracy_block, result):
 def table(rows, header):
     """Print a plain aligned text table."""
     print(table_text(rows, header))
+
+
+def shown_proven(record):
+    """``v ± r`` of a certified record whose error is its proven radius (the radius is
+    not repeated)."""
+    if record is None:
+        return "-"
+    return records.shown({k: v for k, v in record.items() if k != "radius"})
+
+
+#: the line the text output of a certified result ends with.
+PROVEN_NOTE = "certified: every ± is a proven radius (Arb ball arithmetic)"

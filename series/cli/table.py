@@ -30,7 +30,9 @@ def add_arguments(parser):
                         help=f"roots per point, 1..{common.ROOTS_MAX} (default 3)")
     common.add_precision(parser, rtol_note=common.RTOL_DIGITS_ONLY)
     parser.add_argument("--certify", action="store_true",
-                        help="add the certified (Arb/Krawczyk) radius of every root")
+                        help="prove every row (Krawczyk discs, balls of C_n, C'_n, a proven "
+                             "root count at each S_f*): errors become proven radii, column "
+                             "'proven' is 1; --dps only, N <= 200")
     parser.add_argument("--format", choices=("csv", "json"), default="csv",
                         help="format of the FILE (default csv); json is written at the end "
                              "from the resume file FILE.partial.csv")
@@ -73,13 +75,16 @@ def _client(address):
 def json_row(row):
     """A table row (dict of strings) as the JSON record of the schema."""
     def part(name, radius=False):
+        """λ's radius is its disc's; C, C' of a proven row: the error, a proven radius."""
         out = {"re": row[f"{name}_re"], "im": row[f"{name}_im"], "error": row[f"{name}_error"]}
         if radius and row["radius"]:
-            out["radius"] = row["radius"]
+            out["radius"] = row["radius"] if name == "lambda" else row[f"{name}_error"]
         return out
 
+    proven = row["proven"] == "1"
     return {"sf": row["sf"], "n": int(row["n"]), "lambda": part("lambda", True),
-            "C": part("C"), "Cprime": part("Cprime"), "iterations": int(row["iterations"])}
+            "C": part("C", proven), "Cprime": part("Cprime", proven), "proven": proven,
+            "iterations": int(row["iterations"])}
 
 
 def _write_json(args, block, summary, work):
