@@ -73,6 +73,7 @@ CASES = {
     "solve-paper": ["solve", "--sf", "3.0", "--variant", "paper", "--dps", "10", "--json"],
     "solve-overdamped": ["solve", "--sf", "1.4", "--json", "--at", "3"],
     "solve-none": ["solve", "--sf", "0.5", "--json", "--at", "1"],
+    "solve-certify": ["solve", "--sf", "2.7", "--dps", "10", "--certify", "--json"],
     "critical": ["critical", "--json"],
     "critical-certify": ["critical", "--dps", "30", "--certify", "--json"],
     "critical-rtol": ["critical", "--rtol", "1e-12", "--json"],

@@ -11,7 +11,12 @@ Cases (column ``case``):
   ``Avalanche(dps=100)``, with their cost in units of one mpmath E evaluation at the
   same precision (``cost_in_E``); their ratios are the cost of digits;
 * ``critical`` (full run only): the same at S_c + 1e-6 (:func:`papers.bench.honesty.
-  near_critical`), 15 and 60 digits.
+  near_critical`), 15 and 60 digits;
+* ``certified``: the cost of proof at 30 digits: ``Avalanche(dps=30)`` (method
+  ``dps30``) against :func:`series.certified.certify_avalanche` at 30 digits to arrest
+  (``certified30``) and to the onset of detrainment only (``certified30_onset``, no
+  t_a*, S_a*: their errors are left out); ``estimate`` of a certified row is its
+  largest proven radius.
 
 Every run starts from a fresh object (no cached stage).  ``error`` is the largest
 relative error of t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a* (``worst`` names it) against an
@@ -21,6 +26,7 @@ estimate (None for the baseline).  Runtime: about 15 s (full: about 1 min more).
 
 import mpmath
 from slump.series.avalanche import Avalanche, solve
+from slump.series.certified import certify_avalanche
 
 from . import baseline, honesty
 from .common import measure, reference_avalanche, rel_error, seconds_per_E, write_csv
@@ -28,8 +34,10 @@ from .common import measure, reference_avalanche, rel_error, seconds_per_E, writ
 SF = "3.0"
 RTOL = 1e-12
 QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
-#: extra digits of the reference of the ``unit`` and ``critical`` runs.
+#: extra digits of the reference of the ``unit``, ``critical`` and ``certified`` runs.
 REFERENCE_EXTRA = 20
+#: digits of the ``certified`` case (issue 15: a certified solve at 30 digits).
+CERTIFIED_DPS = 30
 
 COLUMNS = ("case", "method", "path", "dps", "rtol", "reference_dps", "error", "worst",
            "estimate", "seconds", "evaluations", "derivative_evaluations", "float_samples",
@@ -43,6 +51,7 @@ def _full(av):
 
 
 def _values(result):
+    """The quantities' values (None where a certified run left them out)."""
     return {k: (getattr(result, k).value if hasattr(getattr(result, k), "value")
                 else getattr(result, k)) for k in QUANTITIES}
 
@@ -53,7 +62,7 @@ def _reference(dps):
 
 def _row(case, method, run, ref, ref_dps, path, dps, rtol, estimate):
     values = _values(run.value)
-    errors = {k: rel_error(values[k], ref[k]) for k in QUANTITIES}
+    errors = {k: rel_error(values[k], ref[k]) for k in QUANTITIES if values[k] is not None}
     worst = max(errors, key=errors.get)
     unit = seconds_per_E(15 if dps is None else max(dps, 15))
     return {"case": case, "method": method, "path": path, "dps": dps, "rtol": rtol,
@@ -77,6 +86,13 @@ def _digits(case, sf, dps):
     return _ours(case, f"dps{dps}", ref, ref_dps, lambda: Avalanche(sf, dps=dps))
 
 
+def _certified(ref, ref_dps, arrest):
+    run = measure(certify_avalanche, SF, dps=CERTIFIED_DPS, arrest=arrest)
+    estimate = max(q.error for q in run.value.quantities.values())
+    method = f"certified{CERTIFIED_DPS}" + ("" if arrest else "_onset")
+    return _row("certified", method, run, ref, ref_dps, "arb", CERTIFIED_DPS, None, estimate)
+
+
 def rows(quick=False):
     out, ref30 = [], _reference(30)
     out.append(_ours("baseline", "ours", ref30, 30, lambda: solve(SF, RTOL), RTOL))
@@ -86,6 +102,11 @@ def rows(quick=False):
     out.append(_ours("paths", "mpmath", ref30, 30, lambda: Avalanche(SF, dps=15)))
     out.append(_ours("unit", "dps15", ref30, 30, lambda: Avalanche(SF, dps=15)))
     out.append(_digits("unit", SF, 50))
+    ref_dps = CERTIFIED_DPS + REFERENCE_EXTRA
+    ref = _reference(ref_dps)
+    out.append(_ours("certified", f"dps{CERTIFIED_DPS}", ref, ref_dps,
+                     lambda: Avalanche(SF, dps=CERTIFIED_DPS)))
+    out += [_certified(ref, ref_dps, arrest=True), _certified(ref, ref_dps, arrest=False)]
     if not quick:
         out.append(_digits("unit", SF, 100))
         sf = honesty.near_critical()
