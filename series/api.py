@@ -41,7 +41,8 @@ class Mode:
     root, ``radius`` (an mpf) the radius of a disc about ``lam.value`` (the box's exact
     midpoint) holding it, and ``lam.error`` = ``radius``; ``C.error`` and
     ``Cprime.error`` are proven bounds too, so every printed value ± error contains
-    the ball.  Uncertified, the errors are estimates and ``ball`` is None."""
+    the ball (``print(ball)`` shows it at flint's current precision, not its own).
+    Uncertified, the errors are estimates and ``ball`` is None."""
 
     n: int
     lam: Estimate
