@@ -24,7 +24,6 @@ Avalanche at ``reference_dps`` digits; ``estimate`` is the run's own largest err
 estimate (None for the baseline).  Runtime: about 15 s (full: about 1 min more).
 """
 
-import mpmath
 from slump.series.avalanche import Avalanche, solve
 from slump.series.certified import certify_avalanche
 
@@ -121,7 +120,6 @@ def ratio(table, case, slow, fast, column="seconds"):
 
 
 def write(out_dir, quick=False):
-    with mpmath.workdps(15):
-        table = rows(quick)
+    table = rows(quick)
     write_csv(out_dir / "avalanche.csv", COLUMNS, table)
     return table
