@@ -134,10 +134,13 @@ def _lift(x):
     return x if isinstance(x, Estimate) else Estimate(x, 0)
 
 
+def rounding(ctx):
+    """Relative error assumed for one closed-form evaluation in ``ctx`` (a few roundings)."""
+    if getattr(ctx, "name", None) == "float64":
+        return FLOAT64_CLOSED_FORM
+    return CLOSED_FORM_ULPS * ctx.eps
+
+
 def closed_form(value, ctx):
     """A closed-form value evaluated in ``ctx``: its error is a few roundings."""
-    if getattr(ctx, "name", None) == "float64":
-        rel = FLOAT64_CLOSED_FORM
-    else:
-        rel = CLOSED_FORM_ULPS * ctx.eps
-    return Estimate(value, (abs(value) if value != 0 else 1) * rel)
+    return Estimate(value, (abs(value) if value != 0 else 1) * rounding(ctx))

@@ -9,10 +9,10 @@ also measured on the last two computed modes and the slower of the two is used.
 from dataclasses import dataclass
 from functools import lru_cache
 
+from slump.eigen.estimate import Estimate
 from slump.symbolic import generated as gen
 
 from . import pair as confluent
-from .estimate import Estimate
 
 #: terms of the tail summed explicitly before the integral bound takes over.
 _TAIL_TERMS = 2000

@@ -5,34 +5,43 @@ similarity solution and its time is the generalised arcsine G_{5/4}
 (3.13)-(3.14), inverted for S*(t*) by a bracketed solver.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-import mpmath
+from slump.eigen.accuracy import Accuracy
+from slump.eigen.estimate import Estimate, closed_form, rounding
 from slump.symbolic import generated as gen
 
-from .estimate import Estimate, exact, rounding
 from .state import State
 
-GUARD = 10
 #: the orbit is solved for w = 1 - Ŝ'² while w ≤ W_SWITCH (early times), for Ŝ' after.
 W_SWITCH = "0.5"
 
 
 @dataclass(frozen=True)
 class Entrainment:
-    """Closed forms of the entrainment stage for one S_f* > 1 at ``dps`` digits
-    (``ctx = mpmath.mp``) or in float64 (``ctx = FLOAT64``)."""
+    """Closed forms of the entrainment stage for one S_f* > 1.
+
+    ``sf`` is S_f* with every digit the user gave (an mpf of its own precision, see
+    :meth:`slump.eigen.inputs.ExactReal.at`; a float on the float64 backend): the
+    closed forms take S_f* - 1 from it exactly, so a weak avalanche S_f* = 1 + 1e-26
+    keeps all its digits.  ``ctx`` is the private context of ``accuracy`` (FLOAT64 on
+    the float64 backend); its precision is set here, never inherited.  ``ran`` (the
+    avalanche's record of stages run) gets "entrainment" on first use.
+    """
 
     sf: object
-    dps: int
-    ctx: object = mpmath.mp
+    accuracy: Accuracy
+    ctx: object
+    ran: list = field(default_factory=list, compare=False, repr=False)
 
     def _wp(self):
-        return self.ctx.workdps(self.dps + GUARD)
+        if "entrainment" not in self.ran:
+            self.ran.append("entrainment")
+        return self.ctx.workdps(self.accuracy.working_dps)
 
     def _closed(self, formula):
         with self._wp():
-            return exact(formula(self.ctx, self.ctx.mpf(self.sf)), self.ctx, self.dps + GUARD)
+            return closed_form(+self.ctx.mpf(formula(self.ctx, self.sf)), self.ctx)
 
     he = property(lambda self: self._closed(gen.he), doc="h_e* (3.7)")
     qe = property(lambda self: self._closed(gen.qe), doc="q_e* (3.9)")
@@ -50,7 +59,7 @@ class Entrainment:
         """
         ctx = self.ctx
         with self._wp():
-            t, sf = ctx.mpf(t), ctx.mpf(self.sf)
+            t, sf = ctx.mpf(t), self.sf
             if t <= 0:
                 return "w", Estimate(ctx.mpf(0), ctx.mpf(0))
             if t >= gen.te(ctx, sf):
@@ -70,12 +79,14 @@ class Entrainment:
                 v -= f(v) / df(v)
             if name == "w":
                 v = v**power
-        with mpmath.workdps(max(self.dps, 15) + 2 * GUARD):  # residual at a second precision
-            vm, tm, sfm = (mpmath.mpmathify(a) for a in (v, t, self.sf))
-            rate = abs(gen.dt_of_w(mpmath.mp, vm, sfm)) if name == "w" else (
-                gen.dG54(mpmath.mp, vm) * gen.te(mpmath.mp, sfm) / gen.that_e(mpmath.mp))
-            err = abs((gen.t_of_w if name == "w" else gen.t_of_x)(mpmath.mp, vm, sfm) - tm) / rate
-        return name, Estimate(v, ctx.mpf(err) + abs(v) * rounding(ctx, self.dps + GUARD))
+        # the residual at a second precision (a private mpmath context on either backend)
+        check = self.accuracy.on_mpmath().context(max(self.accuracy.dps, 15)
+                                                  + 2 * self.accuracy.guard)
+        vm, tm, sfm = (check.convert(a) for a in (v, t, self.sf))
+        rate = abs(gen.dt_of_w(check, vm, sfm)) if name == "w" else (
+            gen.dG54(check, vm) * gen.te(check, sfm) / gen.that_e(check))
+        err = abs((gen.t_of_w if name == "w" else gen.t_of_x)(check, vm, sfm) - tm) / rate
+        return name, Estimate(v, ctx.mpf(err) + abs(v) * rounding(ctx))
 
     def state_at(self, t):
         """Slope, discharge, thickness, basal shear rate and surface velocity at t*."""
@@ -83,14 +94,14 @@ class Entrainment:
         ctx = self.ctx
         h_of, q_of = (gen.h_of_w, gen.q_of_w) if name == "w" else (gen.h_of_x, gen.q_of_x)
         with self._wp():
-            sf = ctx.mpf(self.sf)
+            sf = self.sf
             x = ctx.sqrt(1 - v.value) if name == "w" else v.value
             S = 1 + (sf - 1) * x
             h, q = h_of(ctx, v.value, sf), q_of(ctx, v.value, sf)
             us = gen.bagnold_u(ctx, 0, h)
             # sensitivities to the orbit variable, for the error estimate
             dS = (sf - 1) * (v.error if name == "x" else v.error / (2 * max(x, ctx.mpf(1) / 2)))
-            rel = rounding(ctx, self.dps + GUARD)
+            rel = rounding(ctx)
             shifted = v.value + v.error if name == "w" else max(v.value - v.error, ctx.mpf(0))
             dh = abs(h) * rel + abs(h_of(ctx, shifted, sf) - h)
             dq = abs(q) * rel + abs(q_of(ctx, shifted, sf) - q)

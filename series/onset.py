@@ -18,9 +18,9 @@ derivative bounds from τ_1 on.  Where the certified step would shrink
 from dataclasses import dataclass
 
 from slump.eigen.errors import CheckFailed
+from slump.eigen.estimate import Estimate
 
 from .bypass import pair_numerator
-from .estimate import Estimate
 
 #: most scan points before the scan gives up (a certified step can shrink near a
 #: double zero of γ*).

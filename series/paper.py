@@ -11,10 +11,10 @@ same two terms (3.29) — not the N = 8 of (3.23) — reproduces the printed S_d
 """
 
 from slump.eigen.errors import CheckFailed
+from slump.eigen.estimate import Estimate
 
 from . import onset as onset_search
 from .bypass import Series
-from .estimate import Estimate, exact
 
 #: modes used for the onset estimate and for sampling S_d*, q_d*, u_d*.
 PAPER_MODES = 2
@@ -34,18 +34,23 @@ def two_term_onset(modes):
     return tau
 
 
-def paper_onset(av):
-    """The onset the paper used: (3.30) on the λ_1, λ_2 pair; no zero when λ_1 is real."""
-    with av.ctx.workdps(av.dps + 10):
-        s = Series(av.modes(PAPER_MODES), truncated=True)
+def paper_onset(evaluators, accuracy, regime):
+    """The onset the paper used: (3.30) on the λ_1, λ_2 pair; no zero when λ_1 is real.
+
+    ``evaluators`` is the bypass stage's :class:`~series.modal.Evaluators`; the error of
+    τ_d is one rounding at the ``accuracy.dps`` digits asked for; ``regime`` its name.
+    """
+    ctx = evaluators.ctx
+    with ctx.workdps(accuracy.working_dps):
+        s = Series(evaluators.modes(PAPER_MODES), truncated=True)
         tau = two_term_onset(s.modes)
         if tau is None:
-            if av.regime == "underdamped":
+            if regime == "underdamped":
                 raise CheckFailed("the two-term shortcut (3.29)-(3.30) needs λ_1, λ_2 to be the "
                                   "oscillating pair; at this S_f* real modes lie below it "
                                   "(use mode='exact')")
             return onset_search.Onset(None, 0, PAPER_MODES)
         if tau <= 0:
             raise CheckFailed("(3.30) gives no positive onset time")
-        err = exact(tau, av.ctx, av.dps).error
+        err = abs(tau) * ctx.mpf(10) ** -accuracy.dps
         return onset_search.Onset(Estimate(tau, err), 0, PAPER_MODES)

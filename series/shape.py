@@ -6,9 +6,8 @@ closed-form Gram entries derived in :mod:`symbolic.bypass` (no quadrature).
 
 from dataclasses import dataclass
 
+from slump.eigen.estimate import Estimate
 from slump.symbolic import generated as gen
-
-from .estimate import Estimate
 
 
 @dataclass(frozen=True)

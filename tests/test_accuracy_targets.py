@@ -11,8 +11,9 @@ avalanche takes 7 s); the ``slow`` test repeats the grid for the other Table 2 r
 import mpmath
 import pytest
 from slump.eigen import find_roots
+from slump.eigen.accuracy import FLOAT64_RTOL
 from slump.papers.bench.baseline import quadrature_C
-from slump.series.avalanche import FLOAT64_RTOL, Avalanche, solve
+from slump.series.avalanche import Avalanche, solve
 from slump.series.projection import project
 
 SF = "3.0"
@@ -39,7 +40,7 @@ def _relative(value, ref):
 
 def _check_grid(sf, ref, rtol):
     av = solve(sf, rtol)
-    assert av.path == ("float64" if rtol >= FLOAT64_RTOL else "mpmath"), (rtol, av.path)
+    assert av.backend == ("float64" if rtol >= FLOAT64_RTOL else "mpmath"), (rtol, av.backend)
     achieved = {k: _relative(getattr(av, k).value, ref[k]) for k in QUANTITIES}
     worst = max(achieved, key=achieved.get)
     assert achieved[worst] <= rtol, (sf, rtol, worst, mpmath.nstr(achieved[worst], 3))
@@ -57,7 +58,7 @@ def test_solve_meets_rtol(reference, rtol):
 def test_float64_path_at_its_limit(reference):
     """rtol = FLOAT64_RTOL (1e-12) is documented as a float64 target."""
     av = solve(SF, FLOAT64_RTOL)
-    assert av.path == "float64"
+    assert av.backend == "float64"
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +71,7 @@ def fast_avalanche():
 @pytest.mark.parametrize("quantity", QUANTITIES)
 def test_float64_avalanche_within_its_estimates(reference, fast_avalanche, quantity):
     """Fast path and mpmath path agree to the fast path's error estimate, per quantity."""
-    assert fast_avalanche.path == "float64"
+    assert fast_avalanche.backend == "float64"
     est = getattr(fast_avalanche, quantity)
     with mpmath.workdps(REF_DPS):
         diff = abs(mpmath.mpmathify(est.value) - reference[quantity].value)

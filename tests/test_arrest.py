@@ -203,7 +203,7 @@ def test_float64_stays_at_rtol_1e12():
     """solve(S_f* = 3, rtol 1e-12) ends on the float64 backend: the a-posteriori estimates
     of t_a*, S_a* (about 2e-13) do not force the mpmath backend any more."""
     av = solve("3.0", 1e-12)
-    assert av.path == "float64"
+    assert av.backend == "float64"
     assert av.errors()["Sa"] <= 1e-12 and av.errors()["ta"] <= 1e-12
 
 

@@ -249,9 +249,6 @@ def test_weak_avalanche_just_above_one_solves():
     assert out["regime"] == "overdamped" and out["quantities"]["td"] is None
 
 
-@pytest.mark.xfail(strict=True, reason="numerics: at S_f* = 1 + 1e-26 (default dps) the "
-                   "library prints h_e* = 8.8913949451712979873e-14 +- 3.2e-34 while (3.7) "
-                   "gives 8.8913970501946e-14 (2.4e-7 relative): S_f* - 1 loses digits")
 def test_weak_avalanche_matches_the_closed_form():
     """h_e* of S_f* = 1 + 1e-26 is the closed form (3.7) to the printed error."""
     out = slump_json("solve", "--sf", "1.00000000000000000000000001", "--json")["result"]

@@ -14,7 +14,7 @@ from scipy.integrate import quad
 from slump.eigen.errors import CheckFailed, InputError
 from slump.series.direct import solver as solver_module
 from slump.series.direct.grid import make_grid
-from slump.series.direct.richardson import observed_order, richardson, richardson_array
+from slump.series.direct.richardson import observed_order, order_of, richardson, richardson_array
 from slump.series.direct.solver import Controls, Resolution, solve
 from slump.series.direct.summary import ladder, milestones, solve_levels
 
@@ -34,15 +34,16 @@ def manufactured(delta):
 def test_richardson_recovers_order_and_limit_of_manufactured_data():
     levels = [manufactured(0.1 / 2**k) for k in range(4)]
     est = richardson(levels)
-    assert in_band(est.order)
+    assert in_band(order_of(levels))
     # the error bar must cover the true error of the extrapolated value, and not by 1000x
     true_error = abs(est.value - 1.25)
     assert true_error <= est.error <= 1000 * max(true_error, 1e-15)
 
 
 def test_richardson_two_levels_has_no_order_and_finest_level_error():
-    est = richardson([manufactured(0.02), manufactured(0.01)])
-    assert est.order is None
+    levels = [manufactured(0.02), manufactured(0.01)]
+    est = richardson(levels)
+    assert order_of(levels) is None
     assert abs(est.value - 1.25) <= est.error
 
 
@@ -50,7 +51,9 @@ def test_richardson_rejects_wrong_order():
     # first-order data: f = 1 + δ, observed order 1 lies outside the band of design order 2
     with pytest.raises(CheckFailed, match="observed order"):
         richardson([1 + 0.1 / 2**k for k in range(3)])
-    assert richardson([1 + 0.1 / 2**k for k in range(3)], check=False).order == pytest.approx(1)
+    levels = [1 + 0.1 / 2**k for k in range(3)]
+    assert richardson(levels, check=False).error > 0  # no check: an estimate regardless
+    assert order_of(levels) == pytest.approx(1)
 
 
 def test_richardson_array_pointwise():
@@ -109,7 +112,7 @@ def test_coupled_refinement_order_sf3():
     """n and Δσ halved together, S_f = 3.0: observed order of t_e, t_d, t_a, S_a."""
     m = milestones(solve_levels(3.0, ladder(Resolution(20, 0.04), 4)))
     for name in ("te", "qe", "td", "Sd", "ta", "Sa"):
-        assert in_band(getattr(m, name).order), (name, getattr(m, name))
+        assert in_band(m.orders[name]), (name, getattr(m, name))
 
 
 def test_space_order_at_fine_time_step():
@@ -198,4 +201,4 @@ def test_interrupt_returns_partial_trajectory(monkeypatch):
 def test_coupled_refinement_order_five_levels(sf):
     m = milestones(solve_levels(sf, ladder(Resolution(20, 0.04), 5)))
     for name in ("te", "td", "Sd", "ta", "Sa"):
-        assert in_band(getattr(m, name).order), (name, getattr(m, name))
+        assert in_band(m.orders[name]), (name, getattr(m, name))

@@ -91,7 +91,7 @@ def test_critical_regime_and_pair_vs_puiseux(k, sign):
     av = avalanche(offset(k, sign), 20)
     assert av.confluent and "confluent-pair" in av.ran
     assert av.regime == ("underdamped" if sign > 0 else "overdamped")
-    pair = av._series_of(8).pair
+    pair = av.bypass.evaluators.series_of(8).pair
     cp = critical()
     with mpmath.workdps(50):
         eps = mpmath.mpf(offset(k, sign)) - cp.sf_crit
@@ -163,7 +163,7 @@ def test_jordan_form_at_critical():
     order in η; measured 77η at τ = 5) and |(P_+ + P_-)/2 - P_J| ≤ 5000η² |P_J| (second
     order; measured 1.3e3 η² at τ = 5, same coefficient at η = 1e-8)."""
     av = avalanche(SC, 30)
-    pair = av._series_of(8).pair
+    pair = av.bypass.evaluators.series_of(8).pair
     cp = critical()
     taus = ("0.5", "2", "5")
     with mpmath.workdps(50):
@@ -205,7 +205,7 @@ def jordan_limit(dps=25):
     av = avalanche(SC, dps)
     wp = dps + 10
     with mpmath.workdps(wp):
-        s = av._series_of(8, wp)
+        s = av.bypass.evaluators.series_of(8, wp)
         m0, m1 = s.pair.moments(pair_numerator(s.pair, "gamma", 0))
         K = mpmath.re(m0 / m1)
         only_pair = Series(s.modes.first(0), pair=s.pair)
@@ -379,7 +379,7 @@ def test_weak_first_root_small_h(k):
     """λ_1 against its small-h expansion (derived from E = 0 with 0F1(b; -x) = 1 - x/b):
     λ_1 = (16/5) h^{5/2} (1 + (8/5) h^4 + O(h^8)); tolerance 10 h^8 + 1e-18 relative."""
     av = avalanche(weak_sf(k), 20)
-    lam = av.modes(2).lam[0]
+    lam = av.bypass.evaluators.modes(2).lam[0]
     with mpmath.workdps(60):
         h = av.he.value
         approx = mpmath.mpf(16) / 5 * h ** mpmath.mpf(2.5) * (1 + mpmath.mpf(8) / 5 * h**4)
@@ -390,8 +390,8 @@ def test_weak_first_root_small_h(k):
 def test_weak_goes_to_mpmath_path():
     """S_f* = 1 + 1e-12 with rtol = 1e-10: S_f* - 1 does not survive float64 rounding to
     rtol/10 (eps/1e-12 = 2.2e-4), so the mpmath path is chosen; S_f* = 2 keeps float64."""
-    assert Avalanche("1.000000000001", rtol=1e-10).path == "mpmath"
-    assert Avalanche("2", rtol=1e-10).path == "float64"
+    assert Avalanche("1.000000000001", rtol=1e-10).backend == "mpmath"
+    assert Avalanche("2", rtol=1e-10).backend == "float64"
 
 
 # ---------------------------------------------------------------------------------
@@ -596,14 +596,16 @@ def test_bad_mode_count_raises_input_error(n):
 @pytest.mark.parametrize("sf", ["1", "0.999", "0", "-3", -1e300])
 def test_no_avalanche_is_not_an_error(sf):
     """S_f* ≤ 1 (negative included) is the defined "no avalanche" result: regime "none",
-    every quantity None, the state at any time is rest with S* = S_f*."""
+    every quantity None, the state at any time is rest with S* = S_f* (the decimal given, a
+    float by its shortest repr), to the working precision of 30 digits (1e-29 relative)."""
     av = Avalanche(sf)
     assert av.regime == "none"
     assert all(v is None for v in av.errors().values())
     assert av.te is None and av.td is None and av.ta is None
     st = av.state_at(1)
     with mpmath.workdps(40):
-        assert st.stage == "rest" and st.S.value == mpmath.mpf(sf)
+        given = mpmath.mpf(str(sf))
+        assert st.stage == "rest" and abs(st.S.value - given) <= 1e-29 * abs(given)
 
 
 def run_cli(*args):

@@ -62,7 +62,7 @@ def test_coefficients_sum_to_one(sf):
     errors), and that error below 1e-5 (so the bound is not vacuous)."""
     av = avalanche(sf)
     with mpmath.workdps(25):
-        s = av._series_of(24)
+        s = av.bypass.evaluators.series_of(24)
         est = s.estimate("S", mpmath.mpf(0))
         assert abs(est.value - 1) <= est.error
         assert est.error <= 1e-5
@@ -87,7 +87,7 @@ def test_energy_decreases_bypass(sf):
     span = 1 if av.td is None else min(1, av.td.value - av.te.value)
     with mpmath.workdps(20):
         taus = [span * mpmath.mpf(x) for x in ("0.2", "0.5", "0.9")]
-        s = av.series(taus[0], mpmath.mpf("1e-12"))
+        s = av.bypass.evaluators.series(taus[0], mpmath.mpf("1e-12"))
         energies = [bypass_energy(s, tau) for tau in taus]
         for e0, e1 in zip(energies, energies[1:]):
             assert e1 < e0 * (1 - mpmath.mpf("1e-6"))

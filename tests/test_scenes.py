@@ -14,7 +14,8 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
-import slump.series.avalanche as avalanche_module
+import slump.series.detrainment as detrainment_module
+import slump.series.modal as modal_module
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
 from slump.series import scenes
@@ -126,7 +127,8 @@ def test_table3_ran_all_stages(table3):
 def _forbid(monkeypatch, name):
     def boom(*a, **k):
         raise AssertionError(f"{name} must not run")
-    monkeypatch.setattr(avalanche_module, name, boom)
+    module = {"find_roots": modal_module, "integrate": detrainment_module}[name]
+    monkeypatch.setattr(module, name, boom)
 
 
 def test_peak_only_scene_never_finds_roots_or_integrates(monkeypatch):

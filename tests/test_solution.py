@@ -366,22 +366,23 @@ def test_bypass_energy_balance(av30):
     at τ = 0.3 for S_f* = 3.0 with 12 modes (a finite modal sum solves the linear system
     exactly, so this tests the modes and their coefficients, not truncation).  u from
     Series.profile, integrals by mpmath.quad, u_η and d/dτ by mpmath.diff (independent
-    numerics); tolerance 1e-8 relative at dps 20."""
-    with mpmath.workdps(20):
-        modes = av30.modes(12, dps=25)
+    numerics); tolerance 1e-8 relative at dps 20, in the modes' own (private) context."""
+    modes = av30.bypass.evaluators.modes(12, dps=25)
+    ctx = modes.ctx
+    with ctx.workdps(20):
         s = Series(modes)
         h = modes.h
-        tau = mpmath.mpf("0.3")
+        tau = ctx.mpf("0.3")
 
         def energy(t):
-            ke = h / 2 * mpmath.quad(lambda e: s.profile(e, t) ** 2, [0, 1])
+            ke = h / 2 * ctx.quad(lambda e: s.profile(e, t) ** 2, [0, 1])
             return ke + s.value("S", t) ** 2 / 16
 
         def dissipation(t):
             def du(e):
-                return mpmath.diff(lambda x: s.profile(x, t), e)
-            return mpmath.quad(lambda e: mpmath.sqrt(e) * du(e) ** 2, [0, 1]) / mpmath.sqrt(h)
+                return ctx.diff(lambda x: s.profile(x, t), e)
+            return ctx.quad(lambda e: ctx.sqrt(e) * du(e) ** 2, [0, 1]) / ctx.sqrt(h)
 
-        rate = mpmath.diff(energy, tau)
+        rate = ctx.diff(energy, tau)
         want = -dissipation(tau)
         assert abs(rate - want) <= mpmath.mpf("1e-8") * abs(want), (rate, want)

@@ -15,13 +15,14 @@ from decimal import Decimal, getcontext
 import mpmath
 import pytest
 from slump.eigen import find_roots
-from slump.eigen.accuracy import Accuracy
+from slump.eigen.accuracy import FLOAT64_RTOL, Accuracy
 from slump.eigen.errors import CheckFailed
 from slump.eigen.estimate import Estimate as Ball
-from slump.series.avalanche import FLOAT64_RTOL, PAIR_WINDOW, Avalanche, solve
+from slump.series.avalanche import Avalanche, solve
 from slump.series.bypass import Series
 from slump.series.detrainment import NEWTON_DPS, DetrainmentStart, integrate
 from slump.series.projection import project
+from slump.series.regime import PAIR_WINDOW
 from slump.symbolic import generated as gen
 
 getcontext().prec = 80
@@ -198,7 +199,7 @@ def test_confluent_vs_modal_inside_window(offset):
     sf = str(Decimal(SC) + Decimal(offset))
     av = avalanche(sf)
     assert av.confluent
-    conf = av._series_of(12)
+    conf = av.bypass.evaluators.series_of(12)
     assert conf.pair is not None and conf.modes.N == 10
     modal = Series(project(find_roots(sf, 12, dps=30)))
     assert modal.pair is None and modal.modes.N == 12
@@ -213,7 +214,7 @@ def test_float64_path_refuses_confluent_window():
     """rtol = 1e-10 at S_c + 5e-4: the float64 path has no confluent form, so asking for
     the pair raises CheckFailed naming the fix (reference: Avalanche.confluent)."""
     av = Avalanche(str(Decimal(SC) + Decimal("5e-4")), rtol=1e-10)
-    assert av.path == "float64"
+    assert av.backend == "float64"
     with pytest.raises(CheckFailed, match="mpmath"):
         av.td  # noqa: B018
 
@@ -225,7 +226,7 @@ def test_solve_escalates_inside_confluent_window():
     sf = str(Decimal(SC) + Decimal("5e-4"))
     av = solve(sf, 1e-10)
     ref = avalanche(sf)
-    assert av.path == "mpmath"
+    assert av.backend == "mpmath"
     assert abs(av.td.value - ref.td.value) <= 1e-10 * ref.td.value
 
 
@@ -241,7 +242,7 @@ def test_float64_mpmath_switch(sf):
     at 16 digits.  t_e*, t_d*, t_a*, S_a*, φ agree across the switch within the sum of
     reported errors, and the float64 runs meet 1e-11 relative against the mpmath run."""
     runs = [avalanche(sf, rtol=r) for r in RTOLS]
-    assert [av.path for av in runs] == ["float64", "float64", "mpmath"]
+    assert [av.backend for av in runs] == ["float64", "float64", "mpmath"]
     assert runs[2].dps == 16
     ref = runs[2]
     for av in runs[:2]:

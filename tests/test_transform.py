@@ -12,7 +12,7 @@ import functools
 import mpmath
 import pytest
 from slump.eigen.errors import CheckFailed
-from slump.series import avalanche as avalanche_module
+from slump.series import modal as modal_module
 from slump.series import onset as onset_module
 from slump.series.avalanche import Avalanche
 from slump.series.transform import Transform, talbot_nodes
@@ -47,7 +47,7 @@ def modal(sf, tau, wp=40):
     """The modal series at τ converged to 1e-35 (tails included in its error)."""
     av = avalanche(sf)
     with mpmath.workdps(wp):
-        return av.series(mpmath.mpf(tau), mpmath.mpf(10) ** -35)
+        return av.bypass.evaluators.series(mpmath.mpf(tau), mpmath.mpf(10) ** -35)
 
 
 SC31 = "1.4976005746149367145070329363497"  # S_c to 31 digits
@@ -139,7 +139,7 @@ def test_onset_by_transform_equals_onset_by_series(monkeypatch):
     reference = Avalanche(10, dps=20)
     expected = {name: getattr(reference, name) for name in names}  # evaluated before the patch
     assert reference.onset.modes_used is not None
-    monkeypatch.setattr(avalanche_module, "MODES_MAX_MPMATH", 8)
+    monkeypatch.setattr(modal_module, "MODES_MAX_MPMATH", 8)
     forced = Avalanche(10, dps=20)
     assert forced.onset.modes_used is None and "laplace-inversion" in forced.ran
     for name in names:

@@ -68,7 +68,7 @@ def _ours(case, method, ref, ref_dps, make, rtol=None):
     run = measure(lambda: _full(make()))
     av = run.value
     estimate = max(e for k, e in av.errors().items() if k in QUANTITIES and e is not None)
-    return _row(case, method, run, ref, ref_dps, av.path, av.dps, rtol or av.rtol, estimate)
+    return _row(case, method, run, ref, ref_dps, av.backend, av.dps, rtol or av.rtol, estimate)
 
 
 def _digits(case, sf, dps):

@@ -21,7 +21,8 @@ from slump.eigen.accuracy import Accuracy
 from slump.eigen.estimate import Estimate
 from slump.eigen.float64 import FLOAT64
 from slump.series import detrainment
-from slump.series.avalanche import QUANTITIES, Avalanche, critical_point
+from slump.series.avalanche import QUANTITIES, Avalanche
+from slump.series.regime import critical_point
 
 from .common import reference_avalanche, rel_error, write_csv
 
@@ -51,7 +52,7 @@ def _row(case, av, method, quantity, value, claimed_error, reference, target):
         claimed = mpmath.mpf(claimed_error) / abs(mpmath.mpf(value))
         ratio = true / claimed if claimed else mpmath.inf
         tight = claimed <= target or true * 100 > target
-    return {"case": case, "backend": av.path, "dps": av.dps, "rtol": av.rtol, "method": method,
+    return {"case": case, "backend": av.backend, "dps": av.dps, "rtol": av.rtol, "method": method,
             "quantity": quantity, "true": true, "claimed": claimed, "ratio": ratio,
             "target": target, "honest": ratio <= 1, "tight": tight}
 
@@ -76,7 +77,7 @@ def case_rows(case, sf, rtol, dps):
         out.append(_row(case, av, "avalanche", q, est.value, est.error, getattr(ref, q).value,
                         target))
     st = _start(av)
-    arrest = detrainment.integrate(st, av.accuracy, FLOAT64 if av.path == "float64" else None)
+    arrest = detrainment.integrate(st, av.accuracy, FLOAT64 if av.backend == "float64" else None)
     exact = detrainment.integrate(st, Accuracy.of(dps=av.dps + REFERENCE_EXTRA), None)
     for q in ("ta", "Sa"):
         out.append(_row(case, av, "arrest", q, getattr(arrest, q).value,

@@ -42,7 +42,8 @@ def rows(quick=False):
     av = Avalanche(SF, dps=DPS)
     out = []
     with mpmath.workdps(DPS + 10):
-        full = av.series(mpmath.mpf(min(TAUS, key=float)), mpmath.mpf(10) ** -(DPS + 10))
+        full = av.bypass.evaluators.series(mpmath.mpf(min(TAUS, key=float)),
+                                           mpmath.mpf(10) ** -(DPS + 10))
         tau_d = av.onset.tau.value
         for n in range(1, N_MAX + 1):
             s = Series(full.modes.first(n), truncated=True)

@@ -5,12 +5,13 @@ bypass), t_d, S_d, q_d at the start of detrainment (first switch bypass → detr
 arrest t_a, S_a (h → 0, extrapolated by the solver).  Every level must see the same switches.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.estimate import Estimate
 
 from .observables import quantities
-from .richardson import Estimate, richardson
+from .richardson import order_of, richardson
 from .solver import BYPASS, DEFAULT_CONTROLS, DETRAINMENT, ENTRAINMENT, Resolution, solve
 
 #: default ladder: coarsest resolution, number of levels (each refines n and dσ by 2).
@@ -49,7 +50,8 @@ def solve_levels(sf, resolutions, controls=DEFAULT_CONTROLS, stop_on_interrupt=F
 
 @dataclass(frozen=True)
 class Milestones:
-    """Richardson estimates of the milestones; None for a stage that does not occur."""
+    """Richardson estimates of the milestones; None for a stage that does not occur.
+    ``orders`` maps each milestone to its observed order (None with two levels)."""
 
     resolutions: tuple
     te: Estimate
@@ -60,9 +62,12 @@ class Milestones:
     qd: Estimate | None
     ta: Estimate | None
     Sa: Estimate | None
+    orders: dict = field(default_factory=dict)
 
     def as_dict(self):
-        return {k: (None if getattr(self, k) is None else getattr(self, k).as_dict())
+        return {k: (None if getattr(self, k) is None else
+                    {"value": getattr(self, k).value, "error": getattr(self, k).error,
+                     "order": self.orders.get(k)})
                 for k in MILESTONES}
 
 
@@ -81,8 +86,13 @@ def _common(values, what):
     return all(present)
 
 
-def _estimates(columns, check):
-    return [richardson(col, check=check) for col in zip(*columns, strict=True)]
+def _estimates(names, columns, check, orders):
+    """Richardson estimates of the named milestones; their observed orders go to ``orders``."""
+    out = []
+    for name, col in zip(names, zip(*columns, strict=True), strict=True):
+        out.append(richardson(col, check=check))
+        orders[name] = order_of(col)
+    return out
 
 
 def milestones(trajs, check=True):
@@ -90,12 +100,16 @@ def milestones(trajs, check=True):
     ends = [_switch_values(t, ENTRAINMENT, BYPASS) for t in trajs]
     if not _common(ends, "the end of entrainment"):
         raise CheckFailed("entrainment did not end within t_max")
-    te, he, qe = _estimates([(e[0], e[2], e[3]) for e in ends], check)
+    orders = {}
+    te, he, qe = _estimates(("te", "he", "qe"), [(e[0], e[2], e[3]) for e in ends], check,
+                            orders)
     starts = [_switch_values(t, BYPASS, DETRAINMENT) for t in trajs]
     td = Sd = qd = ta = Sa = None
     if _common(starts, "detrainment"):
-        td, Sd, qd = _estimates([(s[0], s[1], s[3]) for s in starts], check)
+        td, Sd, qd = _estimates(("td", "Sd", "qd"), [(s[0], s[1], s[3]) for s in starts],
+                                check, orders)
         arrests = [t.arrest for t in trajs]
         if _common(arrests, "arrest") and all(arrests):
-            ta, Sa = _estimates([(a.t, a.S) for a in arrests], check)
-    return Milestones(tuple(t.resolution for t in trajs), te, qe, he, td, Sd, qd, ta, Sa)
+            ta, Sa = _estimates(("ta", "Sa"), [(a.t, a.S) for a in arrests], check, orders)
+    return Milestones(tuple(t.resolution for t in trajs), te, qe, he, td, Sd, qd, ta, Sa,
+                      orders)

@@ -17,8 +17,9 @@ import json
 import sys
 
 import mpmath
-from slump.series.avalanche import Avalanche, critical_point
+from slump.series.avalanche import Avalanche
 from slump.series.detrainment import DetrainmentStart, integrate
+from slump.series.regime import critical_point
 
 START_DPS, GBS_DPS = 40, 40
 

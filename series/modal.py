@@ -1,0 +1,157 @@
+"""What evaluates the bypass stage (3.22)-(3.28) at a time τ = t* - t_e*: truncated modal
+series built from the roots of K(λ) = 0, or the Laplace-domain inversion.
+
+Roots are found once per (number, precision) and projected once (C_n, C'_n); near
+critical damping λ_1, λ_2 are replaced by their confluent form (:mod:`series.pair`).
+Every number is moved into the avalanche's private context before it is summed, so
+the sums run at the precision that context is set to, never the global one.  Root
+sets are keyed by exactly (n, dps): what a series holds does not depend on what was
+asked for before.
+"""
+
+from dataclasses import replace
+
+from slump.eigen import find_roots
+from slump.eigen.errors import CheckFailed, InputError
+
+from .bypass import Series
+from .pair import build_pair
+from .projection import project
+from .transform import Transform
+
+MODES_START, MODES_MAX = 8, 256
+#: largest modal series the mpmath path sums (roots cost ~N dps² each); where more
+#: modes would be needed the Laplace-domain inversion (series.transform) is used.
+MODES_MAX_MPMATH = 64
+KINDS = ("S", "q", "gamma")
+
+
+def in_context(obj, ctx, names):
+    """``obj`` (a frozen dataclass) with the numbers (or tuples of numbers) ``names``
+    moved into ``ctx`` (exactly: no rounding) and ``ctx`` as its context."""
+    if getattr(ctx, "name", None) == "float64":
+        return obj
+
+    def move(v):
+        return tuple(ctx.convert(x) for x in v) if isinstance(v, tuple) else ctx.convert(v)
+
+    return replace(obj, ctx=ctx, **{k: move(getattr(obj, k)) for k in names})
+
+
+MODE_FIELDS = ("h", "lam", "lam_error", "C", "C_error", "Cprime", "Cprime_error", "norm")
+PAIR_FIELDS = ("h", "centre", "delta2", "nodes", "weights")
+
+
+class Evaluators:
+    """Root sets, modal series and the Laplace inversion of one bypass stage.
+
+    ``sf`` is the exact S_f* (all digits), ``entrainment`` the stage that gives h_e*,
+    ``regime`` the :class:`series.regime.Regime`, ``ran`` the record of stages run.
+    """
+
+    def __init__(self, sf, entrainment, accuracy, ctx, regime, ran):
+        self.sf, self.entrainment, self.accuracy, self.ctx = sf, entrainment, accuracy, ctx
+        self.regime, self._ran = regime, ran
+        self._rootsets, self._projections, self._pairs = {}, {}, {}
+
+    def _mark(self, stage):
+        if stage not in self._ran:
+            self._ran.append(stage)
+
+    @property
+    def float64(self):
+        return self.accuracy.backend == "float64"
+
+    def tol(self):
+        """Absolute tolerance for series tails and the like on this backend."""
+        if self.float64:
+            return self.ctx.mpf(self.accuracy.rtol) * 1e-3
+        return self.ctx.mpf(10) ** -self.accuracy.working_dps
+
+    def rootset(self, n, dps=None):
+        """The first ``n`` roots at ``dps`` digits (cached; in confluent form λ_3 .. λ_n
+        and the pair's disc)."""
+        key = (n, dps or self.accuracy.working_dps)
+        if key not in self._rootsets:
+            self._mark("roots")
+            if self.float64:
+                self._rootsets[key] = find_roots(self.sf, n, path="float64")
+            else:
+                self._rootsets[key] = find_roots(self.sf, n, dps=key[1],
+                                                 exclude_pair=self.regime.confluent)
+        return self._rootsets[key]
+
+    def modes(self, n, dps=None):
+        """Projected modes (C_n, C'_n) of the first ``n`` roots, in the private context
+        (n ≥ 3 in confluent form)."""
+        rs = self.rootset(n, dps)
+        self._mark("projection")
+        if id(rs) not in self._projections:
+            self._projections[id(rs)] = in_context(project(rs), self.ctx, MODE_FIELDS)
+        return self._projections[id(rs)].first(n - 2 if rs.pair else n)
+
+    def _pair(self, dps):
+        if dps not in self._pairs:
+            rs = self.rootset(MODES_START, dps)
+            pair = build_pair(rs.pair, self.sf, dps - self.accuracy.guard)
+            self._pairs[dps] = in_context(pair, self.ctx, PAIR_FIELDS)
+        return self._pairs[dps]
+
+    def series_of(self, n, dps=None):
+        """The bypass series with ``n`` modes in all (the pair counting as two)."""
+        dps = dps or self.accuracy.working_dps
+        pair = self._pair(dps) if self.regime.confluent else None
+        return Series(self.modes(n, dps), pair=pair)
+
+    def series(self, tau, tol, dps=None, best_effort=False, max_modes=MODES_MAX):
+        """A truncated bypass series whose tails at ``tau`` (≥ 0) are below ``tol``.
+
+        With ``best_effort`` the ``max_modes`` series is returned when no smaller one meets
+        ``tol`` (its estimates then carry the larger tail); otherwise CheckFailed.
+        """
+        if tau < 0:
+            raise InputError(f"bypass time τ = t* - t_e* must be ≥ 0, got {self.ctx.nstr(tau, 5)}")
+        n = MODES_START
+        while n <= max_modes:
+            s = self.series_of(n, dps)
+            if all(s.tail(kind, tau) <= tol for kind in KINDS):
+                return s
+            n *= 2
+        if best_effort:
+            return s
+        raise CheckFailed(f"the bypass series needs more than {max_modes} modes at "
+                          f"τ = {self.ctx.nstr(tau, 5)}; ask for a later time or fewer digits")
+
+    def at(self, tau, tol, dps=None, best_effort=False):
+        """What evaluates the bypass stage at ``tau``: the modal series when at most
+        MODES_MAX_MPMATH modes (MODES_MAX on the float64 backend) meet ``tol``, otherwise
+        the Laplace-domain inversion (:class:`series.transform.Transform`)."""
+        if self.float64:
+            return self.series(tau, tol, dps, best_effort)
+        if not self._largest_set_fails(tau, tol, dps):
+            try:
+                return self.series(tau, tol, dps, max_modes=MODES_MAX_MPMATH)
+            except CheckFailed:
+                pass
+        return self.transform(dps)
+
+    def _largest_set_fails(self, tau, tol, dps):
+        """True when the MODES_MAX_MPMATH-mode series at ``dps``, computed already, has a
+        tail above ``tol`` at ``tau``: no smaller series can serve (a shortcut only)."""
+        key = (MODES_MAX_MPMATH, dps or self.accuracy.working_dps)
+        if key not in self._rootsets:
+            return False
+        s = self.series_of(*key)
+        return any(s.tail(kind, tau) > tol for kind in KINDS)
+
+    def transform(self, dps=None):
+        """The Laplace-domain inversion at ``dps`` (default working) digits."""
+        self._mark("laplace-inversion")
+        digits = dps or self.accuracy.working_dps
+        with self.ctx.workdps(digits):
+            return Transform(+self.entrainment.he.value, digits, self.ctx)
+
+
+def modes_used(evaluator):
+    """Modes summed by a bypass evaluator (None for the Laplace-domain inversion)."""
+    return None if isinstance(evaluator, Transform) else evaluator.modes.N
