@@ -305,8 +305,8 @@ def avalanche(sf, *, dps=None, rtol=None, variant="exact", certify=False):
     if certify:
         return _certified_avalanche(value, dps, rtol, variant)
     if rtol is not None:
-        return solve(value.text, rtol, mode=variant)
-    return Avalanche(value.text, dps=Accuracy.of(dps=dps).dps, mode=variant)
+        return solve(value, rtol, mode=variant)
+    return Avalanche(value, dps=Accuracy.of(dps=dps).dps, mode=variant)
 
 
 def _certified_avalanche(value, dps, rtol, variant):
@@ -413,5 +413,5 @@ def verify(sf, *, dps=None):
 
     value = read_real(sf, "S_f*")
     trajs = solve_levels(float(value), ladder(DEFAULT_BASE, DEFAULT_LEVELS))
-    av = Avalanche(value.text, dps=Accuracy.of(dps=dps).dps)
+    av = Avalanche(value, dps=Accuracy.of(dps=dps).dps)
     return against_semianalytic(milestones(trajs), av)

@@ -43,7 +43,8 @@ def rows(quick=False):
     av = Avalanche(SF, dps=DPS)
     ctx, out = av.ctx, []
     with ctx.workdps(DPS + 10):
-        full = av.series(ctx.mpf(min(TAUS, key=float)), ctx.mpf(10) ** -(DPS + 10))
+        full = av.bypass.evaluators.series(ctx.mpf(min(TAUS, key=float)),
+                                           ctx.mpf(10) ** -(DPS + 10))
         tau_d = av.onset.tau.value
         for n in range(1, N_MAX + 1):
             s = Series(full.modes.first(n), truncated=True)
