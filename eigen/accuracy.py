@@ -20,6 +20,7 @@ Inputs are read by :class:`~slump.eigen.numbers.ExactReal`, which keeps all the
 digits the user gave, however many more than ``dps`` they are.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, replace
 
@@ -96,14 +97,58 @@ class Accuracy:
         float64 context on the float64 backend."""
         if self.backend == "float64":
             return FLOAT64
-        ctx = mpmath.MPContext()
-        ctx.dps = self.working_dps if dps is None else dps
-        return ctx
+        return private_context(self.working_dps if dps is None else dps)
 
     def on_mpmath(self, extra=0):
         """The same request on the mpmath backend with ``extra`` more digits (the next
         attempt when the float64 backend cannot meet it)."""
         return replace(self, backend="mpmath", dps=check_dps(self.dps + extra))
+
+
+def private_context(dps):
+    """A new private ``mpmath.MPContext`` at ``dps`` digits (never the global ``mpmath.mp``)."""
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx
+
+
+#: the global context.  Library code never computes in it, nor reads or changes its
+#: precision; a public function called without a context of the caller's hands its
+#: results over in it (an exact conversion, :func:`hand_over`), because such callers
+#: go on computing with them at the global precision.
+GLOBAL = mpmath.mp
+
+
+def working_context(ctx, dps):
+    """The context to compute in: ``ctx`` if the caller passed a private one, else a new
+    private context at ``dps`` digits."""
+    return private_context(dps) if ctx is None or ctx is GLOBAL else ctx
+
+
+def hand_over(result, ctx):
+    """``result`` with every mpmath number in it taken exactly (no rounding) into context
+    ``ctx``: numbers, tuples and lists of them, and (frozen) dataclasses, whose ``ctx``
+    field, if an mpmath context, becomes ``ctx``."""
+    if hasattr(result, "_mpf_") or hasattr(result, "_mpc_"):
+        return ctx.convert(result)
+    if isinstance(result, (tuple, list)):
+        return type(result)(hand_over(x, ctx) for x in result)
+    if dataclasses.is_dataclass(result) and not isinstance(result, type):
+        changes = {}
+        for f in dataclasses.fields(result):
+            value = getattr(result, f.name)
+            if f.name == "ctx":
+                changes[f.name] = ctx if isinstance(value, mpmath.MPContext) else value
+            else:
+                changes[f.name] = hand_over(value, ctx)
+        return replace(result, **changes)
+    return result
+
+
+def is_complex(x):
+    """True for a Python complex or an mpc of any context (each context has its own mpc
+    class, so ``isinstance(x, mpmath.mpc)`` only recognises the global one's)."""
+    return isinstance(x, complex) or hasattr(x, "_mpc_")
 
 
 def check_dps(dps):

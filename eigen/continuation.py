@@ -63,10 +63,10 @@ float64 samples of the guard and of the float64 corrector are counted apart.
 import math
 from dataclasses import dataclass
 
-import mpmath
 import numpy as np
 from slump.symbolic import generated as gen
 
+from .accuracy import GLOBAL, GUARD, hand_over, is_complex, private_context
 from .critical import find_critical
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
@@ -74,34 +74,34 @@ from .kfunc import KFunction
 from .roots import Root, find_roots
 from .validate import check_count, check_dps, check_sf
 
-GUARD = 10
 #: highest order of the polynomial predictor.
 MAX_ORDER = 5
 _MAX_CORRECTOR = 8
 #: relative predictor error aimed at by the step control, at every dps (the corrector
 #: of order TAYLOR_DEGREE + 1 turns 10 digits into 50, 250, 1250 in three iterations).
-PREDICTOR_TARGET = mpmath.mpf("1e-4")
+PREDICTOR_TARGET = 1e-4
 #: a grid point within STRETCH steps is reached in one step.
-STRETCH = mpmath.mpf("1.5")
+STRETCH = 1.5
 #: digits of the double root used for the predictor (more only next to S_c).
 CRITICAL_DPS = 40
 #: digits of the predictor arithmetic.
 PREDICT_DPS = 40
 #: grid points closer than this to S_c are not used for a cold start.
-_COLD_MARGIN = mpmath.mpf("0.01")
-_MIN_STEP = mpmath.mpf("1e-12")
+_COLD_MARGIN = 0.01
+_MIN_STEP = 1e-12
 
 
 @dataclass(frozen=True)
 class PathPoint:
     """The first N roots at one grid value (duck-compatible with RootSet for
-    :func:`series.projection.project`: ``sf``, ``h``, ``dps``, ``roots``, ``ctx``)."""
+    :func:`eigen.projection.project`: ``sf``, ``h``, ``dps``, ``roots``, ``ctx``, the
+    private context of the numbers)."""
 
-    sf: mpmath.mpf
-    h: mpmath.mpf
+    sf: object
+    h: object
     dps: int
     roots: tuple
-    ctx: object = mpmath.mp
+    ctx: object = None
 
     def values(self):
         return [r.value for r in self.roots]
@@ -111,12 +111,12 @@ class PathPoint:
 class StepRecord:
     """One attempted step: corrector iterations per tracked root, predictor error."""
 
-    sf_from: mpmath.mpf
-    sf_to: mpmath.mpf
+    sf_from: object
+    sf_to: object
     accepted: bool
     reason: str
     iterations: tuple
-    predictor_error: mpmath.mpf
+    predictor_error: object
 
 
 @dataclass(frozen=True)
@@ -130,7 +130,7 @@ class Path:
     evaluations: int
     derivative_evaluations: int
     cold_start_evaluations: int
-    sf_crit: mpmath.mpf
+    sf_crit: object
     float_evaluations: int = 0
 
     @property
@@ -144,7 +144,7 @@ class Path:
     def mean_iterations(self):
         """Corrector iterations per tracked root per accepted step."""
         its = [i for s in self.steps if s.accepted for i in s.iterations]
-        return mpmath.mpf(sum(its)) / len(its) if its else mpmath.mpf(0)
+        return sum(its) / len(its) if its else 0.0
 
 
 @dataclass
@@ -175,29 +175,30 @@ def _lagrange(nodes, values, x):
 
 
 def tau_of(cp, sf):
-    """τ of λ_1 at S_f* (see the module docstring); λ_2 sits at −τ."""
-    eps = cp.sf_crit - sf
-    return -mpmath.sqrt(eps) if eps >= 0 else mpmath.mpc(0, mpmath.sqrt(-eps))
+    """τ of λ_1 at S_f* (see the module docstring; in the context of ``cp``); λ_2 sits
+    at −τ."""
+    ctx, eps = cp.ctx, cp.sf_crit - sf
+    return -ctx.sqrt(eps) if eps >= 0 else ctx.mpc(0, ctx.sqrt(-eps))
 
 
 def _puiseux_mu(cp, tau):
     return sum(c * tau ** (k + 1) for k, c in enumerate(cp.puiseux))
 
 
-def _weight(sf):
+def _weight(ctx, sf):
     """w = h_e*(S_f*)^{3/2}: ℓ = λ·w solves ℓ F_{2/3}(−4ℓ/9) = (16/5) h^4 F_{8/3}(−4ℓ/9)
     with h^4 = (5/8)(S_f* − 1)², so ℓ is analytic at S_f* = 1 where λ itself blows
     up like (S_f* − 1)^{-3/4}; the predictor extrapolates ℓ."""
-    return gen.he(mpmath.mp, sf) ** (mpmath.mpf(3) / 2)
+    return gen.he(ctx, sf) ** (ctx.mpf(3) / 2)
 
 
 def _pair_interpolant(cp, history):
     """τ ↦ λ_c + μ(τ): Puiseux terms plus, divided by w, the polynomial through the
     scaled remainder w·(λ − λ_c − μ_3(τ)) at the nodes ±τ_i of the recent accepted
     points and at τ = 0 (w(S_c − τ²)·(λ_c + μ(τ)) is analytic in τ as well)."""
-    nodes, rests = [mpmath.mpf(0)], [mpmath.mpf(0)]
+    nodes, rests = [cp.ctx.mpf(0)], [cp.ctx.mpf(0)]
     for s_i, lams in history[-(MAX_ORDER + 1):]:
-        tau, w = tau_of(cp, s_i), _weight(s_i)
+        tau, w = tau_of(cp, s_i), _weight(cp.ctx, s_i)
         for node, lam in ((tau, lams[0]), (-tau, lams[1])):
             nodes.append(node)
             rests.append(w * (lam - cp.lambda_crit - _puiseux_mu(cp, node)))
@@ -210,17 +211,18 @@ def _predict(cp, history, sf):
 
     Evaluated at :data:`PREDICT_DPS` digits at most: the prediction is only the
     starting point of the corrector, accurate to ~10^-10."""
-    with mpmath.workdps(min(mpmath.mp.dps, PREDICT_DPS)):
+    ctx = cp.ctx
+    with ctx.workdps(min(ctx.dps, PREDICT_DPS)):
         recent = history[-(MAX_ORDER + 1):]
         nodes = [s for s, _ in recent]
-        weights = [_weight(s) for s in nodes]
-        w = _weight(sf)
+        weights = [_weight(ctx, s) for s in nodes]
+        w = _weight(ctx, sf)
         pair, tau = _pair_interpolant(cp, history), tau_of(cp, sf)
         if cp.sf_crit - sf >= 0:
-            lams = [mpmath.re(pair(tau, w)), mpmath.re(pair(-tau, w))]
+            lams = [ctx.re(pair(tau, w)), ctx.re(pair(-tau, w))]
         else:
             lam1 = pair(tau, w)
-            lams = [lam1, mpmath.conj(lam1)]
+            lams = [lam1, ctx.conj(lam1)]
         basis = _basis(nodes, sf)
         lams += [sum(b * wi * values[k] for b, wi, (_, values) in
                      zip(basis, weights, recent, strict=True)) / w
@@ -233,26 +235,28 @@ TAYLOR_DEGREE = 8
 _POLY_NEWTON = 60
 
 
-def taylor_coefficients(z, h, degree):
-    """E^{(k)}(z)/k!, k = 0 … ``degree``, at the current precision, from two 0F1 values.
+def taylor_coefficients(z, h, degree, *, ctx=None):
+    """E^{(k)}(z)/k!, k = 0 … ``degree``, at the current precision of ``ctx`` (default:
+    the context of ``h``), from two 0F1 values.
 
     With F_j = 0F1(; 2/3 + j; −a z), a = 4h^{3/2}/9, E = z F_0 − (16/5)h^{5/2} F_2
     (:mod:`eigen.kfunc`) and d/dλ F(b; −aλ) = −a F(b + 1)/b, so that
     E^{(k)}/k! = z g_k + g_{k−1} − (16/5)h^{5/2} γ_k with g_k = (−a)^k F_k/((2/3)_k k!),
     γ_k = (−a)^k F_{k+2}/((8/3)_k k!).  Only F_{J−1}, F_J (J = degree + 2) come from
-    mpmath.hyp0f1; the rest follow from the contiguous relation
+    ctx.hyp0f1; the rest follow from the contiguous relation
     F_j = F_{j+1} + x F_{j+2}/(b_j b_{j+1}), x = −a z, run downwards (the direction
     in which 0F1(; b; x) ∝ J_{b−1} is the minimal solution, hence stable).
     """
-    a = 4 * h ** (mpmath.mpf(3) / 2) / 9
-    x, c = -a * z, 16 * h ** (mpmath.mpf(5) / 2) / 5
+    ctx = h.context if ctx is None else ctx
+    a = 4 * h ** (ctx.mpf(3) / 2) / 9
+    x, c = -a * z, 16 * h ** (ctx.mpf(5) / 2) / 5
     top = degree + 2
-    b = [mpmath.mpf(2) / 3 + j for j in range(top + 1)]
+    b = [ctx.mpf(2) / 3 + j for j in range(top + 1)]
     F = [None] * (top + 1)
-    F[top], F[top - 1] = mpmath.hyp0f1(b[top], x), mpmath.hyp0f1(b[top - 1], x)
+    F[top], F[top - 1] = ctx.hyp0f1(b[top], x), ctx.hyp0f1(b[top - 1], x)
     for j in range(top - 2, -1, -1):
         F[j] = F[j + 1] + x * F[j + 2] / (b[j] * b[j + 1])
-    g, gamma, f, phi = [F[0]], [F[2]], mpmath.mpf(1), mpmath.mpf(1)
+    g, gamma, f, phi = [F[0]], [F[2]], ctx.mpf(1), ctx.mpf(1)
     for k in range(1, degree + 1):
         f, phi = f * (-a) / (b[k - 1] * k), phi * (-a) / (b[k + 1] * k)
         g.append(f * F[k])
@@ -262,7 +266,7 @@ def taylor_coefficients(z, h, degree):
 
 def _poly_root(coeffs, tol):
     """The zero of Σ c_k s^k nearest s = 0, by Newton on the polynomial from 0."""
-    s = mpmath.mpf(0) * coeffs[0]
+    s = coeffs[0] * 0
     for _ in range(_POLY_NEWTON):
         p, dp = coeffs[-1], 0
         for ck in reversed(coeffs[:-1]):
@@ -277,7 +281,7 @@ def _poly_root(coeffs, tol):
     return None
 
 
-def _correct(h, z, digits, accuracy, cost):
+def _correct(ctx, h, z, digits, accuracy, cost):
     """Taylor–Newton corrector on E from ``z``, precision raised along the way.
 
     Each iteration expands E to degree K = :data:`TAYLOR_DEGREE` at z (two 0F1
@@ -288,48 +292,50 @@ def _correct(h, z, digits, accuracy, cost):
     iteration is (K + 1) times the digits already correct, capped at ``digits``; only
     an iteration carried out at ``digits`` may end the iteration, when that bound is
     below 10^{3−digits}·max(1, |z|).  ``accuracy`` is the estimated number of correct
-    digits of ``z``.  Returns (root, iterations, bound) or (None, iterations, inf).
+    digits of ``z``.  Works in ``ctx``.  Returns (root, iterations, bound) or
+    (None, iterations, inf).
     """
-    tol = mpmath.mpf(10) ** (3 - digits)
+    tol = ctx.mpf(10) ** (3 - digits)
     good = max(1, accuracy)
     for it in range(1, _MAX_CORRECTOR + 1):
         prec = min(digits, (TAYLOR_DEGREE + 1) * good + 4)
-        with mpmath.workdps(prec + 5):
-            coeffs = taylor_coefficients(z, h, TAYLOR_DEGREE + 1)
+        with ctx.workdps(prec + 5):
+            coeffs = taylor_coefficients(z, h, TAYLOR_DEGREE + 1, ctx=ctx)
             cost.evaluations += 1
             cost.derivative_evaluations += 1
-            step = _poly_root(coeffs[:-1], mpmath.mpf(10) ** (-prec - 2))
+            step = _poly_root(coeffs[:-1], ctx.mpf(10) ** (-prec - 2))
             if step is None or coeffs[1] == 0:
-                return None, it, mpmath.inf
+                return None, it, ctx.inf
             bound = abs(coeffs[-1] / coeffs[1]) * abs(step) ** (TAYLOR_DEGREE + 1)
         z = z + step
         scale = max(1, abs(z))
         if prec == digits and bound <= tol * scale:
             return z, it, bound
-        bound = max(bound, mpmath.mpf(10) ** (-prec))
-        good = int(-mpmath.log10(bound / scale)) - 1 if bound else prec
+        bound = max(bound, ctx.mpf(10) ** (-prec))
+        good = int(-ctx.log10(bound / scale)) - 1 if bound else prec
         good = max(1, min(good, prec - 2))
-    return None, _MAX_CORRECTOR, mpmath.inf
+    return None, _MAX_CORRECTOR, ctx.inf
 
 
-def _correct_float(h, z, cost, steps=_MAX_CORRECTOR):
+def _correct_float(ctx, h, z, cost, steps=_MAX_CORRECTOR):
     """Newton on E in float64 for a root that only places the guard circle (real
-    roots stay real); returns (root, iterations, bound) like :func:`_correct`."""
-    x = complex(z) if isinstance(z, mpmath.mpc) else float(z)
+    roots stay real); returns (root, iterations, bound) like :func:`_correct`, the
+    root and bound as numbers of ``ctx``."""
+    x = complex(z) if is_complex(z) else float(z)
     for it in range(1, steps + 1):
         cost.float_evaluations += 2
         step = gen.E(FLOAT64, x, h) / gen.dE(FLOAT64, x, h)
         x -= step
         if abs(step) <= 1e-13 * max(1.0, abs(x)):
-            value = mpmath.mpc(x) if isinstance(x, complex) else mpmath.mpf(x)
-            return value, it, mpmath.mpf(1e-13) * max(1, abs(value))
-    return None, steps, mpmath.inf
+            value = ctx.mpc(x) if isinstance(x, complex) else ctx.mpf(x)
+            return value, it, ctx.mpf(1e-13) * max(1, abs(value))
+    return None, steps, ctx.inf
 
 
 def _extra_digits(cp, sf):
     """Digits lost to the nearly double root: log10(1/|ε|)/2."""
     eps = abs(cp.sf_crit - sf)
-    return 0 if eps >= 1 else int(-mpmath.log10(eps) / 2) + 2
+    return 0 if eps >= 1 else int(-cp.ctx.log10(eps) / 2) + 2
 
 
 def _correct_all(cp, sf, predicted, dps, n, accuracy, cost):
@@ -339,20 +345,21 @@ def _correct_all(cp, sf, predicted, dps, n, accuracy, cost):
     labels beyond, which only place the guard circle, in float64
     (:func:`_correct_float`).
     """
+    ctx = cp.ctx
     full = dps + GUARD + _extra_digits(cp, sf)
-    with mpmath.workdps(full):
-        h = gen.he(mpmath.mp, sf)
+    with ctx.workdps(full):
+        h = gen.he(ctx, sf)
     out, its, bounds = [], [], []
     for k, z in enumerate(predicted):
-        if k == 1 and isinstance(z, mpmath.mpc):
-            out.append(None if out[0] is None else mpmath.conj(out[0]))
+        if k == 1 and is_complex(z):
+            out.append(None if out[0] is None else ctx.conj(out[0]))
             its.append(its[0])
             bounds.append(bounds[0])
             continue
         if k >= max(n, 2):
-            root, it, bound = _correct_float(float(h), z, cost)
+            root, it, bound = _correct_float(ctx, float(h), z, cost)
         else:
-            root, it, bound = _correct(h, z, full, accuracy[k], cost)
+            root, it, bound = _correct(ctx, h, z, full, accuracy[k], cost)
         out.append(root)
         its.append(it)
         bounds.append(bound)
@@ -360,7 +367,7 @@ def _correct_all(cp, sf, predicted, dps, n, accuracy, cost):
 
 
 def _order_key(z):
-    return (mpmath.re(z), -mpmath.im(z))
+    return (z.real, -z.imag)
 
 
 def _winding_number(h, centre, radius, nodes, cost, max_nodes=1 << 14):
@@ -406,23 +413,23 @@ class _GuardFailure(Exception):
     """The guard could not decide the count (the step is rejected)."""
 
 
-def _guard(sf, predicted, corrected, cost):
+def _guard(ctx, sf, predicted, corrected, cost):
     """The reason the step must be rejected, or '' when it passes (module docstring)."""
     if any(z is None for z in corrected):
         return "corrector did not converge"
     for k, (p, z) in enumerate(zip(predicted, corrected, strict=True)):
         sep = min(abs(p - q) for j, q in enumerate(predicted) if j != k)
         if abs(z - p) > sep / 4:
-            return f"root {k + 1} moved {mpmath.nstr(abs(z - p), 3)} from its prediction"
+            return f"root {k + 1} moved {ctx.nstr(abs(z - p), 3)} from its prediction"
     if sorted(corrected, key=_order_key) != list(corrected):
         return "roots out of label order"
     m = len(corrected)
-    x = (mpmath.re(corrected[m - 2]) + mpmath.re(corrected[m - 1])) / 2
+    x = (corrected[m - 2].real + corrected[m - 1].real) / 2
     centre, radius = 3 * x / 8, 5 * x / 8
-    if any(abs(z - centre) >= radius * mpmath.mpf("0.98") for z in corrected[:-1]):
+    if any(abs(z - centre) >= radius * ctx.mpf("0.98") for z in corrected[:-1]):
         return "a tracked root lies outside the guard circle"
     try:
-        count = _winding_number(float(gen.he(mpmath.mp, sf)), float(centre), float(radius),
+        count = _winding_number(float(gen.he(ctx, sf)), float(centre), float(radius),
                                 max(16, 8 * m), cost)
     except _GuardFailure as exc:
         return str(exc)
@@ -435,22 +442,23 @@ def _checked_root(cp, sf, n, z, dps, its, bound, cost):
     """Root ``n`` with its second-precision error estimate: |E/E'| with the generated
     E and dE/dλ (not the corrector's Taylor recurrence) at ``dps + 2·GUARD`` digits,
     and at least the corrector's own bound."""
-    with mpmath.workdps(dps + 2 * GUARD + _extra_digits(cp, sf)):
-        kf = KFunction(gen.he(mpmath.mp, sf))
+    ctx = cp.ctx
+    with ctx.workdps(dps + 2 * GUARD + _extra_digits(cp, sf)):
+        kf = KFunction(gen.he(ctx, sf), ctx)
         e = kf.E(z)
         err = max(abs(e / kf.dE(z)), bound)
         residual = abs(e) / kf.scale(z)
         cost.add(kf)
-    if err > mpmath.mpf(10) ** (-dps) * abs(z):
-        raise CheckFailed(f"root {n} at S_f* = {mpmath.nstr(sf, 12)} failed its "
-                          f"second-precision check (error {mpmath.nstr(err, 3)}); raise dps")
+    if err > ctx.mpf(10) ** (-dps) * abs(z):
+        raise CheckFailed(f"root {n} at S_f* = {ctx.nstr(sf, 12)} failed its "
+                          f"second-precision check (error {ctx.nstr(err, 3)}); raise dps")
     return Root(n=n, value=z, error=err, residual=residual, newton_steps=its)
 
 
 def _grid_point(cp, sf, lams, its, bounds, n, dps, cost):
     roots = tuple(_checked_root(cp, sf, k + 1, lams[k], dps, its[k], bounds[k], cost)
                   for k in range(n))
-    return PathPoint(sf=sf, h=gen.he(mpmath.mp, sf), dps=dps, roots=roots)
+    return PathPoint(sf=sf, h=gen.he(cp.ctx, sf), dps=dps, roots=roots, ctx=cp.ctx)
 
 
 def _cold_start(cp, sf, m, dps, cost):
@@ -459,21 +467,21 @@ def _cold_start(cp, sf, m, dps, cost):
     start = sf
     if abs(cp.sf_crit - sf) < _COLD_MARGIN:
         start = cp.sf_crit + (2 if sf > cp.sf_crit else -2) * _COLD_MARGIN
-    rs = find_roots(start, m, dps)
+    rs = find_roots(start, m, dps, ctx=cp.ctx)
     cost.evaluations += rs.evaluations
     cost.derivative_evaluations += rs.derivative_evaluations
     cost.float_evaluations += rs.float_evaluations
     return start, [(rs.sf, rs.values())], rs.evaluations
 
 
-def _accuracy(errors, ratio, order):
+def _accuracy(ctx, errors, ratio, order):
     """Estimated correct digits of each prediction: the relative predictor errors
     observed on the last accepted step, scaled by (step ratio)^{order+1}.  Only the
     first corrector precision depends on it (the stopping rule does not)."""
     out = []
     for d in errors:
         d = d * ratio ** (order + 1)
-        out.append(1 if d == 0 or d >= mpmath.mpf("0.1") else int(-mpmath.log10(d)))
+        out.append(1 if d == 0 or d >= ctx.mpf("0.1") else int(-ctx.log10(d)))
     return out
 
 
@@ -482,9 +490,9 @@ class _Stepper:
 
     def __init__(self, cp, history, dps, n, step, guard, cost):
         self.cp, self.history, self.dps, self.n, self.step = cp, history, dps, n, step
-        self.guard, self.cost, self.log = guard, cost, []
-        self.bounds = [mpmath.mpf(0)] * len(history[-1][1])
-        self.errors, self.last_step = [mpmath.mpf(1)] * len(history[-1][1]), None
+        self.guard, self.cost, self.log, self.ctx = guard, cost, [], cp.ctx
+        self.bounds = [self.ctx.mpf(0)] * len(history[-1][1])
+        self.errors, self.last_step = [self.ctx.mpf(1)] * len(history[-1][1]), None
 
     @property
     def sf(self):
@@ -499,28 +507,29 @@ class _Stepper:
         new = target if size == rest else self.sf + sign * size
         predicted, order = _predict(self.cp, self.history, new)
         ratio = abs(new - self.sf) / self.last_step if self.last_step else 1
-        accuracy = _accuracy(self.errors, ratio, order)
+        ctx = self.ctx
+        accuracy = _accuracy(ctx, self.errors, ratio, order)
         corrected, its, bounds = _correct_all(self.cp, new, predicted, self.dps, self.n,
                                               accuracy, self.cost)
-        reason = _guard(new, predicted, corrected, self.cost) if self.guard else ""
+        reason = _guard(ctx, new, predicted, corrected, self.cost) if self.guard else ""
         errors = ([abs(z - p) / max(1, abs(z)) for z, p in zip(corrected, predicted, strict=True)]
                   if all(z is not None for z in corrected) else None)
-        error = max(errors) if errors else mpmath.inf
+        error = max(errors) if errors else ctx.inf
         self.log.append(StepRecord(self.sf, new, not reason, reason, its, error))
         if reason:
             self.step /= 2
             if self.step < _MIN_STEP:
                 raise CheckFailed(f"continuation step fell below {_MIN_STEP} at S_f* = "
-                                  f"{mpmath.nstr(self.sf, 12)}: {reason}")
+                                  f"{ctx.nstr(self.sf, 12)}: {reason}")
             return None
         if not self.guard and any(z is None for z in corrected):
             corrected = [p if z is None else z for z, p in zip(corrected, predicted, strict=True)]
         self.last_step = abs(new - self.sf)
         self.history = (self.history + [(new, corrected)])[-(MAX_ORDER + 2):]
         self.bounds, self.errors = bounds, errors or self.errors
-        floor = mpmath.mpf(10) ** -self.dps
-        factor = (PREDICTOR_TARGET / max(error, floor)) ** (mpmath.mpf(1) / (order + 1))
-        self.step *= min(2, max(mpmath.mpf("0.5"), factor))
+        floor = ctx.mpf(10) ** -self.dps
+        factor = (ctx.mpf(PREDICTOR_TARGET) / max(error, floor)) ** (ctx.mpf(1) / (order + 1))
+        self.step *= min(2, max(ctx.mpf("0.5"), factor))
         return its
 
     def advance(self, target):
@@ -531,8 +540,8 @@ class _Stepper:
         return its
 
 
-def _parse_grid(sf_values, dps):
-    grid = [check_sf(s, dps) for s in sf_values]
+def _parse_grid(ctx, sf_values, dps):
+    grid = [check_sf(s, dps, ctx) for s in sf_values]
     if not grid:
         raise InputError("the S_f* grid is empty")
     if any(s <= 1 for s in grid):
@@ -543,33 +552,45 @@ def _parse_grid(sf_values, dps):
     return grid
 
 
-def _critical(grid, dps):
+def _critical(ctx, grid, dps):
     """The double root, to :data:`CRITICAL_DPS` digits unless a grid point is so close
-    to S_c that more are needed (S_c only enters τ, the predictor and the labels)."""
-    cp = find_critical(min(dps, CRITICAL_DPS))
-    with mpmath.workdps(dps + GUARD):
-        if dps > CRITICAL_DPS and any(abs(s - cp.sf_crit) < mpmath.mpf(10) ** (20 - CRITICAL_DPS)
+    to S_c that more are needed (S_c only enters τ, the predictor and the labels); its
+    numbers taken into ``ctx``."""
+    cp = find_critical(min(dps, CRITICAL_DPS), ctx=ctx)
+    with ctx.workdps(dps + GUARD):
+        if dps > CRITICAL_DPS and any(abs(s - cp.sf_crit) < ctx.mpf(10) ** (20 - CRITICAL_DPS)
                                       for s in grid):
-            cp = find_critical(dps)
+            cp = find_critical(dps, ctx=ctx)
     return cp
 
 
-def track(sf_values, n, dps=30, *, first_step=None, guard=True):
+def track(sf_values, n, dps=30, *, first_step=None, guard=True, ctx=None):
     """λ_1 … λ_n at every S_f* of the monotone grid ``sf_values``, by continuation.
 
     ``first_step`` is the initial step in S_f* (default: the first grid spacing, or
     1/20); ``guard=False`` disables the guard (for demonstrations only).
     Labels follow :mod:`eigen.roots` at every point, continued through S_c.
+    ``ctx`` is the private ``mpmath.MPContext`` to compute in (precision raised for the
+    work and restored) and the context of the numbers; with ``None`` the work runs in a
+    new private context and the numbers are handed over in the global one
+    (:func:`eigen.accuracy.hand_over`).  The global precision is neither read nor changed.
     """
     dps, n = check_dps(dps), check_count(n)
-    with mpmath.workdps(dps + GUARD):
-        grid = _parse_grid(sf_values, dps)
-        cp = _critical(grid, dps)
+    if ctx is None or ctx is GLOBAL:
+        return hand_over(_track(sf_values, n, dps, first_step, guard, private_context(dps)),
+                         GLOBAL)
+    return _track(sf_values, n, dps, first_step, guard, ctx)
+
+
+def _track(sf_values, n, dps, first_step, guard, ctx):
+    with ctx.workdps(dps + GUARD):
+        grid = _parse_grid(ctx, sf_values, dps)
+        cp = _critical(ctx, grid, dps)
         cost = _Cost(evaluations=cp.evaluations)
         m = max(n, 3) + 1
         start, history, cold = _cold_start(cp, grid[0], m, dps, cost)
-        spacing = abs(grid[1] - grid[0]) if len(grid) > 1 else mpmath.mpf(1) / 20
-        step = mpmath.mpf(first_step) if first_step is not None else spacing
+        spacing = abs(grid[1] - grid[0]) if len(grid) > 1 else ctx.mpf(1) / 20
+        step = ctx.mpf(first_step) if first_step is not None else spacing
         if step <= 0:
             raise InputError(f"first_step must be positive, got {first_step}")
         stepper = _Stepper(cp, history, dps, n, step, guard, cost)

@@ -34,13 +34,12 @@ member with positive imaginary part; see :func:`puiseux_pair`.
 import functools
 from dataclasses import dataclass, field
 
-import mpmath
 from slump.symbolic import generated as gen
 
+from .accuracy import GLOBAL, GUARD, hand_over, private_context
 from .errors import CheckFailed
 from .validate import check_dps
 
-GUARD = 10
 _MAX_NEWTON = 40
 #: seed of Newton's method: S_c ≈ 1.4976 from the paper (§3.2), λ_c ≈ 1.98 read
 #: off a 15-digit run.  Strings, so no float caps the precision.
@@ -51,13 +50,15 @@ PUISEUX_TERMS = 3
 
 @dataclass
 class _System:
-    """The derivatives ∂^{i+j}E/∂λ^i∂S^j at the current precision, counting calls."""
+    """The derivatives ∂^{i+j}E/∂λ^i∂S^j at the current precision of ``ctx``, counting
+    calls."""
 
+    ctx: object
     evaluations: int = field(default=0)
 
     def d(self, i, j, lam, sf):
         self.evaluations += 1
-        return getattr(gen, f"E_sf_{i}{j}")(mpmath.mp, lam, sf)
+        return getattr(gen, f"E_sf_{i}{j}")(self.ctx, lam, sf)
 
 
 @dataclass(frozen=True)
@@ -68,20 +69,23 @@ class CriticalPoint:
     ε = S_c − S_f*; every ``*_error`` is the difference from a second solve at
     ``dps + 2·GUARD`` digits.  ``residual`` is max(|E|, |E_λ|·λ_c) relative to the
     terms of E; ``evaluations`` counts evaluations of E or one of its derivatives.
+    The numbers belong to context ``ctx`` (:func:`find_critical`); the cached points
+    are shared between threads and never change.
     """
 
     dps: int
-    sf_crit: mpmath.mpf
-    lambda_crit: mpmath.mpf
-    he_crit: mpmath.mpf
+    sf_crit: object
+    lambda_crit: object
+    he_crit: object
     puiseux: tuple
-    sf_error: mpmath.mpf
-    lambda_error: mpmath.mpf
-    he_error: mpmath.mpf
+    sf_error: object
+    lambda_error: object
+    he_error: object
     puiseux_error: tuple
-    residual: mpmath.mpf
+    residual: object
     newton_steps: int
     evaluations: int
+    ctx: object = None
 
 
 def newton_iterates(system, lam, sf, dps):
@@ -89,23 +93,24 @@ def newton_iterates(system, lam, sf, dps):
 
     Yields (λ, S_f*, size of the last step); the caller stops.
     """
-    prec_dps = 30
+    ctx, prec_dps = system.ctx, 30
     while True:
         prec_dps = min(2 * prec_dps, dps)
-        with mpmath.workdps(prec_dps):
-            lam, sf = mpmath.mpf(lam), mpmath.mpf(sf)
-            F = mpmath.matrix([system.d(0, 0, lam, sf), system.d(1, 0, lam, sf)])
-            J = mpmath.matrix([[system.d(1, 0, lam, sf), system.d(0, 1, lam, sf)],
-                               [system.d(2, 0, lam, sf), system.d(1, 1, lam, sf)]])
-            step = mpmath.lu_solve(J, F)
+        with ctx.workdps(prec_dps):
+            lam, sf = ctx.mpf(lam), ctx.mpf(sf)
+            F = ctx.matrix([system.d(0, 0, lam, sf), system.d(1, 0, lam, sf)])
+            J = ctx.matrix([[system.d(1, 0, lam, sf), system.d(0, 1, lam, sf)],
+                            [system.d(2, 0, lam, sf), system.d(1, 1, lam, sf)]])
+            step = ctx.lu_solve(J, F)
             lam, sf = lam - step[0], sf - step[1]
         yield lam, sf, max(abs(step[0]), abs(step[1])), prec_dps
 
 
 def _solve(system, dps):
     """(λ_c, S_c, Newton steps) at ``dps`` digits, converged to 10^{3-dps}."""
-    tol = mpmath.mpf(10) ** (3 - dps)
-    seed = (mpmath.mpf(v) for v in SEED)
+    ctx = system.ctx
+    tol = ctx.mpf(10) ** (3 - dps)
+    seed = (ctx.mpf(v) for v in SEED)
     for steps, (lam, sf, size, prec_dps) in enumerate(newton_iterates(system, *seed, dps), 1):
         # quadratic convergence: the next error is about size²
         if prec_dps == dps and size**2 <= tol:
@@ -117,22 +122,23 @@ def _solve(system, dps):
 
 def _taylor(system, lam, sf, order):
     """T_ij = ∂^{i+j}E/∂λ^i∂S^j/(i! j!) for i + 2j ≤ order (the generated set)."""
-    return {(i, j): system.d(i, j, lam, sf) / (mpmath.factorial(i) * mpmath.factorial(j))
+    ctx = system.ctx
+    return {(i, j): system.d(i, j, lam, sf) / (ctx.factorial(i) * ctx.factorial(j))
             for j in range(order // 2 + 1) for i in range(order - 2 * j + 1)}
 
 
-def _series_mul(p, q, degree):
-    out = [mpmath.mpf(0)] * (degree + 1)
+def _series_mul(ctx, p, q, degree):
+    out = [ctx.mpf(0)] * (degree + 1)
     for i, pi in enumerate(p):
         for j, qj in enumerate(q[: degree + 1 - i]):
             out[i + j] += pi * qj
     return out
 
 
-def _residual_series(T, mu, degree):
+def _residual_series(ctx, T, mu, degree):
     """Coefficients of Σ T_ij μ(t)^i (−t²)^j up to t^degree."""
-    total = [mpmath.mpf(0)] * (degree + 1)
-    mu_power = [mpmath.mpf(1)]
+    total = [ctx.mpf(0)] * (degree + 1)
+    mu_power = [ctx.mpf(1)]
     for i in range(degree + 1):
         for j in range((degree - i) // 2 + 1):
             if (i, j) not in T:
@@ -140,89 +146,108 @@ def _residual_series(T, mu, degree):
             for k, coeff in enumerate(mu_power):
                 if k + 2 * j <= degree:
                     total[k + 2 * j] += T[i, j] * (-1) ** j * coeff
-        mu_power = _series_mul(mu_power, mu, degree)
+        mu_power = _series_mul(ctx, mu_power, mu, degree)
     return total
 
 
 def puiseux_coefficients(T, terms=PUISEUX_TERMS):
-    """(a, b, c, …) of μ(t) = a t + b t² + … solving E(λ_c + μ, S_c − t²) = 0 (step 3)."""
+    """(a, b, c, …) of μ(t) = a t + b t² + … solving E(λ_c + μ, S_c − t²) = 0 (step 3),
+    in the context of the numbers T_ij."""
     a_squared = T[0, 1] / T[2, 0]
+    ctx = a_squared.context
     if a_squared <= 0:
         raise CheckFailed("the double root is not a fold with real roots below S_c "
-                          f"(T_01/T_20 = {mpmath.nstr(a_squared, 8)} <= 0)")
-    mu = [mpmath.mpf(0), mpmath.sqrt(a_squared)]
+                          f"(T_01/T_20 = {ctx.nstr(a_squared, 8)} <= 0)")
+    mu = [ctx.mpf(0), ctx.sqrt(a_squared)]
     for k in range(2, terms + 1):
-        mu.append(mpmath.mpf(0))
-        mu[k] = -_residual_series(T, mu, k + 1)[k + 1] / (2 * T[2, 0] * mu[1])
+        mu.append(ctx.mpf(0))
+        mu[k] = -_residual_series(ctx, T, mu, k + 1)[k + 1] / (2 * T[2, 0] * mu[1])
     return tuple(mu[1:])
 
 
 def _relative_residual(system, lam, sf):
-    h = gen.he(mpmath.mp, sf)
-    scale = abs(gen.E_inertia(mpmath.mp, lam, h)) + abs(gen.E_slope(mpmath.mp, lam, h))
+    ctx = system.ctx
+    h = gen.he(ctx, sf)
+    scale = abs(gen.E_inertia(ctx, lam, h)) + abs(gen.E_slope(ctx, lam, h))
     return max(abs(system.d(0, 0, lam, sf)), abs(system.d(1, 0, lam, sf)) * lam) / scale
 
 
 def _one_precision(system, dps):
-    with mpmath.workdps(dps):
+    with system.ctx.workdps(dps):
         lam, sf, steps = _solve(system, dps)
         T = _taylor(system, lam, sf, PUISEUX_TERMS + 1)
         coeffs = puiseux_coefficients(T)
         residual = _relative_residual(system, lam, sf)
-        return lam, sf, gen.he(mpmath.mp, sf), coeffs, residual, steps
+        return lam, sf, gen.he(system.ctx, sf), coeffs, residual, steps
 
 
-@functools.lru_cache(maxsize=8)
-def find_critical(dps=30):
+def find_critical(dps=30, *, ctx=None):
     """S_f,crit*, λ_c, h_e*(S_c) and the Puiseux coefficients to ``dps`` digits.
 
+    Computed in a private context of its own, never in the global ``mpmath.mp``, and
+    cached (``find_critical.cache_clear()`` empties the cache); the numbers are handed
+    over exactly in ``ctx``, by default the global context
+    (:func:`eigen.accuracy.hand_over`).
     Raises :class:`CheckFailed` when the two precisions disagree beyond
     10^{-dps} (relative) or the residual of E = E_λ = 0 is not small.
     """
-    dps = check_dps(dps)
-    system = _System()
+    return hand_over(_critical_point(check_dps(dps)), GLOBAL if ctx is None else ctx)
+
+
+@functools.lru_cache(maxsize=8)
+def _critical_point(dps):
+    """The :class:`CriticalPoint` in a private context at ``dps + GUARD`` digits."""
+    ctx = private_context(dps + GUARD)
+    system = _System(ctx)
     lo = _one_precision(system, dps + GUARD)
     hi = _one_precision(system, dps + 2 * GUARD)
-    with mpmath.workdps(dps + GUARD):
-        errors = [abs(x - y) for x, y in zip(lo[:3], hi[:3], strict=True)]
-        p_errors = tuple(abs(x - y) for x, y in zip(lo[3], hi[3], strict=True))
-        _check(lo, errors, p_errors, dps)
-        return CriticalPoint(dps=dps, sf_crit=+lo[1], lambda_crit=+lo[0], he_crit=+lo[2],
-                             puiseux=tuple(+c for c in lo[3]), sf_error=errors[1],
-                             lambda_error=errors[0], he_error=errors[2],
-                             puiseux_error=p_errors, residual=lo[4], newton_steps=lo[5],
-                             evaluations=system.evaluations)
+    errors = [abs(x - y) for x, y in zip(lo[:3], hi[:3], strict=True)]
+    p_errors = tuple(abs(x - y) for x, y in zip(lo[3], hi[3], strict=True))
+    _check(ctx, lo, errors, p_errors, dps)
+    return CriticalPoint(dps=dps, sf_crit=+lo[1], lambda_crit=+lo[0], he_crit=+lo[2],
+                         puiseux=tuple(+c for c in lo[3]), sf_error=errors[1],
+                         lambda_error=errors[0], he_error=errors[2],
+                         puiseux_error=p_errors, residual=lo[4], newton_steps=lo[5],
+                         evaluations=system.evaluations, ctx=ctx)
 
 
-def _check(lo, errors, p_errors, dps):
-    bound = mpmath.mpf(10) ** (-dps)
+find_critical.cache_clear = _critical_point.cache_clear
+
+
+def _check(ctx, lo, errors, p_errors, dps):
+    bound = ctx.mpf(10) ** (-dps)
     names = ("λ_c", "S_c", "h_e*(S_c)")
     for name, value, err in zip(names, lo[:3], errors, strict=True):
         if err > bound * abs(value):
-            raise CheckFailed(f"{name} differs by {mpmath.nstr(err, 3)} between {dps + GUARD} "
+            raise CheckFailed(f"{name} differs by {ctx.nstr(err, 3)} between {dps + GUARD} "
                               f"and {dps + 2 * GUARD} digits; raise dps")
     for k, (value, err) in enumerate(zip(lo[3], p_errors, strict=True)):
         if err > bound * max(1, abs(value)):
             raise CheckFailed(f"Puiseux coefficient {k + 1} failed its second-precision check")
-    if lo[4] > mpmath.mpf(10) ** (-(dps + GUARD // 2)):
-        raise CheckFailed(f"residual {mpmath.nstr(lo[4], 3)} of E = E_λ = 0 too large")
+    if lo[4] > ctx.mpf(10) ** (-(dps + GUARD // 2)):
+        raise CheckFailed(f"residual {ctx.nstr(lo[4], 3)} of E = E_λ = 0 too large")
 
 
-def puiseux_pair(cp, sf, terms=None):
+def puiseux_pair(cp, sf, terms=None, *, ctx=None):
     """λ_1, λ_2 at S_f* = ``sf`` from the local expansion about (λ_c, S_c).
 
     Below S_c: λ_1 = λ_c + μ(−t) < λ_2 = λ_c + μ(t), t = (S_c − S_f*)^{1/2};
     above: λ_1 = λ_c + μ(i|t|) (imaginary part a|t| > 0), λ_2 = conj(λ_1).
-    Truncation error O(ε^{(terms+1)/2}).
+    Truncation error O(ε^{(terms+1)/2}).  Computed in ``ctx``, or (``None``) in a new
+    private context at ``cp.dps + GUARD`` digits with the results handed over in the
+    global one.
     """
-    coeffs = cp.puiseux[: terms or len(cp.puiseux)]
-    eps = cp.sf_crit - mpmath.mpf(sf)
-    t = mpmath.sqrt(eps) if eps >= 0 else mpmath.mpc(0, mpmath.sqrt(-eps))
+    if ctx is None or ctx is GLOBAL:
+        return hand_over(puiseux_pair(cp, sf, terms, ctx=private_context(cp.dps + GUARD)),
+                         GLOBAL)
+    coeffs = [ctx.convert(c) for c in cp.puiseux[: terms or len(cp.puiseux)]]
+    eps = ctx.convert(cp.sf_crit) - ctx.convert(sf)
+    t = ctx.sqrt(eps) if eps >= 0 else ctx.mpc(0, ctx.sqrt(-eps))
 
     def branch(tau):
-        return cp.lambda_crit + sum(c * tau ** (k + 1) for k, c in enumerate(coeffs))
+        return ctx.convert(cp.lambda_crit) + sum(c * tau ** (k + 1) for k, c in enumerate(coeffs))
 
     if eps >= 0:
-        return mpmath.re(branch(-t)), mpmath.re(branch(t))
+        return ctx.re(branch(-t)), ctx.re(branch(t))
     upper = branch(t)
-    return upper, mpmath.conj(upper)
+    return upper, ctx.conj(upper)

@@ -7,7 +7,6 @@ branch-free form of the paper's K(λ) (3.25): ``λ^{1/6} K(λ) = c(h) λ E(λ)``
 
 from dataclasses import dataclass, field
 
-import mpmath
 from slump.symbolic import generated as gen
 
 
@@ -15,14 +14,16 @@ from slump.symbolic import generated as gen
 class KFunction:
     """E and dE/dλ for one thickness ``h`` in context ``ctx``, counting evaluations.
 
+    ``ctx`` is a private ``mpmath.MPContext`` (``h`` one of its numbers) or
+    :data:`eigen.float64.FLOAT64`; E is evaluated at the current precision of ``ctx``.
     ``evaluations`` counts calls of E (the machine-independent unit of cost used in
     the benchmarks); ``derivative_evaluations`` counts calls of dE/dλ.
     """
 
-    h: mpmath.mpf
+    h: object
+    ctx: object
     evaluations: int = field(default=0)
     derivative_evaluations: int = field(default=0)
-    ctx: object = field(default=mpmath.mp)
 
     def E(self, lam):
         """E(λ) at the current precision of ``ctx``."""

@@ -30,18 +30,17 @@ to the inertia term; there the ratio decays like (10/9)μ/z², z = aλ, μ = (8/
 
 from dataclasses import dataclass
 
-import mpmath
 import numpy as np
 import scipy.optimize as so
 import scipy.special as sc
 from slump.symbolic import generated as gen
 
+from .accuracy import GLOBAL, GUARD, hand_over, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
 from .validate import DPS_MIN, check_count, check_dps, check_rtol, check_sf
 
-GUARD = 10
 _MAX_NEWTON = 60
 _ROUCHE_LIMIT = 0.5
 _CIRCLE_POINTS = 512
@@ -58,14 +57,14 @@ class Root:
     """One root λ_n with its estimated absolute error and relative residual."""
 
     n: int
-    value: mpmath.mpc
-    error: mpmath.mpf
-    residual: mpmath.mpf
+    value: object
+    error: object
+    residual: object
     newton_steps: int
 
     @property
     def is_real(self):
-        return mpmath.im(self.value) == 0
+        return self.value.imag == 0
 
 
 @dataclass(frozen=True)
@@ -86,23 +85,25 @@ class RootSet:
     slope to inertia term of E on the core and annulus circles used (< 1/2).
     ``evaluations`` counts E evaluations at working precision (float64 samples are
     counted separately in ``float_evaluations``).  ``ctx`` is the numeric context
-    of the values: ``mpmath.mp``, or :data:`eigen.float64.FLOAT64` for the fast path.
+    of the values: the private ``mpmath.MPContext`` they were computed in (left at
+    ``dps`` digits, or at the caller's precision when the caller passed it), or
+    :data:`eigen.float64.FLOAT64` for the fast path.
     With ``pair`` set (a :class:`PairRegion`) the colliding pair was not resolved
     and ``roots`` starts at n = 3.
     """
 
-    sf: mpmath.mpf
-    h: mpmath.mpf
+    sf: object
+    h: object
     dps: int
     roots: tuple
     count: int
-    centre: mpmath.mpf
-    radius: mpmath.mpf
+    centre: object
+    radius: object
     rouche_ratio: float
     evaluations: int
     derivative_evaluations: int
     float_evaluations: int = 0
-    ctx: object = mpmath.mp
+    ctx: object = None
     pair: object = None
 
     def values(self):
@@ -111,7 +112,7 @@ class RootSet:
 
 def kappa_to_lambda(kappa, h):
     """λ for a given κ = (4/3) λ^{1/2} h^{3/4}."""
-    return (3 * kappa / 4) ** 2 / h ** (mpmath.mpf(3) / 2)
+    return (3 * kappa / 4) ** 2 / h**1.5
 
 
 def bessel_zeros(count):
@@ -158,10 +159,10 @@ class _Layout:
                                                                                  self.h))
         if np.all(np.isfinite(r)):
             return float(np.max(r))
-        with mpmath.workdps(15):
-            h = mpmath.mpf(self.h)
-            return float(max(abs(gen.E_slope(mpmath.mp, mpmath.mpc(z), h))
-                             / abs(gen.E_inertia(mpmath.mp, mpmath.mpc(z), h)) for z in lam))
+        ctx = private_context(15)
+        h = ctx.mpf(self.h)
+        return float(max(abs(gen.E_slope(ctx, ctx.mpc(z), h))
+                         / abs(gen.E_inertia(ctx, ctx.mpc(z), h)) for z in lam))
 
 
 def _core_size(layout, n):
@@ -224,7 +225,7 @@ def _float_newton(h, z, steps=6):
 def _newton(kf, z, tol):
     """Newton at the precision of ``kf.ctx`` (precision doubling, or float64)."""
     if kf.ctx is FLOAT64:
-        return _newton_float(kf, complex(z) if isinstance(z, (complex, mpmath.mpc)) else float(z))
+        return _newton_float(kf, complex(z) if is_complex(z) else float(z))
     return _newton_mp(kf, z, tol)
 
 
@@ -250,20 +251,21 @@ def _newton_mp(kf, z, tol):
     convergence); the caller confirms it with a second-precision evaluation.
     Returns (root, last step, steps).
     """
-    target = mpmath.mp.dps
+    ctx = kf.ctx
+    target = ctx.dps
     digits, steps = 12, 0
     while steps < _MAX_NEWTON:
         digits = min(2 * digits, target)
-        with mpmath.workdps(digits):
+        with ctx.workdps(digits):
             step = kf.E(z) / kf.dE(z)
             z = z - step
         steps += 1
         size = abs(step) / max(1, abs(z))
         if digits == target and size**2 <= tol:
             return +z, abs(step) ** 2 / max(1, abs(z)), steps
-        if digits < target and size > mpmath.mpf(10) ** (-digits // 2 + 2):
+        if digits < target and size > ctx.mpf(10) ** (-digits // 2 + 2):
             digits //= 2  # not yet in the quadratic regime: stay at this precision
-    raise CheckFailed(f"Newton's method on K(λ) did not converge from {mpmath.nstr(z, 8)}: "
+    raise CheckFailed(f"Newton's method on K(λ) did not converge from {ctx.nstr(z, 8)}: "
                       "raise dps or report the case")
 
 
@@ -309,7 +311,7 @@ def _deflated_newton(kf, z, known, tol):
     for i in range(1, _MAX_NEWTON + 1):
         value = kf.E(z)
         if value == 0:
-            return z, mpmath.mpf(0), i
+            return z, kf.ctx.mpf(0), i
         ratio = kf.dE(z) / value - 1 / (z - known)
         step = 1 / ratio
         z -= step
@@ -399,7 +401,7 @@ def pair_moments(kf, centre, radius, tol=None):
     change by less than ``tol`` (default 10^-(digits - 10)); E is real on the real axis
     and ``centre`` is real, so the nodes in the upper half-plane suffice.  p_0 must be 2.
     """
-    ctx, points, previous = mpmath.mp, 16, None
+    ctx, points, previous = kf.ctx, 16, None
     tol = ctx.mpf(10) ** (GUARD - ctx.dps) if tol is None else tol
     while points <= _PAIR_MAX_POINTS:
         p = [ctx.mpf(0)] * 3
@@ -411,7 +413,7 @@ def pair_moments(kf, centre, radius, tol=None):
         c, delta2 = centre + p[1] / 2, p[2] / 2 - (p[1] / 2) ** 2
         if previous is not None and abs(c - previous[0]) + abs(delta2 - previous[1]) <= tol:
             if abs(p[0] - 2) > 1e-6:
-                raise CheckFailed(f"the pair circle holds {mpmath.nstr(p[0], 8)} roots, not 2")
+                raise CheckFailed(f"the pair circle holds {ctx.nstr(p[0], 8)} roots, not 2")
             return PairMoments(c, delta2, abs(delta2 - previous[1]), points)
         previous, points = (c, delta2), 2 * points
     raise CheckFailed("the moments of E'/E about λ_1, λ_2 did not converge")
@@ -428,7 +430,7 @@ def _newton_at(kf, z, tol):
     raise CheckFailed("Newton's method on a close pair λ_1, λ_2 did not converge; raise dps")
 
 
-def _resolve_pair(sf, centre, radius, dps):
+def _resolve_pair(ctx, sf, centre, radius, dps):
     """λ_1, λ_2 near critical damping, individually, as two :class:`Root` (step 4).
 
     The roots of (3.25) move like |λ_1 - λ_2|^-1 times a change of E or S_f*, so the
@@ -440,44 +442,45 @@ def _resolve_pair(sf, centre, radius, dps):
     root is then at least three times as far).  Real pair (δ² > 0): c - δ < c + δ;
     complex (δ² < 0): c + i|δ| and its conjugate.  Raises CheckFailed when
     |λ_1 - λ_2| ≤ 10^-dps |λ|: S_f* is S_c to the requested precision and the pair a
-    double root, which is not returned twice.  Returns (roots, (E, E') evaluations).
+    double root, which is not returned twice.  Works in ``ctx`` (precision raised and
+    restored).  Returns (roots, (E, E') evaluations).
     """
     w = 2 * (dps + GUARD)
-    with mpmath.workdps(w):
-        kf = KFunction(gen.he(mpmath.mp, mpmath.mpmathify(sf)))
-        m = pair_moments(kf, mpmath.mpf(centre), mpmath.mpf(radius))
+    with ctx.workdps(w):
+        kf = KFunction(gen.he(ctx, ctx.convert(sf)), ctx)
+        m = pair_moments(kf, ctx.mpf(centre), ctx.mpf(radius))
         c, delta2, change = m.centre, m.delta2, m.change
-        delta = mpmath.sqrt(abs(delta2))
-        if abs(delta2) <= change or 2 * delta <= mpmath.mpf(10) ** (-dps) * abs(c):
+        delta = ctx.sqrt(abs(delta2))
+        if abs(delta2) <= change or 2 * delta <= ctx.mpf(10) ** (-dps) * abs(c):
             raise CheckFailed(
-                f"λ_1 and λ_2 agree to {dps} digits (|λ_1 - λ_2| = {mpmath.nstr(2 * delta, 3)}):"
+                f"λ_1 and λ_2 agree to {dps} digits (|λ_1 - λ_2| = {ctx.nstr(2 * delta, 3)}):"
                 " S_f* is critical damping to this precision and the pair a double root, "
                 "which find_roots does not return twice; raise dps to separate them, or use "
                 "exclude_pair=True (confluent form) or eigen.critical.find_critical")
-        tol = mpmath.mpf(10) ** (-(dps + 3 * GUARD // 2))
+        tol = ctx.mpf(10) ** (-(dps + 3 * GUARD // 2))
         if delta2 > 0:
             pair = [_newton_at(kf, c - delta, tol), _newton_at(kf, c + delta, tol)]
         else:
-            z, steps = _newton_at(kf, mpmath.mpc(c, delta), tol)
-            pair = [(z, steps), (mpmath.conj(z), steps)]
-    with mpmath.workdps(w + GUARD):
-        check, roots = KFunction(gen.he(mpmath.mp, mpmath.mpmathify(sf))), []
+            z, steps = _newton_at(kf, ctx.mpc(c, delta), tol)
+            pair = [(z, steps), (ctx.conj(z), steps)]
+    with ctx.workdps(w + GUARD):
+        check, roots = KFunction(gen.he(ctx, ctx.convert(sf)), ctx), []
         for n, (z, steps) in enumerate(pair, start=1):
-            with mpmath.workdps(dps + GUARD):
+            with ctx.workdps(dps + GUARD):
                 z = +z
             value = check.E(z)
             err = 2 * abs(value / check.dE(z))
-            if err > delta / 2 or err > mpmath.mpf(10) ** (-dps) * abs(z):
+            if err > delta / 2 or err > ctx.mpf(10) ** (-dps) * abs(z):
                 raise CheckFailed(f"root {n} of the close pair failed its second-precision "
-                                  f"check: error {mpmath.nstr(err, 3)} for |λ_1 - λ_2| = "
-                                  f"{mpmath.nstr(2 * delta, 3)}; raise dps")
+                                  f"check: error {ctx.nstr(err, 3)} for |λ_1 - λ_2| = "
+                                  f"{ctx.nstr(2 * delta, 3)}; raise dps")
             roots.append(Root(n=n, value=z, error=err, residual=abs(value) / check.scale(z),
                               newton_steps=steps))
     return roots, (kf.evaluations + check.evaluations,
                    kf.derivative_evaluations + check.derivative_evaluations)
 
 
-def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
+def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False, *, ctx=None):
     """The first ``n`` roots λ_n of K(λ) = 0 for failure slope ``sf`` > 1.
 
     Roots are ordered by real part, a conjugate pair as (α + iβ, α - iβ).  Each
@@ -492,16 +495,29 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
     (:func:`_resolve_pair`) whenever |λ_1 - λ_2| > 10^-dps |λ_1|, i.e. for
     |S_f* - S_c| ≳ 0.06·10^-2dps; closer to S_c, where the two agree to dps digits, it
     raises CheckFailed rather than return the double root twice.
+
+    ``ctx`` is the private ``mpmath.MPContext`` to compute in (its precision is raised
+    for the work and restored) and the context of the values; with ``None`` the work
+    runs in a new private context and the values are handed over in the global one
+    (:func:`eigen.accuracy.hand_over`).  The global precision is neither read nor
+    changed, so calls may run in threads.
     """
     dps, n = check_dps(dps), check_count(n)
     if path not in ("mpmath", "float64"):
         raise InputError(f"path must be 'mpmath' or 'float64', got {path!r}")
-    with mpmath.workdps(dps + GUARD):
-        sf_in, sf = sf, check_sf(sf, dps)
+    if ctx is None or ctx is GLOBAL:
+        return hand_over(_find_roots(sf, n, dps, path, exclude_pair, private_context(dps)),
+                         GLOBAL)
+    return _find_roots(sf, n, dps, path, exclude_pair, ctx)
+
+
+def _find_roots(sf, n, dps, path, exclude_pair, ctx):
+    with ctx.workdps(dps + GUARD):
+        sf_in, sf = sf, check_sf(sf, dps, ctx)
         if sf <= 1:
             raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
-        with mpmath.workdps(dps + 2 * GUARD):  # h exact to the check's precision
-            h = gen.he(mpmath.mp, sf)
+        with ctx.workdps(dps + 2 * GUARD):  # h exact to the check's precision
+            h = gen.he(ctx, sf)
         layout = _Layout(h)
         k_core = _core_size(layout, n)
         seeds, radius, count = _core_seeds(layout, k_core)
@@ -512,16 +528,17 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
             seeds += more
             ratio = max(ratio, worst)
         if path == "float64":
-            kf, tol, checked = KFunction(float(h), ctx=FLOAT64), FLOAT64.eps**2, _checked_float
+            kf, tol, checked = KFunction(float(h), FLOAT64), FLOAT64.eps**2, _checked_float
             dps = FLOAT64.dps
         else:
-            kf, tol, checked = KFunction(h), mpmath.mpf(10) ** (-(dps + GUARD - 3)), _checked_roots
+            kf, checked = KFunction(h, ctx), _checked_roots
+            tol = ctx.mpf(10) ** (-(dps + GUARD - 3))
         core, pair, close = seeds[:core_seeds], None, []
         if exclude_pair:
             pair, core = _pair_region(layout, core)
         elif path == "mpmath" and (disc := _close_pair(core)):
             *circle, core = disc
-            close, counts = _resolve_pair(sf_in, *circle, dps)
+            close, counts = _resolve_pair(ctx, sf_in, *circle, dps)
             kf.evaluations += counts[0]
             kf.derivative_evaluations += counts[1]
         found = sorted(_polish(kf, core, tol) + _polish(kf, seeds[core_seeds:], tol),
@@ -533,7 +550,7 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False):
         wanted = max(n - skipped, 0)
         if len(found) < wanted:
             raise CheckFailed(f"found {len(found)} roots, {wanted} requested")
-        roots = checked(kf, found[:wanted], dps, h, first=3 if skipped else 1)
+        roots = checked(kf, found[:wanted], dps, h, ctx, first=3 if skipped else 1)
         roots = _distinct_roots(close[:n] + roots)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
@@ -554,23 +571,23 @@ def _error_estimate(kf, z, dps):
     the factor 2 covers a root next to another one (at a double root the distance
     is twice the correction).
     """
-    with mpmath.workdps(dps + 2 * GUARD):
+    with kf.ctx.workdps(dps + 2 * GUARD):
         return 2 * abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
 
 
-def _checked_roots(kf, found, dps, h=None, first=1):
+def _checked_roots(kf, found, dps, h, ctx, first=1):
     roots = []
     for i, (z, step, steps) in enumerate(found, start=first):
         err, residual = _error_estimate(kf, z, dps)
         err = max(err, step)
-        if err > mpmath.mpf(10) ** (-dps) * abs(z):
+        if err > ctx.mpf(10) ** (-dps) * abs(z):
             raise CheckFailed(f"root {i} failed its second-precision check: error {err} "
                               f"exceeds 1e-{dps}·|λ|; raise dps")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
     return _distinct_roots(roots)
 
 
-def _checked_float(kf, found, dps, h, limit=1e-9, first=1):
+def _checked_float(kf, found, dps, h, ctx, limit=1e-9, first=1):
     """Float64 roots, each checked by one Newton correction at CHECK_DPS digits.
 
     SciPy's 0F1 loses relative accuracy near its zeros, which is where the roots
@@ -578,13 +595,14 @@ def _checked_float(kf, found, dps, h, limit=1e-9, first=1):
     at the float64 root can (see :func:`_error_estimate`; plus the float64 rounding
     of λ itself).  A root whose
     estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h,
-    so the float64 rounding of h (which moves near-double roots a lot) is counted.
+    so the float64 rounding of h (which moves near-double roots a lot) is counted; it
+    and the check run in the mpmath context ``ctx``.
     """
-    check = KFunction(h)
+    check = KFunction(h, ctx)
     roots = []
     for i, (z, _, steps) in enumerate(found, start=first):
-        with mpmath.workdps(CHECK_DPS):
-            zm = mpmath.mpmathify(z)
+        with ctx.workdps(CHECK_DPS):
+            zm = ctx.convert(z)
             correction = check.E(zm) / check.dE(zm)
             residual = float(abs(check.E(zm)) / check.scale(zm))
         err = 2 * float(abs(correction)) + FLOAT64.eps * abs(z)
@@ -605,15 +623,16 @@ def _distinct_roots(roots):
     return roots
 
 
-def roots_to_tolerance(sf, n, rtol):
+def roots_to_tolerance(sf, n, rtol, *, ctx=None):
     """The first ``n`` roots with relative error estimates at or below ``rtol``.
 
     The float64 path is tried for ``rtol ≥ 1e-12``, otherwise (or when its achieved
-    error misses ``rtol``) the mpmath path with ``ceil(-log10 rtol) + 2`` digits.
+    error misses ``rtol``) the mpmath path with ``ceil(-log10 rtol) + 2`` digits, in
+    ``ctx`` as for :func:`find_roots`.
     """
     rtol = check_rtol(rtol)
     if rtol >= 1e-12:
-        rs = find_roots(sf, n, path="float64")
+        rs = find_roots(sf, n, path="float64", ctx=ctx)
         if all(r.error <= rtol * abs(r.value) for r in rs.roots):
             return rs
-    return find_roots(sf, n, dps=max(DPS_MIN, int(np.ceil(-np.log10(rtol))) + 2))
+    return find_roots(sf, n, dps=max(DPS_MIN, int(np.ceil(-np.log10(rtol))) + 2), ctx=ctx)

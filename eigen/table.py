@@ -39,7 +39,6 @@ from fractions import Fraction
 from pathlib import Path
 
 import mpmath
-from slump.series.projection import project
 
 from .certify import certify_roots
 from .continuation import track
@@ -47,6 +46,7 @@ from .enclose import enclose_complex
 from .errors import InputError
 from .files import Appender, locked
 from .inputs import read_real
+from .projection import project
 from .validate import DPS_MAX, DPS_MIN, check_count
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",

@@ -2,8 +2,7 @@
 
 import math
 
-import mpmath
-
+from .accuracy import is_complex, private_context
 from .errors import InputError
 
 #: accepted range of decimal digits of working precision.
@@ -41,22 +40,24 @@ def check_count(n, name="n"):
     return n
 
 
-def check_sf(sf, dps):
-    """Return S_f* as an mpmath number read at ``dps + 20`` digits (strings keep
-    their digits up to that precision), or raise InputError."""
+def check_sf(sf, dps, ctx=None):
+    """Return S_f* as a number of ``ctx`` read at ``dps + 20`` digits (strings keep
+    their digits up to that precision; mpmath numbers and floats are taken exactly), or
+    raise InputError.  ``ctx=None``: a new private context at ``dps + 20`` digits."""
     if isinstance(sf, bool):
         raise InputError(f"S_f* must be a real number, got {sf!r}")
-    if isinstance(sf, complex) or isinstance(sf, mpmath.mpc):
+    if is_complex(sf):
         raise InputError(f"S_f* must be real, got complex {sf!r}")
     if isinstance(sf, float) and not math.isfinite(sf):
         raise InputError(f"S_f* must be finite, got {sf!r}")
+    ctx = private_context(dps + 20) if ctx is None else ctx
     try:
-        with mpmath.workdps(dps + 20):
-            value = mpmath.mpmathify(sf)
+        with ctx.workdps(dps + 20):
+            value = ctx.convert(sf)
     except (TypeError, ValueError) as exc:
         raise InputError(f"S_f* must be a real number, got {sf!r}") from exc
-    if isinstance(value, mpmath.mpc):
+    if is_complex(value):
         raise InputError(f"S_f* must be real, got complex {sf!r}")
-    if not mpmath.isfinite(value):
+    if not ctx.isfinite(value):
         raise InputError(f"S_f* must be finite, got {sf!r}")
     return value

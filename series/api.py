@@ -97,8 +97,8 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
     True
     """
     from slump.eigen.certify import certify_roots
+    from slump.eigen.projection import project
     from slump.eigen.roots import find_roots, roots_to_tolerance
-    from slump.series.projection import project
 
     value = read_real(sf, "S_f*")
     accuracy = Accuracy.of(dps=dps, rtol=rtol)

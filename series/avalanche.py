@@ -25,6 +25,8 @@ from slump.eigen.critical import find_critical
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.estimate import Estimate as Ball
 from slump.eigen.float64 import FLOAT64
+from slump.eigen.pair import build_pair
+from slump.eigen.projection import project
 from slump.eigen.validate import DPS_MIN, check_dps, check_rtol, check_sf
 from slump.symbolic import generated as gen
 
@@ -33,8 +35,6 @@ from .bypass import Series
 from .detrainment import DetrainmentStart, integrate
 from .entrainment import Entrainment
 from .estimate import Estimate, exact
-from .pair import build_pair
-from .projection import project
 from .samples import ProfileSample, Samples
 from .shape import shape_factors, shape_from_sums
 from .state import State

@@ -9,9 +9,9 @@ also measured on the last two computed modes and the slower of the two is used.
 from dataclasses import dataclass
 from functools import lru_cache
 
+from slump.eigen import pair as confluent
 from slump.symbolic import generated as gen
 
-from . import pair as confluent
 from .estimate import Estimate
 
 #: terms of the tail summed explicitly before the integral bound takes over.
@@ -26,7 +26,7 @@ class Series:
 
     With ``truncated=True`` the N-term sum *is* the quantity (the paper's
     shortcut): the tail is not part of its error.  With ``pair`` (a
-    :class:`series.pair.PairContour`) modes 1 and 2 are summed in confluent form and
+    :class:`eigen.pair.PairContour`) modes 1 and 2 are summed in confluent form and
     ``modes`` holds n ≥ 3.
     """
 

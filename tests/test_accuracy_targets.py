@@ -11,9 +11,9 @@ avalanche takes 7 s); the ``slow`` test repeats the grid for the other Table 2 r
 import mpmath
 import pytest
 from slump.eigen import find_roots
+from slump.eigen.projection import project
 from slump.papers.bench.baseline import quadrature_C
 from slump.series.avalanche import FLOAT64_RTOL, Avalanche, solve
-from slump.series.projection import project
 
 SF = "3.0"
 REF_DPS = 40

@@ -17,7 +17,7 @@ from pathlib import Path
 import mpmath
 import pytest
 from slump.eigen import find_roots
-from slump.series.projection import project
+from slump.eigen.projection import project
 
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 STAGES = {"entrainment", "bypass", "detrainment", "rest"}

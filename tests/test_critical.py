@@ -86,7 +86,9 @@ def test_puiseux_labels_and_reality():
     below = puiseux_pair(cp, cp.sf_crit - mpmath.mpf("1e-3"))
     above = puiseux_pair(cp, cp.sf_crit + mpmath.mpf("1e-3"))
     assert all(mpmath.im(v) == 0 for v in below) and below[0] < below[1]
-    assert mpmath.im(above[0]) > 0 and above[1] == mpmath.conj(above[0])
+    # exact conjugates (parts compared, not rounded to the global precision by conj)
+    assert mpmath.im(above[0]) > 0
+    assert above[1].real == above[0].real and above[1].imag + above[0].imag == 0
 
 
 @pytest.mark.parametrize("bad", [4, 5001, True, 30.0, "30"])

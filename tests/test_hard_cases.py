@@ -34,11 +34,11 @@ from slump.eigen.critical import find_critical, puiseux_pair
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate as Ball
 from slump.eigen.float64 import FLOAT64
+from slump.eigen.projection import project
 from slump.eigen.validate import N_MAX
 from slump.series.avalanche import Avalanche
 from slump.series.bypass import Series, pair_numerator
 from slump.series.detrainment import DetrainmentStart, integrate
-from slump.series.projection import project
 from slump.series.shape import shape_factors
 
 getcontext().prec = 80

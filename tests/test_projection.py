@@ -22,8 +22,8 @@ Discrepancies with Table 1 (recorded; our values are asserted, the printed ones 
 import mpmath
 import pytest
 from slump.eigen import find_roots
+from slump.eigen.projection import project
 from slump.series.bypass import Series
-from slump.series.projection import project
 from slump.series.shape import shape_factors
 from slump.symbolic import generated as gen
 

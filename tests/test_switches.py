@@ -18,10 +18,10 @@ from slump.eigen import find_roots
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.errors import CheckFailed
 from slump.eigen.estimate import Estimate as Ball
+from slump.eigen.projection import project
 from slump.series.avalanche import FLOAT64_RTOL, PAIR_WINDOW, Avalanche, solve
 from slump.series.bypass import Series
 from slump.series.detrainment import NEWTON_DPS, DetrainmentStart, integrate
-from slump.series.projection import project
 from slump.symbolic import generated as gen
 
 getcontext().prec = 80

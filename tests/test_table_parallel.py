@@ -37,10 +37,6 @@ def compute_rows_by_point():
     return [row for sf in SPEC.grid() for row in compute_chunk([sf], SPEC.n, SPEC.dps)[0]]
 
 
-@pytest.mark.xfail(strict=True, reason="numerics: eigen.continuation.track and the projection "
-                   "still compute in the global mpmath context (workdps), so two threads "
-                   "change each other's precision: the C_n, C'_n error estimates differ "
-                   "from the serial run's and mpmath.mp.dps is left changed")
 def test_thread_pool_sweep_equals_serial(tmp_path, serial):
     """ThreadPoolExecutor(2), chunks of one point (six runs overlapping in pairs), six
     sweeps: each gives the same digits as the serial run and leaves the global mpmath

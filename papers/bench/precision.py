@@ -1,7 +1,7 @@
 """Precision study: achieved error against cost as the working precision goes 15 → 1000 digits.
 
 For S_f* = 3: the roots λ_1..λ_8 (:func:`eigen.find_roots`), the coefficients C_1..C_8
-(roots plus :func:`series.projection.project`), S_c (:func:`eigen.critical.find_critical`),
+(roots plus :func:`eigen.projection.project`), S_c (:func:`eigen.critical.find_critical`),
 t_d* and the arrest values t_a*, S_a* (:class:`series.avalanche.Avalanche`).  Each run at D
 digits is compared with an independent run at ``reference_dps(D)`` digits (never with
 its own error estimate, which is reported alongside).  Cost: the smallest wall-clock
@@ -25,8 +25,8 @@ quick: about 10 s).
 
 import mpmath
 from slump.eigen import critical, find_roots
+from slump.eigen.projection import project
 from slump.series.avalanche import Avalanche
-from slump.series.projection import project
 
 from .common import (
     fit_exponent,

@@ -16,11 +16,11 @@ the propagated root error (|dC/dλ| times the root's error).
 
 from dataclasses import dataclass, replace
 
-import mpmath
-from slump.eigen.roots import CHECK_DPS
 from slump.symbolic import generated as gen
 
-GUARD = 10
+from .accuracy import GLOBAL, GUARD, hand_over, private_context
+from .float64 import FLOAT64
+from .roots import CHECK_DPS
 
 
 @dataclass(frozen=True)
@@ -39,7 +39,7 @@ class Modes:
     Cprime: tuple
     Cprime_error: tuple
     norm: tuple
-    ctx: object = mpmath.mp
+    ctx: object = None
 
     @property
     def N(self):
@@ -57,28 +57,46 @@ def coefficients(ctx, lam, h):
     return C, C * gen.Cprime_ratio(ctx, lam, h), gen.norm_root(ctx, lam, h)
 
 
-def _checked(ctx, root, h, dps):
-    """Coefficients of one root with errors from a second evaluation and from λ's error."""
+def _checked(ctx, check, root, h, dps):
+    """Coefficients of one root with errors from a second evaluation (in the mpmath
+    context ``check`` at ``dps`` digits) and from λ's error."""
     C, P, B = coefficients(ctx, root.value, h)
-    with mpmath.workdps(dps + (GUARD if ctx is mpmath.mp else 0)):
-        lam = mpmath.mpmathify(root.value)
-        hm = mpmath.mpmathify(h)
-        Cx, Px, _ = coefficients(mpmath.mp, lam, hm)
-        step = max(mpmath.mpf(root.error), abs(lam) * mpmath.mpf(10) ** (-dps // 2))
-        C2, P2, _ = coefficients(mpmath.mp, lam + step, hm)
-        scale = mpmath.mpf(root.error) / step
+    with check.workdps(dps):
+        lam = check.convert(root.value)
+        hm = check.convert(h)
+        Cx, Px, _ = coefficients(check, lam, hm)
+        error = check.convert(root.error)
+        step = max(error, abs(lam) * check.mpf(10) ** (-dps // 2))
+        C2, P2, _ = coefficients(check, lam + step, hm)
+        scale = error / step
         errs = (abs(C - Cx) + abs(C2 - Cx) * scale, abs(P - Px) + abs(P2 - Px) * scale)
     return C, P, B, tuple(ctx.mpf(e) for e in errs)
 
 
-def project(rootset):
-    """Project the initial state (3.21) on the modes of ``rootset`` (an eigen.RootSet)."""
-    ctx, dps = getattr(rootset, "ctx", mpmath.mp), rootset.dps
-    second = dps + 2 * GUARD if ctx is mpmath.mp else CHECK_DPS
+def project(rootset, *, ctx=None):
+    """Project the initial state (3.21) on the modes of ``rootset`` (an eigen.RootSet, or
+    a continuation PathPoint).
+
+    Computed in the context of the roots: float64, a private context of the caller's
+    (or ``ctx``), or — for roots handed over in the global context — a new private
+    context at ``rootset.dps`` digits, the results handed over in the global one.
+    """
+    rctx, dps = rootset.ctx, rootset.dps
+    if rctx is FLOAT64:
+        return _project(rootset, FLOAT64, private_context(CHECK_DPS), CHECK_DPS)
+    if ctx is None and rctx is GLOBAL:
+        work = private_context(dps)
+        return hand_over(_project(hand_over(rootset, work), work, work, dps + 3 * GUARD),
+                         GLOBAL)
+    work = rctx if ctx is None else ctx
+    return _project(hand_over(rootset, work), work, work, dps + 3 * GUARD)
+
+
+def _project(rootset, ctx, check, second):
     rows = []
     for root in rootset.roots:
-        with ctx.workdps(dps + GUARD):
-            rows.append(_checked(ctx, root, rootset.h, second))
+        with ctx.workdps(rootset.dps + GUARD):
+            rows.append(_checked(ctx, check, root, rootset.h, second))
     C, P, B, errs = zip(*rows)
     return Modes(h=rootset.h, lam=tuple(r.value for r in rootset.roots),
                  lam_error=tuple(r.error for r in rootset.roots), C=C,

@@ -18,24 +18,24 @@ converged; the difference from the rule on half the nodes is the error estimate.
 
 from dataclasses import dataclass
 
-import mpmath
-from slump.eigen.kfunc import KFunction
-from slump.eigen.roots import pair_moments
 from slump.symbolic import generated as gen
 
-GUARD = 10
+from .accuracy import GLOBAL, GUARD, hand_over, private_context
+from .kfunc import KFunction
+from .roots import pair_moments
 
 
 @dataclass(frozen=True)
 class PairContour:
-    """Nodes and weights of the pair disc, the pair's midpoint c and δ²."""
+    """Nodes and weights of the pair disc, the pair's midpoint c and δ², numbers of
+    context ``ctx`` (the sums below compute in it)."""
 
     h: object
     centre: object
     delta2: object
     nodes: tuple
     weights: tuple
-    ctx: object = mpmath.mp
+    ctx: object = None
 
     def sum(self, numerator, T):
         """(pair sum of ν/E' e^{-λT}, error) for node values ``numerator`` of ν."""
@@ -73,9 +73,9 @@ class PairContour:
         return ctx.re(ctx.exp(-c * T) * (m0 * shape_c - m1 * shape_s))
 
 
-def _nodes(h, centre, radius, points):
+def _nodes(ctx, h, centre, radius, points):
     """Trapezoidal nodes on |λ - centre| = radius and weights (λ - centre)/(M E(λ))."""
-    ctx, nodes, weights = mpmath.mp, [], []
+    nodes, weights = [], []
     for j in range(points):
         lam = centre + radius * ctx.expjpi(ctx.mpf(2 * j + 1) / points)
         nodes.append(lam)
@@ -83,24 +83,24 @@ def _nodes(h, centre, radius, points):
     return tuple(nodes), tuple(weights)
 
 
-def _numerator_points(centre, radius, digits):
+def _numerator_points(ctx, centre, radius, digits):
     """Nodes for ``digits`` digits in the numerator sums: the residue numerators have a
     pole at λ = 0 (the factor 1/λ of C_numerator), so the trapezoidal rule on the circle
     converges like (centre/radius)^-M, slower than the moments of E'/E."""
-    need = digits * mpmath.log(10) / mpmath.log(centre / radius)
-    return 2 ** int(mpmath.ceil(mpmath.log(need, 2)))
+    need = digits * ctx.log(10) / ctx.log(centre / radius)
+    return 2 ** int(ctx.ceil(ctx.log(need, 2)))
 
 
-def _lost(moments, radius):
+def _lost(ctx, moments, radius):
     """Digits of δ² lost to cancellation: the moments are sums on the scale radius² of
     the disc, so near S_c (δ² ≈ -a²(S_f* - S_c)) about log10(radius²/|δ²|) working
     digits are gone from δ², and β = |δ²|^{1/2} (hence t_d* ~ π/β) keeps only the rest."""
     if moments.delta2 == 0:
-        return mpmath.inf
-    return max(0, mpmath.log10(radius**2 / abs(moments.delta2)))
+        return ctx.inf
+    return max(0, ctx.log10(radius**2 / abs(moments.delta2)))
 
 
-def build_pair(region, sf, dps):
+def build_pair(region, sf, dps, *, ctx=None):
     """The converged :class:`PairContour` for ``region`` at ``dps`` digits.
 
     c and δ² come from :func:`eigen.roots.pair_moments`.  When δ² has lost more than
@@ -108,21 +108,27 @@ def build_pair(region, sf, dps):
     more digits (h_e* recomputed from S_f* to match), so that β and t_d* ~ π/β keep the
     working precision; once only: at S_f* = S_c to the working precision δ² stays noise,
     which the bounded-time sums do not feel.
+
+    Computed in ``ctx`` (the contour's context), or (``None``) in a new private context
+    with the contour handed over in the global one (:func:`eigen.accuracy.hand_over`).
     """
-    centre, radius = mpmath.mpf(region.centre), mpmath.mpf(region.radius)
+    if ctx is None or ctx is GLOBAL:
+        return hand_over(build_pair(region, sf, dps, ctx=private_context(dps)), GLOBAL)
+    centre, radius, sf = ctx.mpf(region.centre), ctx.mpf(region.radius), ctx.convert(sf)
     wp = dps
     for _ in range(2):
-        with mpmath.workdps(wp + GUARD):
-            h = gen.he(mpmath.mp, sf)
-            moments = pair_moments(KFunction(h), centre, radius,
-                                   tol=mpmath.mpf(10) ** (-(wp + GUARD // 2)))
-            lost = _lost(moments, radius)
-            if wp > dps or not GUARD // 2 < lost < mpmath.inf:
-                points = max(moments.points, _numerator_points(centre, radius, wp + GUARD))
-                nodes, weights = _nodes(h, centre, radius, points)
+        with ctx.workdps(wp + GUARD):
+            h = gen.he(ctx, sf)
+            moments = pair_moments(KFunction(h, ctx), centre, radius,
+                                   tol=ctx.mpf(10) ** (-(wp + GUARD // 2)))
+            lost = _lost(ctx, moments, radius)
+            if wp > dps or not GUARD // 2 < lost < ctx.inf:
+                points = max(moments.points,
+                             _numerator_points(ctx, centre, radius, wp + GUARD))
+                nodes, weights = _nodes(ctx, h, centre, radius, points)
                 return PairContour(h=h, centre=moments.centre, delta2=moments.delta2,
-                                   nodes=nodes, weights=weights)
-        wp = dps + int(mpmath.ceil(lost))
+                                   nodes=nodes, weights=weights, ctx=ctx)
+        wp = dps + int(ctx.ceil(lost))
 
 
 def numerator(kind, pair, derivative=0):
