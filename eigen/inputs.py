@@ -26,6 +26,7 @@ from fractions import Fraction
 
 import mpmath
 
+from .accuracy import is_complex
 from .errors import InputError
 
 #: longest number string accepted (a 5000-digit S_c printed by ``slump critical`` fits).
@@ -153,17 +154,17 @@ def read_real(x, name="value"):
         if not x.is_finite():
             raise InputError(f"{name} must be finite, got {x!r}")
         return parse_decimal(str(x), name)
-    if isinstance(x, (complex, mpmath.mpc)):
+    if is_complex(x):
         raise InputError(f"{name} must be real, got the complex number {x!r}")
-    if isinstance(x, mpmath.mpf):
-        if not mpmath.isfinite(x):
+    if hasattr(x, "_mpf_"):  # an mpf of any context
+        if not x.context.isfinite(x):
             raise InputError(f"{name} must be finite, got {x!r}")
         sign, man, exp, _ = x._mpf_  # (``man_exp`` drops the sign)
         if not man:
             return ExactReal(0, 1, 0, None, "0")
         man, exp = (-1) ** sign * int(man), int(exp)
         num, den = (man << exp, 1) if exp >= 0 else (man, 1 << -exp)
-        return ExactReal(num, den, 0, None, mpmath.nstr(x, 20))
+        return ExactReal(num, den, 0, None, x.context.nstr(x, 20))
     raise InputError(f"{name} must be a real number, got {type(x).__name__} {x!r}")
 
 

@@ -1,0 +1,104 @@
+"""The eigen layer is safe in threads and leaves the global mpmath context alone (issue 12).
+
+find_roots, find_critical and track at mixed precision (15, 60, 100 digits) in a
+ThreadPoolExecutor(4) give results identical, digit for digit (==), to serial runs, and
+mpmath.mp.dps / mpmath.mp.prec are what they were before (set to an odd 17 digits here,
+so a library that resets the precision to the default 15 is caught too).  Expected values:
+the serial runs of the same calls.  A source check states the rule: no code in eigen/
+uses the global context (mpmath.workdps, mpmath.mp.dps, mpmath.mpf(...), mpmath.hyp0f1(...),
+...); only ``mpmath.MPContext`` and the hand-over constant ``GLOBAL`` of eigen/accuracy.py.
+"""
+
+import concurrent.futures
+import re
+from pathlib import Path
+
+import mpmath
+import pytest
+from slump.eigen import continuation, critical, roots
+
+EIGEN = Path(__file__).resolve().parent.parent / "eigen"
+
+
+@pytest.fixture
+def odd_global_precision():
+    saved = mpmath.mp.dps
+    mpmath.mp.dps = 17
+    yield
+    mpmath.mp.dps = saved
+
+
+def _tasks():
+    """(function, args) of 12 calls at 15, 60 and 100 digits."""
+    out = []
+    for dps in (15, 60, 100):
+        out += [(roots.find_roots, ("2.2", 4, dps)),
+                (roots.find_roots, ("1.4", 3, dps)),
+                (critical.find_critical, (dps,)),
+                (continuation.track, (["1.3", "1.35"], 2, dps))]
+    return out
+
+
+def _digits(result):
+    """Every number of a result as its exact (mantissa, exponent) pairs, and its counts."""
+    if isinstance(result, roots.RootSet):
+        return [(r.value._mpf_ if r.is_real else r.value._mpc_, r.error._mpf_, r.newton_steps)
+                for r in result.roots] + [result.evaluations]
+    if isinstance(result, critical.CriticalPoint):
+        return [x._mpf_ for x in (result.sf_crit, result.lambda_crit, result.sf_error,
+                                  *result.puiseux)] + [result.evaluations]
+    return [[(r.value._mpf_ if r.is_real else r.value._mpc_, r.error._mpf_) for r in p.roots]
+            for p in result.points] + [result.evaluations]
+
+
+def test_mixed_precision_threads_equal_serial(odd_global_precision):
+    """12 calls in ThreadPoolExecutor(4) equal the serial ones; global precision untouched."""
+    critical.find_critical.cache_clear()
+    serial = [_digits(f(*args)) for f, args in _tasks()]
+    assert (mpmath.mp.dps, mpmath.mp.prec) == (17, 60)
+    critical.find_critical.cache_clear()
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        futures = [pool.submit(f, *args) for f, args in _tasks()]
+        threaded = [_digits(f.result()) for f in futures]
+    assert (mpmath.mp.dps, mpmath.mp.prec) == (17, 60)
+    for k, (a, b) in enumerate(zip(serial, threaded, strict=True)):
+        assert a == b, _tasks()[k]
+
+
+def test_private_context_results():
+    """With ctx given, the numbers belong to it and its precision is restored."""
+    ctx = mpmath.MPContext()
+    ctx.dps = 23
+    rs = roots.find_roots("2.2", 3, 40, ctx=ctx)
+    assert ctx.dps == 23 and rs.ctx is ctx
+    assert all(type(r.value) in ctx.types for r in rs.roots)
+    assert [r.value for r in rs.roots] == roots.find_roots("2.2", 3, 40).values()
+
+
+#: a call of an mpmath function (at the global precision), the global context itself,
+#: a ``from mpmath import``, or a global precision setting.
+_GLOBAL_USE = re.compile(r"\bmpmath\.(?!MPContext\b)\w+\s*\(|\bmpmath\.mp\b"
+                         r"|\bfrom mpmath import\b|\bmp\.(dps|prec)\b")
+
+
+def test_eigen_source_uses_no_global_context():
+    """Rule: eigen/ computes only in private contexts passed down.  No ``mpmath.f(...)``
+    call except ``mpmath.MPContext()`` (so no mpmath.workdps, mpmath.mpf, mpmath.hyp0f1,
+    ...), no ``mpmath.mp`` except the one hand-over constant ``GLOBAL = mpmath.mp`` of
+    eigen/accuracy.py (never computed in), no ``from mpmath import`` (but
+    ``from mpmath.libmp import`` of raw helpers), no ``mp.dps``/``mp.prec``.  Type names
+    in isinstance checks and annotations (``mpmath.mpf``) are allowed.  Docstrings and
+    comments are not code and are skipped."""
+    offending = []
+    for path in sorted(EIGEN.glob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        code = re.sub(r'"""[\s\S]*?"""', "", text)  # docstrings
+        for line in code.splitlines():
+            line = line.split("#", 1)[0]
+            if path.name == "accuracy.py" and line.strip() == "GLOBAL = mpmath.mp":
+                continue
+            if line.lstrip().startswith("from mpmath.libmp import"):
+                continue
+            if _GLOBAL_USE.search(line):
+                offending.append(f"{path.name}: {line.strip()}")
+    assert not offending, "\n".join(offending)
