@@ -66,6 +66,7 @@ from dataclasses import dataclass
 import numpy as np
 from slump.symbolic import generated as gen
 
+from . import newton
 from .accuracy import GLOBAL, GUARD, hand_over, is_complex, private_context
 from .critical import find_critical
 from .errors import CheckFailed, InputError
@@ -281,55 +282,63 @@ def _poly_root(coeffs, tol):
     return None
 
 
-def _correct(ctx, h, z, digits, accuracy, cost):
-    """Taylor–Newton corrector on E from ``z``, precision raised along the way.
-
-    Each iteration expands E to degree K = :data:`TAYLOR_DEGREE` at z (two 0F1
-    values, :func:`taylor_coefficients`) and moves z to the zero of that polynomial
-    nearest z: convergence of order K + 1.  The remaining error after a step s is
-    |c_{K+1}/c_1|·|s|^{K+1} (the first neglected Taylor term over the slope; for K = 1
-    this is the usual Newton bound |E''/2E'|·|s|²), so the precision of the next
-    iteration is (K + 1) times the digits already correct, capped at ``digits``; only
-    an iteration carried out at ``digits`` may end the iteration, when that bound is
-    below 10^{3−digits}·max(1, |z|).  ``accuracy`` is the estimated number of correct
-    digits of ``z``.  Works in ``ctx``.  Returns (root, iterations, bound) or
-    (None, iterations, inf).
-    """
-    tol = ctx.mpf(10) ** (3 - digits)
-    good = max(1, accuracy)
-    for it in range(1, _MAX_CORRECTOR + 1):
-        prec = min(digits, (TAYLOR_DEGREE + 1) * good + 4)
-        with ctx.workdps(prec + 5):
+def _taylor_step(ctx, h, cost):
+    """The Taylor–Newton step for :func:`eigen.newton.solve`: E expanded to degree K + 1
+    at z (two 0F1 values, :func:`taylor_coefficients`, at 5 extra digits), z moved to the
+    zero of the degree-K polynomial nearest it; its error bound is the first neglected
+    term over the slope, |c_{K+1}/c_1|·|s|^{K+1}."""
+    def step(z, digits):
+        with ctx.extradps(5):
             coeffs = taylor_coefficients(z, h, TAYLOR_DEGREE + 1, ctx=ctx)
             cost.evaluations += 1
             cost.derivative_evaluations += 1
-            step = _poly_root(coeffs[:-1], ctx.mpf(10) ** (-prec - 2))
-            if step is None or coeffs[1] == 0:
-                return None, it, ctx.inf
-            bound = abs(coeffs[-1] / coeffs[1]) * abs(step) ** (TAYLOR_DEGREE + 1)
-        z = z + step
-        scale = max(1, abs(z))
-        if prec == digits and bound <= tol * scale:
-            return z, it, bound
-        bound = max(bound, ctx.mpf(10) ** (-prec))
-        good = int(-ctx.log10(bound / scale)) - 1 if bound else prec
-        good = max(1, min(good, prec - 2))
-    return None, _MAX_CORRECTOR, ctx.inf
+            s = _poly_root(coeffs[:-1], ctx.mpf(10) ** (-digits - 2))
+            if s is None or coeffs[1] == 0:
+                return None
+            bound = abs(coeffs[-1] / coeffs[1]) * abs(s) ** (TAYLOR_DEGREE + 1)
+        return z + s, abs(s), bound
+    return step
+
+
+def _correct(ctx, h, z, digits, accuracy, cost):
+    """Taylor–Newton corrector on E from ``z``, precision raised along the way.
+
+    :func:`eigen.newton.solve` with the step :func:`_taylor_step`, of order K + 1
+    (K = :data:`TAYLOR_DEGREE`): each iteration runs at (K + 1) times the digits
+    already correct (estimated from the last bound), capped at ``digits``; only an
+    iteration carried out at ``digits`` may end it, when its bound is below
+    10^{3−digits}·max(1, |z|).  ``accuracy`` is the estimated number of correct digits
+    of ``z``.  Works in ``ctx``.  Returns (root, iterations, bound) or
+    (None, iterations, inf).
+    """
+    try:
+        s = newton.solve(_taylor_step(ctx, h, cost), z, ctx, ctx.mpf(10) ** (3 - digits),
+                         order=TAYLOR_DEGREE + 1, target=digits, good=max(1, accuracy),
+                         max_steps=_MAX_CORRECTOR, what="the Taylor–Newton corrector")
+    except newton.NotConverged as exc:
+        return None, exc.steps, ctx.inf
+    return +s.z, s.steps, s.error  # at the caller's precision, like λ_2 = conj λ_1
 
 
 def _correct_float(ctx, h, z, cost, steps=_MAX_CORRECTOR):
     """Newton on E in float64 for a root that only places the guard circle (real
     roots stay real); returns (root, iterations, bound) like :func:`_correct`, the
     root and bound as numbers of ``ctx``."""
-    x = complex(z) if is_complex(z) else float(z)
-    for it in range(1, steps + 1):
+    def E(x):
         cost.float_evaluations += 2
-        step = gen.E(FLOAT64, x, h) / gen.dE(FLOAT64, x, h)
-        x -= step
-        if abs(step) <= 1e-13 * max(1.0, abs(x)):
-            value = ctx.mpc(x) if isinstance(x, complex) else ctx.mpf(x)
-            return value, it, ctx.mpf(1e-13) * max(1, abs(value))
-    return None, steps, ctx.inf
+        return gen.E(FLOAT64, x, h)
+
+    def dE(x):
+        return gen.dE(FLOAT64, x, h)
+
+    x = complex(z) if is_complex(z) else float(z)
+    try:
+        s = newton.solve(newton.plain(E, dE), x, FLOAT64, 1e-13, order=1, max_steps=steps,
+                         what="float64 Newton for a guard root")
+    except newton.NotConverged:
+        return None, steps, ctx.inf
+    value = ctx.mpc(s.z) if isinstance(s.z, complex) else ctx.mpf(s.z)
+    return value, s.steps, ctx.mpf(1e-13) * max(1, abs(value))
 
 
 def _extra_digits(cp, sf):

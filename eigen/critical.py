@@ -14,8 +14,8 @@ so Newton's method on the 2×2 system converges quadratically.
 Algorithm (:func:`find_critical`):
 
 1. Newton on (E, E_λ) in (λ, S_f*) from the seed (:data:`SEED`), the working
-   precision doubled from 30 digits up to ``dps + GUARD`` (the cost is dominated
-   by the last one or two iterations).
+   precision raised up to ``dps + GUARD`` by the schedule of :mod:`eigen.newton`
+   (the cost is dominated by the last one or two iterations).
 2. The whole solve is repeated at ``dps + 2·GUARD`` digits; the difference is
    the error estimate of every returned number (a second precision), and the
    residuals |E|, |E_λ| relative to the size of the terms of E are checked.
@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 from slump.symbolic import generated as gen
 
+from . import newton
 from .accuracy import GLOBAL, GUARD, hand_over, private_context
 from .errors import CheckFailed
 from .validate import check_dps
@@ -88,36 +89,17 @@ class CriticalPoint:
     ctx: object = None
 
 
-def newton_iterates(system, lam, sf, dps):
-    """Newton's method on (E, E_λ) = 0 in (λ, S_f*), precision doubled up to ``dps``.
-
-    Yields (λ, S_f*, size of the last step); the caller stops.
-    """
-    ctx, prec_dps = system.ctx, 30
-    while True:
-        prec_dps = min(2 * prec_dps, dps)
-        with ctx.workdps(prec_dps):
-            lam, sf = ctx.mpf(lam), ctx.mpf(sf)
-            F = ctx.matrix([system.d(0, 0, lam, sf), system.d(1, 0, lam, sf)])
-            J = ctx.matrix([[system.d(1, 0, lam, sf), system.d(0, 1, lam, sf)],
-                            [system.d(2, 0, lam, sf), system.d(1, 1, lam, sf)]])
-            step = ctx.lu_solve(J, F)
-            lam, sf = lam - step[0], sf - step[1]
-        yield lam, sf, max(abs(step[0]), abs(step[1])), prec_dps
-
-
 def _solve(system, dps):
-    """(λ_c, S_c, Newton steps) at ``dps`` digits, converged to 10^{3-dps}."""
-    ctx = system.ctx
-    tol = ctx.mpf(10) ** (3 - dps)
-    seed = (ctx.mpf(v) for v in SEED)
-    for steps, (lam, sf, size, prec_dps) in enumerate(newton_iterates(system, *seed, dps), 1):
-        # quadratic convergence: the next error is about size²
-        if prec_dps == dps and size**2 <= tol:
-            return lam, sf, steps
-        if steps >= _MAX_NEWTON:
-            raise CheckFailed("Newton's method for the double root (E = E_λ = 0) did not "
-                              f"converge in {_MAX_NEWTON} steps at {dps} digits")
+    """(λ_c, S_c, Newton steps) at ``dps`` digits: Newton on (E, E_λ) = 0 in (λ, S_f*)
+    (the 2×2 step of :func:`eigen.newton.system`), precision raised by the schedule of
+    :func:`eigen.newton.solve` from the 3-digit seed, converged to 10^{3-dps}."""
+    ctx, d = system.ctx, system.d
+    step = newton.system(ctx, lambda z: [d(0, 0, *z), d(1, 0, *z)],
+                         lambda z: [[d(1, 0, *z), d(0, 1, *z)], [d(2, 0, *z), d(1, 1, *z)]])
+    s = newton.solve(step, tuple(ctx.mpf(v) for v in SEED), ctx, ctx.mpf(10) ** (3 - dps),
+                     target=dps, good=3, max_steps=_MAX_NEWTON,
+                     what=f"Newton's method for the double root (E = E_λ = 0) at {dps} digits")
+    return s.z[0], s.z[1], s.steps
 
 
 def _taylor(system, lam, sf, order):

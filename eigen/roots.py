@@ -35,6 +35,7 @@ import scipy.optimize as so
 import scipy.special as sc
 from slump.symbolic import generated as gen
 
+from . import newton
 from .accuracy import GLOBAL, GUARD, hand_over, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
@@ -217,56 +218,29 @@ def _polynomial_seeds(moments, known, m):
 
 
 def _float_newton(h, z, steps=6):
+    """A float64 seed refined by exactly ``steps`` plain Newton steps (a seed, checked
+    later, so no convergence test and no driver)."""
+    step = newton.plain(lambda x: gen.E(FLOAT64, x, h), lambda x: gen.dE(FLOAT64, x, h))
     for _ in range(steps):
-        z = z - gen.E(FLOAT64, z, h) / gen.dE(FLOAT64, z, h)
+        z, _ = step(z, FLOAT64.dps)
     return z
 
 
 def _newton(kf, z, tol):
-    """Newton at the precision of ``kf.ctx`` (precision doubling, or float64)."""
+    """Newton on E at the precision of ``kf.ctx``, raised from a float64-accurate seed
+    by the schedule of :func:`eigen.newton.solve` (about 24, 48, 96, ... digits, so only
+    the last steps cost the working precision); a full-precision step of relative size
+    below sqrt(tol) leaves an error of order step² (quadratic convergence), which the
+    caller confirms at a second precision.  In float64: until the step stops shrinking
+    or reaches rounding level.  Returns (root, error estimate, steps)."""
+    step = newton.plain(kf.E, kf.dE)
     if kf.ctx is FLOAT64:
-        return _newton_float(kf, complex(z) if is_complex(z) else float(z))
-    return _newton_mp(kf, z, tol)
-
-
-def _newton_float(kf, z, max_steps=12):
-    """Float64 Newton until the step stops shrinking or reaches rounding level."""
-    best, last = z, np.inf
-    for i in range(1, max_steps + 1):
-        step = kf.E(z) / kf.dE(z)
-        if not np.isfinite(step) or abs(step) >= last:
-            return best, last, i
-        z, last, best = z - step, abs(step), z - step
-        if last <= 4 * FLOAT64.eps * max(1.0, abs(z)):
-            return z, last, i
-    return best, last, max_steps
-
-
-def _newton_mp(kf, z, tol):
-    """Newton's method on E with precision doubling from a float64-accurate seed.
-
-    Steps run at about 24, 48, 96, ... digits up to the working precision, so
-    only the last costs a full-precision evaluation.  A full-precision step of
-    relative size below sqrt(tol) leaves an error of order step² (quadratic
-    convergence); the caller confirms it with a second-precision evaluation.
-    Returns (root, last step, steps).
-    """
-    ctx = kf.ctx
-    target = ctx.dps
-    digits, steps = 12, 0
-    while steps < _MAX_NEWTON:
-        digits = min(2 * digits, target)
-        with ctx.workdps(digits):
-            step = kf.E(z) / kf.dE(z)
-            z = z - step
-        steps += 1
-        size = abs(step) / max(1, abs(z))
-        if digits == target and size**2 <= tol:
-            return +z, abs(step) ** 2 / max(1, abs(z)), steps
-        if digits < target and size > ctx.mpf(10) ** (-digits // 2 + 2):
-            digits //= 2  # not yet in the quadratic regime: stay at this precision
-    raise CheckFailed(f"Newton's method on K(λ) did not converge from {ctx.nstr(z, 8)}: "
-                      "raise dps or report the case")
+        z = complex(z) if is_complex(z) else float(z)
+        s = newton.solve(step, z, FLOAT64, 4 * FLOAT64.eps, order=1, max_steps=12, stall=True)
+    else:
+        s = newton.solve(step, z, kf.ctx, tol, target=kf.ctx.dps, max_steps=_MAX_NEWTON,
+                         what="Newton's method on K(λ) (raise dps or report the case)")
+    return s.z, s.error, s.steps
 
 
 def _core_seeds(layout, k_core):
@@ -307,17 +281,11 @@ def _annulus_seeds(layout, k_core, n_more):
 
 
 def _deflated_newton(kf, z, known, tol):
-    """Newton on E(λ)/(λ - r) for a second real root near a known one ``r``."""
-    for i in range(1, _MAX_NEWTON + 1):
-        value = kf.E(z)
-        if value == 0:
-            return z, kf.ctx.mpf(0), i
-        ratio = kf.dE(z) / value - 1 / (z - known)
-        step = 1 / ratio
-        z -= step
-        if abs(step) <= tol * max(1, abs(z)):
-            return z, abs(step), i
-    raise CheckFailed("deflated Newton for a near-double real root did not converge")
+    """Newton on E(λ)/(λ - r) for a second real root near a known one ``r``, at the
+    current precision.  Returns (root, last step, steps)."""
+    s = newton.solve(newton.deflated(kf.E, kf.dE, known), z, kf.ctx, tol, order=1,
+                     max_steps=_MAX_NEWTON, what="deflated Newton for a near-double real root")
+    return s.z, s.error, s.steps
 
 
 def _polish(kf, seeds, tol):
@@ -420,14 +388,12 @@ def pair_moments(kf, centre, radius, tol=None):
 
 
 def _newton_at(kf, z, tol):
-    """Newton at the current precision, without precision doubling (near a close pair a
+    """Newton at the current precision, without raising it (near a close pair a
     low-precision step is swamped by rounding).  Returns (root, steps)."""
-    for steps in range(1, _MAX_NEWTON + 1):
-        step = kf.E(z) / kf.dE(z)
-        z -= step
-        if abs(step) <= tol * abs(z):
-            return z, steps
-    raise CheckFailed("Newton's method on a close pair λ_1, λ_2 did not converge; raise dps")
+    s = newton.solve(newton.plain(kf.E, kf.dE), z, kf.ctx, tol, order=1,
+                     max_steps=_MAX_NEWTON,
+                     what="Newton's method on a close pair λ_1, λ_2 (raise dps)")
+    return s.z, s.steps
 
 
 def _resolve_pair(ctx, sf, centre, radius, dps):
