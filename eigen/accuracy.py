@@ -119,12 +119,6 @@ def private_context(dps):
 GLOBAL = mpmath.mp
 
 
-def working_context(ctx, dps):
-    """The context to compute in: ``ctx`` if the caller passed a private one, else a new
-    private context at ``dps`` digits."""
-    return private_context(dps) if ctx is None or ctx is GLOBAL else ctx
-
-
 def hand_over(result, ctx):
     """``result`` with every mpmath number in it taken exactly (no rounding) into context
     ``ctx``: numbers, tuples and lists of them, and (frozen) dataclasses, whose ``ctx``
