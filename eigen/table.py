@@ -44,7 +44,6 @@ from fractions import Fraction
 from pathlib import Path
 
 import mpmath
-from slump.series.projection import project
 
 from .certify import certify_first, check_certify, mode_estimates
 from .continuation import track
@@ -53,6 +52,7 @@ from .errors import InputError
 from .estimate import Estimate
 from .files import Appender, locked
 from .inputs import read_real
+from .projection import project
 from .validate import DPS_MAX, DPS_MIN, check_count
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",

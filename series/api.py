@@ -139,8 +139,8 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
     (True, True, True)
     """
     from slump.eigen.certify import check_certify
+    from slump.eigen.projection import project
     from slump.eigen.roots import find_roots, roots_to_tolerance
-    from slump.series.projection import project
 
     value = read_real(sf, "S_f*")
     accuracy = Accuracy.of(dps=dps, rtol=rtol)

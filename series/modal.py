@@ -13,10 +13,10 @@ from dataclasses import replace
 
 from slump.eigen import find_roots
 from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.pair import build_pair
+from slump.eigen.projection import project
 
 from .bypass import Series
-from .pair import build_pair
-from .projection import project
 from .transform import Transform
 
 MODES_START, MODES_MAX = 8, 256

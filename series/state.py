@@ -8,7 +8,7 @@ class State:
     """S*, q*, h*, basal shear rate γ* and surface velocity at time ``t``.
 
     ``stage`` is "entrainment", "bypass", "detrainment" or "rest"; every field
-    but ``t`` and ``stage`` is an :class:`~series.estimate.Estimate`.
+    but ``t`` and ``stage`` is an :class:`~slump.eigen.estimate.Estimate`.
     """
 
     t: object

@@ -12,10 +12,10 @@ import mpmath
 import pytest
 from slump.eigen import find_roots
 from slump.eigen.accuracy import FLOAT64_RTOL
+from slump.eigen.projection import project
 from slump.papers.bench.baseline import quadrature_C
 from slump.papers.bench.common import context
 from slump.series.avalanche import Avalanche, solve
-from slump.series.projection import project
 
 SF = "3.0"
 REF_DPS = 40

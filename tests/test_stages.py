@@ -131,10 +131,6 @@ def _numbers(sf, dps):
     return {k: (getattr(av, k).value, getattr(av, k).error) for k in QUANTITIES}
 
 
-@pytest.mark.xfail(strict=False, reason="the eigen layer (find_roots, project, build_pair, "
-                   "find_critical) still raises the global mpmath precision with workdps, so "
-                   "threads change each other's digits; it passes once eigen/ uses private "
-                   "contexts (make it strict then)")
 def test_threads_equal_serial_and_leave_global_precision():
     """Avalanches at dps 15, 60 and 100 (S_f* = 3.0 and 2.2) in ThreadPoolExecutor(4) give
     exactly the serial numbers; mpmath.mp.dps and .prec are untouched."""
