@@ -81,24 +81,37 @@ _GLOBAL_USE = re.compile(r"\bmpmath\.(?!MPContext\b)\w+\s*\(|\bmpmath\.mp\b"
                          r"|\bfrom mpmath import\b|\bmp\.(dps|prec)\b")
 
 
-def test_eigen_source_uses_no_global_context():
-    """Rule: eigen/ computes only in private contexts passed down.  No ``mpmath.f(...)``
-    call except ``mpmath.MPContext()`` (so no mpmath.workdps, mpmath.mpf, mpmath.hyp0f1,
-    ...), no ``mpmath.mp`` except the one hand-over constant ``GLOBAL = mpmath.mp`` of
-    eigen/accuracy.py (never computed in), no ``from mpmath import`` (but
-    ``from mpmath.libmp import`` of raw helpers), no ``mp.dps``/``mp.prec``.  Type names
-    in isinstance checks and annotations (``mpmath.mpf``) are allowed.  Docstrings and
-    comments are not code and are skipped."""
+#: the generated closed forms (symbolic/generated.py) take their context as an argument;
+#: codegen's printer writes ``mpmath.hyp0f1(`` only as text that becomes ``ctx.hyp0f1(``.
+_LAYERS = ("symbolic", "eigen", "series", "papers")
+_SKIP = {"generated.py"}
+_ALLOWED = {("accuracy.py", "GLOBAL = mpmath.mp"),
+            ("codegen.py", 'return f"mpmath.hyp0f1({self._print(bq[0])}, {self._print(arg)})"'),
+            ("codegen.py",
+             'return f"mpmath.hyp2f1({a1}, {a2}, {self._print(bq[0])}, {self._print(arg)})"')}
+
+
+def test_library_source_uses_no_global_context():
+    """Rule: library code (symbolic/, eigen/, series/, papers/) computes only in private
+    contexts passed down.  No ``mpmath.f(...)`` call except ``mpmath.MPContext()`` (so no
+    mpmath.workdps, mpmath.mpf, mpmath.hyp0f1, ...), no ``mpmath.mp`` except the one
+    hand-over constant ``GLOBAL = mpmath.mp`` of eigen/accuracy.py (never computed in),
+    no ``from mpmath import`` (but ``from mpmath.libmp import`` of raw helpers), no
+    ``mp.dps``/``mp.prec``.  Type names in isinstance checks and annotations
+    (``mpmath.mpf``) are allowed.  Docstrings and comments are not code and are skipped."""
     offending = []
-    for path in sorted(EIGEN.glob("*.py")):
+    root = EIGEN.parent
+    for path in sorted(p for layer in _LAYERS for p in (root / layer).rglob("*.py")):
+        if path.name in _SKIP:
+            continue
         text = path.read_text(encoding="utf-8")
         code = re.sub(r'"""[\s\S]*?"""', "", text)  # docstrings
         for line in code.splitlines():
             line = line.split("#", 1)[0]
-            if path.name == "accuracy.py" and line.strip() == "GLOBAL = mpmath.mp":
+            if (path.name, line.strip()) in _ALLOWED:
                 continue
             if line.lstrip().startswith("from mpmath.libmp import"):
                 continue
             if _GLOBAL_USE.search(line):
-                offending.append(f"{path.name}: {line.strip()}")
+                offending.append(f"{path.relative_to(root)}: {line.strip()}")
     assert not offending, "\n".join(offending)

@@ -52,6 +52,10 @@ def _sweep(roots):
     return cx["seconds"] / cont["seconds"], note
 
 
+def _ratio_text(value):
+    return "not run" if value is None else f"{value:.3g}x"
+
+
 def _solve_1000(table):
     rows = [r for r in table if r["quantity"] == "ta" and int(r["dps"]) == 1000]
     return float(rows[0]["seconds"]) if rows else None
@@ -103,6 +107,11 @@ def evaluate(results, quick):
         _at_most("tightness of t_a*, S_a* from exact inputs (the integrator's own claims)",
                  len(loose_arrest), 0, "honesty.csv, method arrest: "
                  + (", ".join(loose_arrest) or "none")),
+        _at_most("certified avalanche to arrest / uncertified, 30 digits (seconds)",
+                 avalanche_cost.ratio(aval, "certified", "certified30", "dps30"), 10,
+                 "to the onset of detrainment: "
+                 + _ratio_text(avalanche_cost.ratio(aval, "certified", "certified30_onset",
+                                                    "dps30"))),
         _at_most("avalanche cost at 15 digits / one E evaluation", _unit(aval, "dps15"), 300,
                  "Avalanche(dps=15), seconds over one mpmath E at 15 digits"),
         _at_most("avalanche cost at 50 digits / one E evaluation", _unit(aval, "dps50"), 500,
