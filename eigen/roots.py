@@ -36,11 +36,11 @@ import scipy.special as sc
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GLOBAL, GUARD, hand_over, is_complex, private_context
+from .accuracy import GLOBAL, GUARD, Accuracy, hand_over, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
-from .validate import DPS_MIN, check_count, check_dps, check_rtol, check_sf
+from .validate import check_count, check_dps, check_sf
 
 _MAX_NEWTON = 60
 _ROUCHE_LIMIT = 0.5
@@ -589,16 +589,33 @@ def _distinct_roots(roots):
     return roots
 
 
+#: how often roots_to_tolerance doubles the digits after a failed check.
+_RTOL_DOUBLINGS = 3
+
+
 def roots_to_tolerance(sf, n, rtol, *, ctx=None):
     """The first ``n`` roots with relative error estimates at or below ``rtol``.
 
-    The float64 path is tried for ``rtol ≥ 1e-12``, otherwise (or when its achieved
-    error misses ``rtol``) the mpmath path with ``ceil(-log10 rtol) + 2`` digits, in
-    ``ctx`` as for :func:`find_roots`.
+    The float64 backend is tried where :class:`~slump.eigen.accuracy.Accuracy` picks it
+    (``rtol ≥ 1e-12``); when it cannot meet ``rtol`` (its achieved error misses, or a
+    root is too ill-conditioned for doubles, as at critical damping) the mpmath backend
+    with the digits the accuracy object gives ``rtol``, in ``ctx`` as for
+    :func:`find_roots`.  Where a check fails at those digits (λ_1, λ_2 that they cannot
+    separate, just above S_c) the digits are doubled, at most ``_RTOL_DOUBLINGS`` times;
+    the last failure is raised.
     """
-    rtol = check_rtol(rtol)
-    if rtol >= 1e-12:
-        rs = find_roots(sf, n, path="float64", ctx=ctx)
-        if all(r.error <= rtol * abs(r.value) for r in rs.roots):
+    accuracy = Accuracy.of(rtol=rtol)
+    if accuracy.backend == "float64":
+        try:
+            rs = find_roots(sf, n, path="float64", ctx=ctx)
+        except CheckFailed:
+            rs = None
+        if rs is not None and all(r.error <= accuracy.rtol * abs(r.value) for r in rs.roots):
             return rs
-    return find_roots(sf, n, dps=max(DPS_MIN, int(np.ceil(-np.log10(rtol))) + 2), ctx=ctx)
+    dps = accuracy.on_mpmath().dps
+    for _ in range(_RTOL_DOUBLINGS):
+        try:
+            return find_roots(sf, n, dps=dps, ctx=ctx)
+        except CheckFailed:  # e.g. a pair that these digits cannot separate (S_f* near S_c)
+            dps *= 2
+    return find_roots(sf, n, dps=dps, ctx=ctx)

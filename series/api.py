@@ -6,12 +6,13 @@ small result object whose quantities are :class:`~slump.eigen.estimate.Estimate`
 (``.value`` and ``.error``, printed by the enclosure rule).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import mpmath
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.enclose import format_error
 from slump.eigen.estimate import Estimate
+from slump.eigen.float64 import FLOAT64
 from slump.eigen.inputs import ExactReal, read_real
 
 from .text_table import table_text
@@ -153,12 +154,15 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
         rs = roots_to_tolerance(value.text, n, rtol)
     else:
         rs = find_roots(value.text, n, dps=accuracy.dps)
+    if rs.ctx is not FLOAT64:  # what computed the roots: rtol may have moved to mpmath
+        accuracy = replace(accuracy, backend="mpmath", dps=rs.dps)
     modes = project(rs)
     out = tuple(Mode(n=root.n, lam=Estimate(root.value, root.error),
                      C=Estimate(C, eC), Cprime=Estimate(P, eP))
                 for root, C, eC, P, eP in zip(rs.roots, modes.C, modes.C_error,
                                               modes.Cprime, modes.Cprime_error))
-    he_error = abs(rs.h) * 10.0 ** (-(rs.dps + 10))
+    # h_e* (3.7) in doubles: a few ulps, and the rounding of S_f* to a double
+    he_error = abs(rs.h) * (8 * FLOAT64.eps if rs.ctx is FLOAT64 else 10.0 ** -(rs.dps + 10))
     return RootsResult(sf=value, accuracy=accuracy, he=Estimate(rs.h, he_error), modes=out,
                        count=rs.count, centre=rs.centre, contour_radius=rs.radius,
                        evaluations=rs.evaluations)
@@ -243,6 +247,7 @@ def critical(*, dps=None, rtol=None, certify=False):
     accuracy = Accuracy.of(dps=dps, rtol=rtol)
     if certify:
         check_certify(rtol)
+    accuracy = replace(accuracy, backend="mpmath")  # the critical point has no float64 path
     cp = find_critical(accuracy.dps)
     puiseux = tuple(Estimate(c, e) for c, e in zip(cp.puiseux, cp.puiseux_error))
     if not certify:

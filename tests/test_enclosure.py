@@ -182,9 +182,6 @@ def test_roots_print_enclosures(slopes, s_c):
     checks.verify(minimum=8 * 19 + 7 * 19 + 2 * 19)
 
 
-@pytest.mark.xfail(strict=True, reason="numerics: slump.roots(S_c, 6, rtol=1e-9) raises "
-                   "CheckFailed ('root 1 is ill-conditioned in float64; use the mpmath path') "
-                   "instead of escalating to the mpmath backend as --rtol promises")
 def test_roots_rtol_at_the_critical_point(s_c):
     """``roots --rtol 1e-9`` at S_c (printed to 30 digits) should print enclosures like
     ``--dps 15`` does there."""

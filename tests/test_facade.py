@@ -73,3 +73,22 @@ def test_roots_errors_for_each_quantity():
     for mode in r:
         assert mode.lam.error < 1e-20 * abs(mode.lam.value)
         assert mode.C.error > 0 and mode.Cprime.error > 0
+
+
+def test_roots_rtol_reports_what_computed_them():
+    """rtol 1e-9: float64 at S_f* = 2.2, whose h_e* error covers the doubles (truth: the
+    mpmath path at 40 digits); at S_c (30 digits given) the doubles cannot hold the
+    colliding pair, so the mpmath backend computes them and the result says so."""
+    r = slump.roots("2.2", 3, rtol=1e-9)
+    truth = slump.roots("2.2", 3, dps=40)
+    assert r.accuracy.backend == "float64"
+    assert abs(r.he.value - truth.he.value) <= r.he.error <= 1e-14
+    for got, want in zip(r.modes, truth.modes):
+        assert abs(got.lam.value - want.lam.value) <= got.lam.error
+    s_c = "1.49760057461493671450703293635"
+    near = slump.roots(s_c, 3, rtol=1e-9)
+    assert near.accuracy.backend == "mpmath"
+    ref = slump.roots(s_c, 3, dps=40)
+    for got, want in zip(near.modes, ref.modes):
+        assert abs(got.lam.value - want.lam.value) <= got.lam.error <= 1e-9 * abs(want.lam.value)
+    assert slump.critical(rtol=1e-9).accuracy.backend == "mpmath"
