@@ -39,6 +39,7 @@ S(∞) − S(L) ∈ −3φ ū(L)^{8/3}·[w^{5/3}/D over the region].
 """
 
 from dataclasses import dataclass
+from operator import mul
 
 import flint
 from flint import acb, arb
@@ -50,12 +51,19 @@ from slump.symbolic import generated as gen
 Q = arb(1) / 4
 #: largest Taylor order.
 MAX_ORDER = 90
-#: most steps (accepted or halved) before the integration gives up.
+#: most steps (accepted or rejected) before the integration gives up.
 MAX_STEPS = 3000
 #: first step.
 FIRST_STEP = arb(1) / 8
-#: inflation of the Picard boxes (relative to their radius).
-_INFLATE = arb(1) / 8
+#: step after a rejected one, relative to it; it also becomes the ceiling of the steps.
+SHRINK = arb(7) / 10
+#: growth of the step after an accepted one, up to the ceiling.
+GROW = arb(3) / 2
+#: growth of the ceiling after an accepted step (the largest valid step drifts slowly).
+CREEP = arb(21) / 20
+#: inflation of the Picard boxes (relative to their radius; a larger box costs the order
+#: only a logarithm of its size, a slow inflation costs Picard iterations).
+_INFLATE = arb(1) / 2
 #: Picard iterations tried per step size.
 _PICARD = 8
 
@@ -141,48 +149,50 @@ def _centred(decay, box):
     return out + [0 * box[3]] * (len(box) - 3)
 
 
-def _convolve(a, b, n):
-    return sum((a[j] * b[n - j] for j in range(n + 1)), arb(0))
+def _dot(a, b, n, first=0):
+    """Σ_{j=first}^{n} a_j b_{n−j} (coefficient n of a product, the terms j < first left out)."""
+    return sum(map(mul, a[first:n + 1], b[n - first::-1]), arb(0))
+
+
+def _square(a, n):
+    """Coefficient n of a², each pair of distinct factors once."""
+    half = sum(map(mul, a[:(n + 1) // 2], a[n:n // 2:-1]), arb(0))
+    return 2 * half + a[n // 2] ** 2 if n % 2 == 0 else 2 * half
 
 
 def _taylor(y0, s0, order):
     """Taylor coefficients c_0 … c_order of the solution with y(s0) = y0 (points), by
-    the recurrences of the right-hand sides (each coefficient once): R = 1/S, w = PR,
-    D = (φ − 2)P + 2ψ, 1/D, V = w^{5/3} (n w_0 V_n = Σ_{j≥1} ((8/3)j − n) w_j V_{n−j}),
-    e^{-s} and ū^{8/3} as exponentials."""
+    the recurrences of the right-hand sides (each coefficient once): w = P/S and the
+    quotients by D = (φ − 2)P + 2ψ from q_n = (a_n − Σ_{j≥1} d_j q_{n−j})/d_0,
+    V = w^{5/3} (n w_0 V_n = Σ_{j≥1} ((8/3)j − n) w_j V_{n−j}), e^{-s} and ū^{8/3} as
+    exponentials."""
     _, S0, P0, phi, psi, ubd = y0
     t, S, P = [y0[0]], [S0], [P0]
     E, G = [(-s0).exp()], [ubd ** (arb(8) / 3) * (-8 * s0 / 3).exp()]
-    R, w, D, Qd, V, Ew, T1, GV, dS, M, PM, T3 = ([] for _ in range(12))
+    w, V, U, T1, X, Y, dS = ([] for _ in range(7))
     power = arb(5) / 3
+    slope, D0, relax = phi - 2, P0 * (phi - 2) + 2 * psi, 5 - 4 * phi
+
+    def by_D(a, q, n):
+        return (a - slope * _dot(P, q, n, 1)) / D0
+
     for n in range(order):
         if n:
             E.append(-E[-1] / n)
             G.append(-8 * G[-1] / (3 * n))
-        R.append(1 / S0 if n == 0 else _reciprocal_step(S, R, n))
-        w.append(_convolve(P, R, n))
-        D.append((phi - 2) * P[n] + (2 * psi if n == 0 else 0))
-        Qd.append(1 / D[0] if n == 0 else _reciprocal_step(D, Qd, n))
-        V.append(w[0] ** power if n == 0 else sum(
-            (((power + 1) * j - n) * w[j] * V[n - j] for j in range(1, n + 1)), arb(0))
-            / (n * w[0]))
-        Ew.append(_convolve(E, w, n))
-        T1.append(_convolve(Ew, Qd, n))
-        GV.append(_convolve(G, V, n))
-        dS.append(-8 * phi * _convolve(GV, Qd, n))
-        M.append((5 * psi if n == 0 else 0) - (5 - 4 * phi) * P[n])
-        PM.append(_convolve(P, M, n))
-        T3.append(_convolve(w, dS, n) + _convolve(PM, Qd, n))
+        w.append((P[n] - _dot(S, w, n, 1)) / S0)
+        U.append((power + 1) * n * w[n])
+        V.append(w[0] ** power if n == 0 else
+                 (_dot(U, V, n, 1) - n * _dot(w, V, n, 1)) / (n * w[0]))
+        T1.append(by_D(_dot(E, w, n), T1, n))
+        X.append(by_D(_dot(G, V, n), X, n))
+        dS.append(-8 * phi * X[n])
+        Y.append(by_D((5 * psi) * P[n] - relax * _square(P, n), Y, n))
         t.append(ubd * phi * T1[n] / (n + 1))
         S.append(dS[n] / (n + 1))
-        P.append(T3[n] / (n + 1))
+        P.append((_dot(w, dS, n) + Y[n]) / (n + 1))
     zeros = [arb(0)] * order
     return [t, S, P] + [[y0[i]] + zeros for i in range(3, 6)]
-
-
-def _reciprocal_step(a, inv, n):
-    """Coefficient n of 1/a from those below it: −(Σ_{j≥1} a_j inv_{n−j})/a_0."""
-    return -sum((a[j] * inv[n - j] for j in range(1, n + 1)), arb(0)) / a[0]
 
 
 def _poly(coeffs, step):
@@ -193,7 +203,7 @@ def _poly(coeffs, step):
 
 
 def _widen(b, floor):
-    """The ball (or box, by parts) b with its radius enlarged by an eighth plus ``floor``."""
+    """The ball (or box, by parts) b with its radius enlarged by _INFLATE of it plus ``floor``."""
     if isinstance(b, acb):
         return acb(_widen(b.real, floor), _widen(b.imag, floor))
     extra = _INFLATE * b.rad() + floor
@@ -217,7 +227,7 @@ def _hull(a, b):
 def _picard(start, operator):
     """A box (list of balls) mapped into itself by the Picard ``operator``, the image
     returned; None if none is found from ``start``.  Only the entries whose image is not
-    yet inside are widened, by an eighth of their radius plus a floor at the rounding
+    yet inside are widened, by _INFLATE of their radius plus a floor at the rounding
     level of the largest entry; exact entries (the constants, the zeros of the Jacobian)
     are left exact."""
     scale = max(abs(b).upper() for b in start) + 1
@@ -380,7 +390,7 @@ def arrest(td, Sd, he, qd, phi, psi, digits):
     rate = gen.arrest_rate(ARB, phi).lower()
     L = arb(int(float(((ubd / k * phi * (Y[2] / Y[1]) / psi / tol).log() / (1 + rate)).upper()))
             + 5)
-    s, step, steps = arb(0), FIRST_STEP, 0
+    s, step, ceiling, steps = arb(0), FIRST_STEP, None, 0
     while not s == L:
         steps += 1
         if steps > MAX_STEPS:
@@ -389,13 +399,14 @@ def arrest(td, Sd, he, qd, phi, psi, digits):
         step = arb(float(step.mid())) if L - s > step else L - s  # exact dyadic steps
         new = _step(Y, s, step, tol)
         if new is None:
-            step = step / 2
+            step = ceiling = step * SHRINK
             if not step > arb(10) ** -6:
                 raise CheckFailed(f"the validated arrest integration stalls at s = {s.mid()}")
             continue
         Y, s = new, s + step
         if s.rad() != 0:
             raise CheckFailed("the integration variable s lost its exactness")
-        step = step * 3 / 2
+        step = step * GROW if ceiling is None else min(step * GROW, ceiling)
+        ceiling = None if ceiling is None else ceiling * CREEP
     dt, dS = _tail(Y, L)
     return ProvenArrest(ta=td + Y[0] + dt, Sa=(Y[1] + dS) * k, length=L, steps=steps)
