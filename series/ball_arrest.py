@@ -164,13 +164,13 @@ def _taylor(y0, s0, order):
     """Taylor coefficients c_0 … c_order of the solution with y(s0) = y0 (points), by
     the recurrences of the right-hand sides (each coefficient once): w = P/S and the
     quotients by D = (φ − 2)P + 2ψ from q_n = (a_n − Σ_{j≥1} d_j q_{n−j})/d_0,
-    V = w^{5/3} (n w_0 V_n = Σ_{j≥1} ((8/3)j − n) w_j V_{n−j}), e^{-s} and ū^{8/3} as
-    exponentials."""
+    H = ū^{8/3} w^{5/3} from w H' = (−(8/3) w + (5/3) w') H, i.e.
+    n w_0 H_n = Σ_{j≥1} ((8/3)(j w_j − w_{j−1}) − n w_j) H_{n−j}, and e^{-s} as an
+    exponential."""
     _, S0, P0, phi, psi, ubd = y0
     t, S, P = [y0[0]], [S0], [P0]
-    E, G = [(-s0).exp()], [ubd ** (arb(8) / 3) * (-8 * s0 / 3).exp()]
-    w, V, U, T1, X, Y, dS = ([] for _ in range(7))
-    power = arb(5) / 3
+    E = [(-s0).exp()]
+    w, H, A, T1, X, Y, dS = ([] for _ in range(7))
     slope, D0, relax = phi - 2, P0 * (phi - 2) + 2 * psi, 5 - 4 * phi
 
     def by_D(a, q, n):
@@ -179,13 +179,12 @@ def _taylor(y0, s0, order):
     for n in range(order):
         if n:
             E.append(-E[-1] / n)
-            G.append(-8 * G[-1] / (3 * n))
         w.append((P[n] - _dot(S, w, n, 1)) / S0)
-        U.append((power + 1) * n * w[n])
-        V.append(w[0] ** power if n == 0 else
-                 (_dot(U, V, n, 1) - n * _dot(w, V, n, 1)) / (n * w[0]))
+        A.append(8 * (n * w[n] - w[n - 1]) / 3 if n else arb(0))
+        H.append((ubd * E[0]) ** (arb(8) / 3) * w[0] ** (arb(5) / 3) if n == 0 else
+                 (_dot(A, H, n, 1) - n * _dot(w, H, n, 1)) / (n * w[0]))
         T1.append(by_D(_dot(E, w, n), T1, n))
-        X.append(by_D(_dot(G, V, n), X, n))
+        X.append(by_D(H[n], X, n))
         dS.append(-8 * phi * X[n])
         Y.append(by_D((5 * psi) * P[n] - relax * _square(P, n), Y, n))
         t.append(ubd * phi * T1[n] / (n + 1))
