@@ -44,13 +44,21 @@ VARIANTS = ("exact", "paper")
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 
 
+#: largest S_f* the float64 backend is trusted with: on brittle slopes its estimates of
+#: φ, ψ fall short (true/claimed 0.85 at S_f* = 25, 1.5 at 33, 7.6 at 120; tests of the
+#: float64 grid in tests/test_float64_grid.py).
+FLOAT64_SF_MAX = 25
+
+
 def choose_accuracy(exact, dps=None, rtol=None):
     """:meth:`Accuracy.of` ``(dps, rtol)``, on the mpmath backend when S_f* - 1 of the exact
-    S_f* would not survive rounding to float64 to rtol/10 (weak avalanches S_f* → 1+)."""
+    S_f* would not survive rounding to float64 to rtol/10 (weak avalanches S_f* → 1+) and
+    above :data:`FLOAT64_SF_MAX` (brittle slopes)."""
     accuracy = Accuracy.of(dps=dps, rtol=rtol)
     if accuracy.backend == "float64":
         excess = float(exact.at(FLOAT64.dps) - 1)
-        if 0 < excess and FLOAT64.eps / excess > accuracy.rtol / 10:
+        weak = 0 < excess and FLOAT64.eps / excess > accuracy.rtol / 10
+        if weak or exact.compare(FLOAT64_SF_MAX) > 0:
             return accuracy.on_mpmath()
     return accuracy
 
