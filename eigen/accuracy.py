@@ -124,6 +124,15 @@ def private_context(dps):
 GLOBAL = mpmath.mp
 
 
+def in_context(compute, ctx, dps):
+    """``compute(ctx)`` in the caller's context ``ctx``; for ``ctx`` None (or the global
+    context) in a new private context at ``dps`` digits, its results handed over in the
+    global one.  The pattern of every public eigen function that takes ``ctx=``."""
+    if ctx is None or ctx is GLOBAL:
+        return hand_over(compute(private_context(dps)), GLOBAL)
+    return compute(ctx)
+
+
 def hand_over(result, ctx):
     """``result`` with every mpmath number in it taken exactly (no rounding) into context
     ``ctx``: numbers, tuples and lists of them, and (frozen) dataclasses, whose ``ctx``

@@ -67,7 +67,7 @@ import numpy as np
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GLOBAL, GUARD, hand_over, is_complex, private_context
+from .accuracy import GUARD, in_context, is_complex
 from .critical import find_critical
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
@@ -585,10 +585,7 @@ def track(sf_values, n, dps=30, *, first_step=None, guard=True, ctx=None):
     (:func:`eigen.accuracy.hand_over`).  The global precision is neither read nor changed.
     """
     dps, n = check_dps(dps), check_count(n)
-    if ctx is None or ctx is GLOBAL:
-        return hand_over(_track(sf_values, n, dps, first_step, guard, private_context(dps)),
-                         GLOBAL)
-    return _track(sf_values, n, dps, first_step, guard, ctx)
+    return in_context(lambda c: _track(sf_values, n, dps, first_step, guard, c), ctx, dps)
 
 
 def _track(sf_values, n, dps, first_step, guard, ctx):

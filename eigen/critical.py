@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GLOBAL, GUARD, hand_over, private_context
+from .accuracy import GLOBAL, GUARD, hand_over, in_context, private_context
 from .errors import CheckFailed
 from .validate import check_dps
 
@@ -220,8 +220,7 @@ def puiseux_pair(cp, sf, terms=None, *, ctx=None):
     global one.
     """
     if ctx is None or ctx is GLOBAL:
-        return hand_over(puiseux_pair(cp, sf, terms, ctx=private_context(cp.dps + GUARD)),
-                         GLOBAL)
+        return in_context(lambda c: puiseux_pair(cp, sf, terms, ctx=c), None, cp.dps + GUARD)
     coeffs = [ctx.convert(c) for c in cp.puiseux[: terms or len(cp.puiseux)]]
     eps = ctx.convert(cp.sf_crit) - ctx.convert(sf)
     t = ctx.sqrt(eps) if eps >= 0 else ctx.mpc(0, ctx.sqrt(-eps))

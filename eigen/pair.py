@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 from slump.symbolic import generated as gen
 
-from .accuracy import GLOBAL, GUARD, hand_over, private_context
+from .accuracy import GLOBAL, GUARD, in_context
 from .kfunc import KFunction
 from .roots import pair_moments
 
@@ -113,7 +113,7 @@ def build_pair(region, sf, dps, *, ctx=None):
     with the contour handed over in the global one (:func:`eigen.accuracy.hand_over`).
     """
     if ctx is None or ctx is GLOBAL:
-        return hand_over(build_pair(region, sf, dps, ctx=private_context(dps)), GLOBAL)
+        return in_context(lambda c: build_pair(region, sf, dps, ctx=c), None, dps)
     centre, radius, sf = ctx.mpf(region.centre), ctx.mpf(region.radius), ctx.convert(sf)
     wp = dps
     for _ in range(2):

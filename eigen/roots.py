@@ -36,7 +36,7 @@ import scipy.special as sc
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GLOBAL, GUARD, Accuracy, hand_over, is_complex, private_context
+from .accuracy import GUARD, Accuracy, in_context, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
@@ -471,10 +471,7 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False, *, ctx=None):
     dps, n = check_dps(dps), check_count(n)
     if path not in ("mpmath", "float64"):
         raise InputError(f"path must be 'mpmath' or 'float64', got {path!r}")
-    if ctx is None or ctx is GLOBAL:
-        return hand_over(_find_roots(sf, n, dps, path, exclude_pair, private_context(dps)),
-                         GLOBAL)
-    return _find_roots(sf, n, dps, path, exclude_pair, ctx)
+    return in_context(lambda c: _find_roots(sf, n, dps, path, exclude_pair, c), ctx, dps)
 
 
 def _find_roots(sf, n, dps, path, exclude_pair, ctx):
