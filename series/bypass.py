@@ -97,9 +97,11 @@ class Series:
         raise ValueError(kind)
 
     def estimate(self, kind, tau, derivative=0):
-        """Truncated sum with its error: tail bound, weight errors and root errors."""
+        """Truncated sum with its error: tail bound, weight errors, root errors and the
+        rounding of the sum (ε per term of the sum of the terms' magnitudes, which
+        covers the cancellation between C_1, C_2 ~ |S_f* - S_c|^{-1/2} near S_c)."""
         m, ctx = self.modes, self.ctx
-        coeff_err = 0
+        coeff_err, magnitude = 0, 0
         for lam, w, ew, el in zip(m.lam, self.weights(kind), self.weight_errors(kind),
                                   m.lam_error):
             decay = abs(ctx.exp(-lam * tau))
@@ -107,10 +109,15 @@ class Series:
             # d/dλ of (-λ)^d e^{-λτ}: (d/|λ| + τ) |λ|^d e^{-Re λ τ}
             sens = (derivative / abs(lam) + tau) * lam_d * decay * abs(w)
             coeff_err += ew * lam_d * decay + sens * el
+            magnitude += abs(w) * lam_d * decay
         if self.pair is not None:
-            coeff_err += self.pair.sum(pair_numerator(self.pair, kind, derivative), tau)[1]
+            pair_value, pair_error = self.pair.sum(pair_numerator(self.pair, kind, derivative),
+                                                   tau)
+            coeff_err += pair_error
+            magnitude += abs(pair_value)
+        rounding = ctx.eps * (m.N + 2) * magnitude
         return Estimate(self.value(kind, tau, derivative),
-                        self.tail(kind, tau, derivative) + coeff_err)
+                        self.tail(kind, tau, derivative) + coeff_err + rounding)
 
     def profile(self, eta, tau):
         """u*(η, τ) from (3.23) (real part; the modes come in conjugate pairs)."""

@@ -1,12 +1,11 @@
 """What evaluates the bypass stage (3.22)-(3.28) at a time τ = t* - t_e*: truncated modal
 series built from the roots of K(λ) = 0, or the Laplace-domain inversion.
 
-Roots are found once per (number, precision) and projected once (C_n, C'_n); near
-critical damping λ_1, λ_2 are replaced by their confluent form (:mod:`series.pair`).
+Roots come from one growing set per precision, projected once per set (C_n, C'_n); near
+critical damping λ_1, λ_2 are replaced by their confluent form (:mod:`slump.eigen.pair`).
 Every number is moved into the avalanche's private context before it is summed, so
-the sums run at the precision that context is set to, never the global one.  Root
-sets are keyed by exactly (n, dps): what a series holds does not depend on what was
-asked for before.
+the sums run at the precision that context is set to, never the global one.  A series
+with n modes takes the first n of its precision's set.
 """
 
 from dataclasses import replace
@@ -20,6 +19,8 @@ from .bypass import Series
 from .transform import Transform
 
 MODES_START, MODES_MAX = 8, 256
+#: roots found beyond the first request at a precision (φ, ψ check with four more modes).
+ROOTS_AHEAD = 4
 #: largest modal series the mpmath path sums (roots cost ~N dps² each); where more
 #: modes would be needed the Laplace-domain inversion (series.transform) is used.
 MODES_MAX_MPMATH = 64
@@ -69,17 +70,23 @@ class Evaluators:
         return self.ctx.mpf(10) ** -self.accuracy.working_dps
 
     def rootset(self, n, dps=None):
-        """The first ``n`` roots at ``dps`` digits (cached; in confluent form λ_3 .. λ_n
-        and the pair's disc)."""
-        key = (n, dps or self.accuracy.working_dps)
-        if key not in self._rootsets:
+        """At least the first ``n`` roots at ``dps`` digits (in confluent form λ_3 .. and
+        the pair's disc): one growing set per precision.  A set is found with
+        :data:`ROOTS_AHEAD` roots more than first asked for (the truncation check of φ, ψ
+        takes four more modes) and replaced by a larger one only when more are needed;
+        callers take the first ``n`` (a root and its C_n do not depend on how many
+        others were found)."""
+        dps = dps or self.accuracy.working_dps
+        rs = self._rootsets.get(dps)
+        if rs is None or _size(rs) < n:
             self._mark("roots")
+            size = n + ROOTS_AHEAD
             if self.float64:
-                self._rootsets[key] = find_roots(self.sf, n, path="float64")
+                rs = find_roots(self.sf, size, path="float64")
             else:
-                self._rootsets[key] = find_roots(self.sf, n, dps=key[1],
-                                                 exclude_pair=self.regime.confluent)
-        return self._rootsets[key]
+                rs = find_roots(self.sf, size, dps=dps, exclude_pair=self.regime.confluent)
+            self._rootsets[dps] = rs
+        return rs
 
     def modes(self, n, dps=None):
         """Projected modes (C_n, C'_n) of the first ``n`` roots, in the private context
@@ -138,10 +145,11 @@ class Evaluators:
     def _largest_set_fails(self, tau, tol, dps):
         """True when the MODES_MAX_MPMATH-mode series at ``dps``, computed already, has a
         tail above ``tol`` at ``tau``: no smaller series can serve (a shortcut only)."""
-        key = (MODES_MAX_MPMATH, dps or self.accuracy.working_dps)
-        if key not in self._rootsets:
+        dps = dps or self.accuracy.working_dps
+        rs = self._rootsets.get(dps)
+        if rs is None or _size(rs) < MODES_MAX_MPMATH:
             return False
-        s = self.series_of(*key)
+        s = self.series_of(MODES_MAX_MPMATH, dps)
         return any(s.tail(kind, tau) > tol for kind in KINDS)
 
     def transform(self, dps=None):
@@ -150,6 +158,11 @@ class Evaluators:
         digits = dps or self.accuracy.working_dps
         with self.ctx.workdps(digits):
             return Transform(+self.entrainment.he.value, digits, self.ctx)
+
+
+def _size(rootset):
+    """Number of roots a set holds (the unresolved pair counting as two)."""
+    return len(rootset.roots) + (2 if rootset.pair is not None else 0)
 
 
 def modes_used(evaluator):
