@@ -19,7 +19,8 @@ from .bypass import Series
 from .transform import Transform
 
 MODES_START, MODES_MAX = 8, 256
-#: roots found beyond the first request at a precision (φ, ψ check with four more modes).
+#: roots found beyond the first request at a precision (φ, ψ check with four more modes;
+#: none in confluent form, where t_d* is late and the first request suffices).
 ROOTS_AHEAD = 4
 #: largest modal series the mpmath path sums (roots cost ~N dps² each); where more
 #: modes would be needed the Laplace-domain inversion (series.transform) is used.
@@ -72,15 +73,15 @@ class Evaluators:
     def rootset(self, n, dps=None):
         """At least the first ``n`` roots at ``dps`` digits (in confluent form λ_3 .. and
         the pair's disc): one growing set per precision.  A set is found with
-        :data:`ROOTS_AHEAD` roots more than first asked for (the truncation check of φ, ψ
-        takes four more modes) and replaced by a larger one only when more are needed;
+        :data:`ROOTS_AHEAD` roots more than first asked for (outside confluent form; the
+        truncation check of φ, ψ takes four more modes) and replaced by a larger one only when more are needed;
         callers take the first ``n`` (a root and its C_n do not depend on how many
         others were found)."""
         dps = dps or self.accuracy.working_dps
         rs = self._rootsets.get(dps)
         if rs is None or _size(rs) < n:
             self._mark("roots")
-            size = n + ROOTS_AHEAD
+            size = n if self.regime.confluent else n + ROOTS_AHEAD
             if self.float64:
                 rs = find_roots(self.sf, size, path="float64")
             else:
