@@ -74,9 +74,9 @@ class Evaluators:
         """At least the first ``n`` roots at ``dps`` digits (in confluent form λ_3 .. and
         the pair's disc): one growing set per precision.  A set is found with
         :data:`ROOTS_AHEAD` roots more than first asked for (outside confluent form; the
-        truncation check of φ, ψ takes four more modes) and replaced by a larger one only when more are needed;
-        callers take the first ``n`` (a root and its C_n do not depend on how many
-        others were found)."""
+        truncation check of φ, ψ takes four more modes) and replaced by a larger one
+        only when more are needed; callers take the first ``n`` (a root and its C_n do
+        not depend on how many others were found)."""
         dps = dps or self.accuracy.working_dps
         rs = self._rootsets.get(dps)
         if rs is None or _size(rs) < n:
