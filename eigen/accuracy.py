@@ -110,10 +110,17 @@ class Accuracy:
         return replace(self, backend="mpmath", dps=check_dps(self.dps + extra))
 
 
+#: compiled hypergeometric-series summators, shared by the private contexts: mpmath
+#: compiles one per (p, q, parameter types) and context, which a new context per
+#: computation would otherwise pay again each time (the code depends on the key only).
+_HYP_SUMMATORS = {}
+
+
 def private_context(dps):
     """A new private ``mpmath.MPContext`` at ``dps`` digits (never the global ``mpmath.mp``)."""
     ctx = mpmath.MPContext()
     ctx.dps = dps
+    ctx.hyp_summators = _HYP_SUMMATORS
     return ctx
 
 
