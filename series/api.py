@@ -310,8 +310,8 @@ def avalanche(sf, *, dps=None, rtol=None, variant="exact", certify=False):
     if certify:
         return _certified_avalanche(value, dps, rtol, variant)
     if rtol is not None:
-        return solve(value, rtol, mode=variant)
-    return Avalanche(value, dps=Accuracy.of(dps=dps).dps, mode=variant)
+        return solve(value, rtol, variant=variant)
+    return Avalanche(value, dps=Accuracy.of(dps=dps).dps, variant=variant)
 
 
 def _certified_avalanche(value, dps, rtol, variant):

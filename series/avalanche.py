@@ -72,19 +72,19 @@ class Avalanche:
         S_f*, read exactly (:func:`slump.eigen.inputs.read_real`).
     dps, rtol : optional
         Digits or relative tolerance (not both; default 20 digits).
-    mode : {"exact", "paper"}
+    variant : {"exact", "paper"}
         The variant (see the module docstring).
     """
 
-    def __init__(self, sf, dps=None, mode="exact", rtol=None):
-        if mode not in VARIANTS:
-            raise InputError(f"mode must be one of {', '.join(VARIANTS)}, got {mode!r}")
+    def __init__(self, sf, dps=None, variant="exact", rtol=None):
+        if variant not in VARIANTS:
+            raise InputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
         self.exact = read_real(sf, "S_f*")
         self.accuracy = choose_accuracy(self.exact, dps, rtol)
         self.ctx = self.accuracy.context()
         #: S_f* with all the digits given on top of the working precision (an mpf).
         self.sf = self.exact.at(self.accuracy.working_dps)
-        self.variant = mode
+        self.variant = variant
         self.ran = []
         self._regime = Regime(self.exact, self.accuracy, self.ran)
         self.entrainment = self.bypass = self.detrainment = None
@@ -92,7 +92,7 @@ class Avalanche:
             stage_sf = float(self.sf) if self.backend == "float64" else self.sf
             self.entrainment = Entrainment(stage_sf, self.accuracy, self.ctx, self.ran)
             self.bypass = Bypass(self.sf, self.accuracy, self.ctx, self._regime,
-                                 self.entrainment, mode, self.ran)
+                                 self.entrainment, variant, self.ran)
             self.detrainment = Detrainment(self.bypass, self.accuracy, self.ctx, self.ran)
 
     # --- what was asked for --------------------------------------------------------------
@@ -266,7 +266,7 @@ def _shown(est):
     return "inf" if est.value == float("inf") else str(est)
 
 
-def solve(sf, rtol, mode="exact"):
+def solve(sf, rtol, variant="exact"):
     """The cheapest :class:`Avalanche` whose achieved relative errors meet ``rtol``.
 
     Tries the accuracy ``rtol`` selects; if any reported quantity's relative error
@@ -279,7 +279,7 @@ def solve(sf, rtol, mode="exact"):
     attempts = [dict(rtol=rtol)] + [dict(dps=max(DPS_MIN, digits + extra)) for extra in (3, 8, 14)]
     failures = []
     for kwargs in attempts:
-        av = Avalanche(sf, mode=mode, **kwargs)
+        av = Avalanche(sf, variant=variant, **kwargs)
         try:
             achieved = [e for e in av.errors().values() if e is not None]
         except CheckFailed as exc:  # e.g. the float64 backend inside the confluent window

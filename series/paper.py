@@ -1,4 +1,4 @@
-"""The shortcuts behind the paper's Table 2 (``mode="paper"``).
+"""The shortcuts behind the paper's Table 2 (``variant="paper"``).
 
 Evidence (see the README's reproduction section): with the exact first zero of
 γ* the Table 2 entries t_d*, S_d*, q_d*, φ, ψ for S_f* = 3.8 and 4.6 are off in the
@@ -48,7 +48,7 @@ def paper_onset(evaluators, accuracy, regime):
             if regime == "underdamped":
                 raise CheckFailed("the two-term shortcut (3.29)-(3.30) needs λ_1, λ_2 to be the "
                                   "oscillating pair; at this S_f* real modes lie below it "
-                                  "(use mode='exact')")
+                                  "(use variant='exact')")
             return onset_search.Onset(None, 0, PAPER_MODES)
         if tau <= 0:
             raise CheckFailed("(3.30) gives no positive onset time")

@@ -32,7 +32,7 @@ def test_real_modes_below_the_pair_do_not_make_it_overdamped():
     assert mpmath.im(roots[0]) == 0 and mpmath.im(roots[1]) != 0
     assert Avalanche("1e3", dps=15).regime == "underdamped"
     with pytest.raises(CheckFailed, match="oscillating pair"):
-        Avalanche("1e3", dps=15, mode="paper").td  # noqa: B018
+        Avalanche("1e3", dps=15, variant="paper").td  # noqa: B018
 
 
 def test_brittle_1e4_across_precision():

@@ -103,7 +103,7 @@ def test_lazy_stages():
 
 
 @pytest.mark.parametrize("kwargs", [
-    {"sf": "3.0", "dps": 3}, {"sf": "3.0", "dps": 15, "mode": "foo"},
+    {"sf": "3.0", "dps": 3}, {"sf": "3.0", "dps": 15, "variant": "foo"},
     {"sf": float("nan"), "dps": 15}, {"sf": "abc", "dps": 15}, {"sf": 3j, "dps": 15},
 ])
 def test_bad_input(kwargs):
@@ -156,7 +156,7 @@ TABLE2_PAPER = [
 
 @pytest.fixture(scope="module")
 def paper_runs():
-    return {sf: Avalanche(sf, dps=15, mode="paper") for sf in ("2.2", "3.0")}
+    return {sf: Avalanche(sf, dps=15, variant="paper") for sf in ("2.2", "3.0")}
 
 
 @pytest.mark.parametrize("sf, name, printed, ours", TABLE2_PAPER,
