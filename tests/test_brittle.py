@@ -35,9 +35,11 @@ def test_real_modes_below_the_pair_do_not_make_it_overdamped():
         Avalanche("1e3", dps=15, variant="paper").td  # noqa: B018
 
 
+@pytest.mark.slow
 def test_brittle_1e4_across_precision():
-    """S_f* = 10^4 at dps 15 against dps 25: every quantity within the sum of the reported
-    errors, the dps-15 relative errors below 1e-11, and the stage order holds."""
+    """About 40 s.  S_f* = 10^4 at dps 15 against dps 25: every quantity within the sum
+    of the reported errors, the dps-15 relative errors below 1e-11, and the stage order
+    holds."""
     lo, hi = avalanche("1e4", 15), avalanche("1e4", 25)
     assert lo.regime == "underdamped"
     for q in QUANTITIES:
@@ -48,9 +50,10 @@ def test_brittle_1e4_across_precision():
     assert lo.te.value < lo.td.value < lo.ta.value and lo.Sa.value < lo.Sd.value < 0
 
 
+@pytest.mark.slow
 def test_brittle_onset_boundary_layer_order():
-    """τ_d h_e*^{7/6}/(15√π/64)^{2/3} - 1 at S_f* = 10^3 and 10^4: below 0.003 and 0.0007,
-    and shrinking like h_e*^{-4/3} (observed exponent -4/3 ± 0.1)."""
+    """About 15 s.  τ_d h_e*^{7/6}/(15√π/64)^{2/3} - 1 at S_f* = 10^3 and 10^4: below
+    0.003 and 0.0007, and shrinking like h_e*^{-4/3} (observed exponent -4/3 ± 0.1)."""
     devs, hs = [], []
     for sf, bound in (("1e3", 3e-3), ("1e4", 7e-4)):
         av = avalanche(sf, 15)
