@@ -67,13 +67,13 @@ import numpy as np
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GUARD, in_context, is_complex
+from .accuracy import GUARD, check_dps, in_context, is_complex
 from .critical import find_critical
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
 from .roots import Root, find_roots
-from .validate import check_count, check_dps, check_sf
+from .validate import check_count, check_sf
 
 #: highest order of the polynomial predictor.
 MAX_ORDER = 5

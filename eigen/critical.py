@@ -37,9 +37,8 @@ from dataclasses import dataclass, field
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GLOBAL, GUARD, hand_over, in_context, private_context
+from .accuracy import GLOBAL, GUARD, check_dps, hand_over, in_context, private_context
 from .errors import CheckFailed
-from .validate import check_dps
 
 _MAX_NEWTON = 40
 #: seed of Newton's method: S_c ≈ 1.4976 from the paper (§3.2), λ_c ≈ 1.98 read

@@ -36,11 +36,11 @@ import scipy.special as sc
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GUARD, Accuracy, in_context, is_complex, private_context
+from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction
-from .validate import check_count, check_dps, check_sf
+from .validate import check_count, check_sf
 
 _MAX_NEWTON = 60
 _ROUCHE_LIMIT = 0.5

@@ -45,6 +45,7 @@ from pathlib import Path
 
 import mpmath
 
+from .accuracy import DPS_MAX, DPS_MIN
 from .certify import certify_first, check_certify, mode_estimates
 from .continuation import track
 from .enclose import enclose_complex
@@ -53,7 +54,7 @@ from .estimate import Estimate
 from .files import Appender, locked
 from .inputs import read_real
 from .projection import project
-from .validate import DPS_MAX, DPS_MIN, check_count
+from .validate import check_count
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
            "Cprime_re", "Cprime_im", "Cprime_error", "radius", "proven", "iterations")

@@ -5,30 +5,8 @@ import math
 from .accuracy import is_complex, private_context
 from .errors import InputError
 
-#: accepted range of decimal digits of working precision.
-DPS_MIN, DPS_MAX = 5, 5000
 #: largest number of modes / roots a call may ask for (cost grows like N·dps²).
 N_MAX = 400
-
-
-def check_rtol(rtol):
-    """Return ``rtol`` as a float in (0, 1e-2] or raise InputError."""
-    try:
-        value = float(rtol)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"rtol must be a number, got {rtol!r}") from exc
-    if not (math.isfinite(value) and 0 < value <= 1e-2):
-        raise InputError(f"rtol must be in (0, 1e-2], got {rtol!r}")
-    return value
-
-
-def check_dps(dps):
-    """Return ``dps`` as an int in [DPS_MIN, DPS_MAX] or raise InputError."""
-    if isinstance(dps, bool) or not isinstance(dps, int):
-        raise InputError(f"dps must be an integer, got {dps!r}")
-    if not DPS_MIN <= dps <= DPS_MAX:
-        raise InputError(f"dps must be between {DPS_MIN} and {DPS_MAX}, got {dps}")
-    return dps
 
 
 def check_count(n, name="n"):

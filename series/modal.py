@@ -8,9 +8,8 @@ the sums run at the precision that context is set to, never the global one.  A s
 with n modes takes the first n of its precision's set.
 """
 
-from dataclasses import replace
-
 from slump.eigen import find_roots
+from slump.eigen.accuracy import hand_over
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.pair import build_pair
 from slump.eigen.projection import project
@@ -28,22 +27,6 @@ MODES_MAX_MPMATH = 64
 KINDS = ("S", "q", "gamma")
 
 
-def in_context(obj, ctx, names):
-    """``obj`` (a frozen dataclass) with the numbers (or tuples of numbers) ``names``
-    moved into ``ctx`` (exactly: no rounding) and ``ctx`` as its context."""
-    if getattr(ctx, "name", None) == "float64":
-        return obj
-
-    def move(v):
-        return tuple(ctx.convert(x) for x in v) if isinstance(v, tuple) else ctx.convert(v)
-
-    return replace(obj, ctx=ctx, **{k: move(getattr(obj, k)) for k in names})
-
-
-MODE_FIELDS = ("h", "lam", "lam_error", "C", "C_error", "Cprime", "Cprime_error", "norm")
-PAIR_FIELDS = ("h", "centre", "delta2", "nodes", "weights")
-
-
 class Evaluators:
     """Root sets, modal series and the Laplace inversion of one bypass stage.
 
@@ -55,6 +38,11 @@ class Evaluators:
         self.sf, self.entrainment, self.accuracy, self.ctx = sf, entrainment, accuracy, ctx
         self.regime, self._ran = regime, ran
         self._rootsets, self._projections, self._pairs = {}, {}, {}
+
+    def _moved(self, obj):
+        """``obj`` (modes or a pair contour) with its numbers taken exactly into the
+        private context (nothing to move on the float64 backend)."""
+        return obj if self.float64 else hand_over(obj, self.ctx)
 
     def _mark(self, stage):
         if stage not in self._ran:
@@ -95,14 +83,14 @@ class Evaluators:
         rs = self.rootset(n, dps)
         self._mark("projection")
         if id(rs) not in self._projections:
-            self._projections[id(rs)] = in_context(project(rs), self.ctx, MODE_FIELDS)
+            self._projections[id(rs)] = self._moved(project(rs))
         return self._projections[id(rs)].first(n - 2 if rs.pair else n)
 
     def _pair(self, dps):
         if dps not in self._pairs:
             rs = self.rootset(MODES_START, dps)
             pair = build_pair(rs.pair, self.sf, dps - self.accuracy.guard)
-            self._pairs[dps] = in_context(pair, self.ctx, PAIR_FIELDS)
+            self._pairs[dps] = self._moved(pair)
         return self._pairs[dps]
 
     def series_of(self, n, dps=None):
