@@ -454,9 +454,9 @@ def _checked_root(cp, sf, n, z, dps, its, bound, cost):
     ctx = cp.ctx
     with ctx.workdps(dps + 2 * GUARD + _extra_digits(cp, sf)):
         kf = KFunction(gen.he(ctx, sf), ctx)
-        e = kf.E(z)
-        err = max(abs(e / kf.dE(z)), bound)
-        residual = abs(e) / kf.scale(z)
+        e, slope, scale = kf.checked(z)
+        err = max(abs(e / slope), bound)
+        residual = abs(e) / scale
         cost.add(kf)
     if err > ctx.mpf(10) ** (-dps) * abs(z):
         raise CheckFailed(f"root {n} at S_f* = {ctx.nstr(sf, 12)} failed its "

@@ -51,14 +51,19 @@ PUISEUX_TERMS = 3
 @dataclass
 class _System:
     """The derivatives ∂^{i+j}E/∂λ^i∂S^j at the current precision of ``ctx``, counting
-    calls."""
+    evaluations; a derivative asked for again at the same point and precision (E_λ in
+    Newton's function and Jacobian, E and E_λ for the residual) is not evaluated again."""
 
     ctx: object
     evaluations: int = field(default=0)
+    _values: dict = field(default_factory=dict)
 
     def d(self, i, j, lam, sf):
-        self.evaluations += 1
-        return getattr(gen, f"E_sf_{i}{j}")(self.ctx, lam, sf)
+        key = (i, j, lam, sf, self.ctx.prec)
+        if key not in self._values:
+            self.evaluations += 1
+            self._values[key] = getattr(gen, f"E_sf_{i}{j}")(self.ctx, lam, sf)
+        return self._values[key]
 
 
 @dataclass(frozen=True)

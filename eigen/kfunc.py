@@ -35,6 +35,11 @@ class KFunction:
         self.derivative_evaluations += 1
         return gen.dE(self.ctx, lam, self.h)
 
-    def scale(self, lam):
-        """Size of the two terms of E(λ): the yardstick of a relative residual."""
-        return abs(gen.E_inertia(self.ctx, lam, self.h)) + abs(gen.E_slope(self.ctx, lam, self.h))
+    def checked(self, lam):
+        """(E, dE/dλ, scale) at λ, the 0F1 values they share evaluated once (counted as
+        one E and one dE/dλ); scale, the size of E's two terms, is the yardstick of a
+        relative residual."""
+        self.evaluations += 1
+        self.derivative_evaluations += 1
+        inertia, slope, dE = gen.E_terms(self.ctx, lam, self.h)
+        return inertia - slope, dE, abs(inertia) + abs(slope)

@@ -21,14 +21,20 @@ from dataclasses import dataclass
 from slump.symbolic import generated as gen
 
 from .accuracy import GLOBAL, GUARD, in_context
+from .inputs import read_real
 from .kfunc import KFunction
 from .roots import pair_moments
+
+#: how often :func:`build_pair` raises the digits for the cancellation in δ².
+RAISES = 4
 
 
 @dataclass(frozen=True)
 class PairContour:
-    """Nodes and weights of the pair disc, the pair's midpoint c and δ², numbers of
-    context ``ctx`` (the sums below compute in it)."""
+    """Nodes and weights of the pair disc, the pair's midpoint c and δ² with its error,
+    numbers of context ``ctx`` (the sums below compute in it) carrying ``digits``
+    digits; the residue numerators at the nodes are evaluated at those digits, so they
+    do not depend on the precision of whoever asks first."""
 
     h: object
     centre: object
@@ -36,12 +42,30 @@ class PairContour:
     nodes: tuple
     weights: tuple
     ctx: object = None
+    delta2_error: object = 0
+    digits: int = 0
 
     def sum(self, numerator, T):
-        """(pair sum of ν/E' e^{-λT}, error) for node values ``numerator`` of ν."""
-        full = self._combine(numerator, T, 1)
-        half = self._combine(numerator, T, 2)
-        return full, abs(full - half) + abs(full) * self.ctx.eps
+        """(pair sum of ν/E' e^{-λT}, error) for node values ``numerator`` of ν.
+
+        The error adds the trapezoidal estimate (the rule on half the nodes), the
+        rounding of the sum and the effect of δ²'s error, which near S_c (β = |δ²|^{1/2},
+        βT ≈ π at t_d*) dominates.
+        """
+        m0, m1 = self.moments(numerator)
+        full = self._combine(m0, m1, T, self.delta2)
+        half = self._combine(*self.moments(numerator, 2), T, self.delta2)
+        return full, (abs(full - half) + self._delta2_effect(m0, m1, T, full)
+                      + abs(full) * self.ctx.eps)
+
+    def _delta2_effect(self, m0, m1, T, full):
+        """|∂(sum)/∂δ²| times δ²'s error, by a difference over a step that the working
+        precision resolves (δ²'s error itself may lie below its last digit)."""
+        if not self.delta2_error:
+            return 0
+        step = max(self.delta2_error, abs(self.delta2) * self.ctx.sqrt(self.ctx.eps))
+        moved = self._combine(m0, m1, T, self.delta2 + step)
+        return abs(moved - full) * (self.delta2_error / step)
 
     def moments(self, nu, stride=1):
         """m_0, m_1 of ν/E about the midpoint c (trapezoidal rule, every ``stride`` node)."""
@@ -62,10 +86,9 @@ class PairContour:
         peak = max(tau, 1 / rate)
         return abs(m0) * ctx.exp(-rate * tau) + abs(m1) * peak * ctx.exp(-rate * peak)
 
-    def _combine(self, nu, T, stride):
+    def _combine(self, m0, m1, T, delta2):
         ctx, c = self.ctx, self.centre
-        m0, m1 = self.moments(nu, stride)
-        delta = ctx.sqrt(self.delta2)
+        delta = ctx.sqrt(delta2)
         if delta == 0:
             shape_c, shape_s = 1, T
         else:
@@ -100,35 +123,56 @@ def _lost(ctx, moments, radius):
     return max(0, ctx.log10(radius**2 / abs(moments.delta2)))
 
 
+def _digits_needed(ctx, lost):
+    """Digits to add so that t_d* ~ π/β keeps the working precision *absolutely*: δ²
+    loses ``lost`` digits, and τ_d ≈ π/β has about ``lost``/2 digits before the point,
+    which the products βτ, cτ of the pair sums lose again."""
+    return int(ctx.ceil(3 * lost / 2)) + 1
+
+
+def _delta2_error(ctx, moments, radius):
+    """Error of δ²: its last change under doubling of the nodes plus the rounding of the
+    moments, sums on the scale radius² of the disc (at the current precision)."""
+    return moments.change + 16 * ctx.eps * radius**2
+
+
 def build_pair(region, sf, dps, *, ctx=None):
     """The converged :class:`PairContour` for ``region`` at ``dps`` digits.
 
-    c and δ² come from :func:`eigen.roots.pair_moments`.  When δ² has lost more than
-    GUARD/2 digits to cancellation (:func:`_lost`) they are computed again with that many
-    more digits (h_e* recomputed from S_f* to match), so that β and t_d* ~ π/β keep the
-    working precision; once only: at S_f* = S_c to the working precision δ² stays noise,
-    which the bounded-time sums do not feel.
+    ``sf`` is read exactly (any input of :func:`eigen.inputs.read_real`; pass the
+    exact value, not one rounded already: near S_c, δ² ∝ S_f* - S_c needs every digit of
+    S_f* at the precision of the moments).  c and δ² come from
+    :func:`eigen.roots.pair_moments`.  While δ² has lost more digits
+    to cancellation (:func:`_lost`) than the digits added allow for
+    (:func:`_digits_needed`), they are computed again with more digits (h_e*
+    recomputed from S_f* to match), so that β and t_d* ~ π/β keep the working
+    precision; at most :data:`RAISES` times (at S_f* = S_c to every precision δ²
+    stays noise, which its error says).  The contour carries the
+    error of δ² (:func:`_delta2_error`), which every pair sum propagates.
 
     Computed in ``ctx`` (the contour's context), or (``None``) in a new private context
     with the contour handed over in the global one (:func:`eigen.accuracy.hand_over`).
     """
     if ctx is None or ctx is GLOBAL:
         return in_context(lambda c: build_pair(region, sf, dps, ctx=c), None, dps)
-    centre, radius, sf = ctx.mpf(region.centre), ctx.mpf(region.radius), ctx.convert(sf)
+    centre, radius, exact = ctx.mpf(region.centre), ctx.mpf(region.radius), read_real(sf)
     wp = dps
-    for _ in range(2):
+    for attempt in range(RAISES + 1):
         with ctx.workdps(wp + GUARD):
-            h = gen.he(ctx, sf)
+            h = gen.he(ctx, ctx.convert(exact.at(wp + GUARD)))
             moments = pair_moments(KFunction(h, ctx), centre, radius,
                                    tol=ctx.mpf(10) ** (-(wp + GUARD // 2)))
             lost = _lost(ctx, moments, radius)
-            if wp > dps or not GUARD // 2 < lost < ctx.inf:
+            need = _digits_needed(ctx, lost)
+            if need <= wp - dps + GUARD // 2 or lost == ctx.inf or attempt == RAISES:
                 points = max(moments.points,
                              _numerator_points(ctx, centre, radius, wp + GUARD))
                 nodes, weights = _nodes(ctx, h, centre, radius, points)
                 return PairContour(h=h, centre=moments.centre, delta2=moments.delta2,
-                                   nodes=nodes, weights=weights, ctx=ctx)
-        wp = dps + int(ctx.ceil(lost))
+                                   nodes=nodes, weights=weights, ctx=ctx,
+                                   delta2_error=_delta2_error(ctx, moments, radius),
+                                   digits=wp + GUARD)
+        wp = dps + need
 
 
 def numerator(kind, pair, derivative=0):
@@ -136,17 +180,20 @@ def numerator(kind, pair, derivative=0):
     ctx, h = pair.ctx, pair.h
     weight = {"S": lambda lam: 1, "q": lambda lam: gen.q_weight(ctx, lam),
               "gamma": lambda lam: gen.Cprime_ratio(ctx, lam, h)}[kind]
-    return tuple(weight(lam) * (-lam) ** derivative * gen.C_numerator(ctx, lam, h)
-                 for lam in pair.nodes)
+    with ctx.workdps(pair.digits or ctx.dps):
+        return tuple(weight(lam) * (-lam) ** derivative * gen.C_numerator(ctx, lam, h)
+                     for lam in pair.nodes)
 
 
 def diagonal_numerator(pair, power):
     """Node values of C_n² B_n λ_n^p residue numerators (shape factors)."""
     ctx, h = pair.ctx, pair.h
-    return tuple(gen.diagonal_numerator(ctx, lam, h) * lam**power for lam in pair.nodes)
+    with ctx.workdps(pair.digits or ctx.dps):
+        return tuple(gen.diagonal_numerator(ctx, lam, h) * lam**power for lam in pair.nodes)
 
 
 def profile_numerator(pair, eta):
     """Node values of the C_n f_n(η) residue numerator."""
     ctx, h = pair.ctx, pair.h
-    return tuple(gen.profile_numerator(ctx, eta, lam, h) for lam in pair.nodes)
+    with ctx.workdps(pair.digits or ctx.dps):
+        return tuple(gen.profile_numerator(ctx, eta, lam, h) for lam in pair.nodes)

@@ -52,25 +52,43 @@ class Modes:
 
 
 def coefficients(ctx, lam, h):
-    """(C_n, C'_n, B(φ_n, φ_n)) at a root λ_n in context ``ctx``."""
+    """(C_n, C'_n) at a root λ_n in context ``ctx``."""
     C = gen.C_coef_root(ctx, lam, h)
-    return C, C * gen.Cprime_ratio(ctx, lam, h), gen.norm_root(ctx, lam, h)
+    return C, C * gen.Cprime_ratio(ctx, lam, h)
+
+
+#: relative step of the difference quotient dC/dλ in doubles: rounding then costs about
+#: ε/1e-9 ~ 2e-7 of the derivative, and accepted float64 roots lie farther apart (their
+#: error, which grows as the pair closes, stays below 1e-9 |λ|).
+FLOAT64_STEP = 1e-9
 
 
 def _checked(ctx, check, root, h, dps):
     """Coefficients of one root with errors from a second evaluation (in the mpmath
-    context ``check`` at ``dps`` digits) and from λ's error."""
-    C, P, B = coefficients(ctx, root.value, h)
+    context ``check`` at ``dps`` digits) and from λ's error: |dC/dλ| by a difference
+    (in ``check`` over a step of half its digits; in doubles on the float64 path)."""
+    C, P = coefficients(ctx, root.value, h)
+    B = gen.norm_root(ctx, root.value, h)
     with check.workdps(dps):
-        lam = check.convert(root.value)
-        hm = check.convert(h)
-        Cx, Px, _ = coefficients(check, lam, hm)
+        lam, hm = check.convert(root.value), check.convert(h)
+        Cx, Px = coefficients(check, lam, hm)
         error = check.convert(root.error)
-        step = max(error, abs(lam) * check.mpf(10) ** (-dps // 2))
-        C2, P2, _ = coefficients(check, lam + step, hm)
-        scale = error / step
-        errs = (abs(C - Cx) + abs(C2 - Cx) * scale, abs(P - Px) + abs(P2 - Px) * scale)
+        if ctx is FLOAT64:
+            step = max(root.error, abs(root.value) * FLOAT64_STEP)
+            rates = _rates(FLOAT64, root.value, h, step, (C, P))
+        else:
+            step = max(error, abs(lam) * check.mpf(10) ** (-dps // 2))
+            rates = _rates(check, lam, hm, step, (Cx, Px))
+        errs = (abs(C - Cx) + rates[0] * error, abs(P - Px) + rates[1] * error)
     return C, P, B, tuple(ctx.mpf(e) for e in errs)
+
+
+def _rates(fd, lam, h, step, at_lam):
+    """|dC/dλ|, |dC'/dλ| by a difference in context ``fd`` over ``step`` (at least λ's
+    error: a secant over the error where the derivative varies on that scale), from the
+    values ``at_lam`` at λ."""
+    moved = coefficients(fd, lam + step, h)
+    return tuple(abs(m - v) / step for m, v in zip(moved, at_lam))
 
 
 def project(rootset, *, ctx=None):

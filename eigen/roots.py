@@ -434,13 +434,13 @@ def _resolve_pair(ctx, sf, centre, radius, dps):
         for n, (z, steps) in enumerate(pair, start=1):
             with ctx.workdps(dps + GUARD):
                 z = +z
-            value = check.E(z)
-            err = 2 * abs(value / check.dE(z))
+            value, slope, scale = check.checked(z)
+            err = 2 * abs(value / slope)
             if err > delta / 2 or err > ctx.mpf(10) ** (-dps) * abs(z):
                 raise CheckFailed(f"root {n} of the close pair failed its second-precision "
                                   f"check: error {ctx.nstr(err, 3)} for |λ_1 - λ_2| = "
                                   f"{ctx.nstr(2 * delta, 3)}; raise dps")
-            roots.append(Root(n=n, value=z, error=err, residual=abs(value) / check.scale(z),
+            roots.append(Root(n=n, value=z, error=err, residual=abs(value) / scale,
                               newton_steps=steps))
     return roots, (kf.evaluations + check.evaluations,
                    kf.derivative_evaluations + check.derivative_evaluations)
@@ -535,7 +535,8 @@ def _error_estimate(kf, z, dps):
     is twice the correction).
     """
     with kf.ctx.workdps(dps + 2 * GUARD):
-        return 2 * abs(kf.E(z) / kf.dE(z)), abs(kf.E(z)) / kf.scale(z)
+        value, slope, scale = kf.checked(z)
+        return 2 * abs(value / slope), abs(value) / scale
 
 
 def _checked_roots(kf, found, dps, h, ctx, first=1):
@@ -565,9 +566,9 @@ def _checked_float(kf, found, dps, h, ctx, limit=1e-9, first=1):
     roots = []
     for i, (z, _, steps) in enumerate(found, start=first):
         with ctx.workdps(CHECK_DPS):
-            zm = ctx.convert(z)
-            correction = check.E(zm) / check.dE(zm)
-            residual = float(abs(check.E(zm)) / check.scale(zm))
+            value, slope, scale = check.checked(ctx.convert(z))
+            correction = value / slope
+            residual = float(abs(value) / scale)
         err = 2 * float(abs(correction)) + FLOAT64.eps * abs(z)
         if err > limit * abs(z):
             raise CheckFailed(f"root {i} is ill-conditioned in float64 (error {err:.2e}); "

@@ -91,7 +91,7 @@ class Avalanche:
         if self.exact.compare(1) > 0:
             stage_sf = float(self.sf) if self.backend == "float64" else self.sf
             self.entrainment = Entrainment(stage_sf, self.accuracy, self.ctx, self.ran)
-            self.bypass = Bypass(self.sf, self.accuracy, self.ctx, self._regime,
+            self.bypass = Bypass(self.exact, self.accuracy, self.ctx, self._regime,
                                  self.entrainment, variant, self.ran)
             self.detrainment = Detrainment(self.bypass, self.accuracy, self.ctx, self.ran)
 

@@ -97,11 +97,10 @@ class Series:
         raise ValueError(kind)
 
     def estimate(self, kind, tau, derivative=0):
-        """Truncated sum with its error: tail bound, weight errors, root errors and the
-        rounding of the sum (ε per term of the sum of the terms' magnitudes, which
-        covers the cancellation between C_1, C_2 ~ |S_f* - S_c|^{-1/2} near S_c)."""
+        """Truncated sum with its error: tail bound, weight errors, root errors and
+        :meth:`rounding`."""
         m, ctx = self.modes, self.ctx
-        coeff_err, magnitude = 0, 0
+        coeff_err = 0
         for lam, w, ew, el in zip(m.lam, self.weights(kind), self.weight_errors(kind),
                                   m.lam_error):
             decay = abs(ctx.exp(-lam * tau))
@@ -109,15 +108,23 @@ class Series:
             # d/dλ of (-λ)^d e^{-λτ}: (d/|λ| + τ) |λ|^d e^{-Re λ τ}
             sens = (derivative / abs(lam) + tau) * lam_d * decay * abs(w)
             coeff_err += ew * lam_d * decay + sens * el
-            magnitude += abs(w) * lam_d * decay
+        return Estimate(self.value(kind, tau, derivative),
+                        self.tail(kind, tau, derivative) + coeff_err
+                        + self.rounding(kind, tau, derivative))
+
+    def rounding(self, kind, tau, derivative=0):
+        """Error of the sum itself: ε per term of the sum of the terms' magnitudes (which
+        covers the cancellation between C_1, C_2 ~ |S_f* - S_c|^{-1/2} near S_c), and the
+        confluent pair's own error (quadrature, δ²)."""
+        m, ctx = self.modes, self.ctx
+        magnitude = sum(abs(w) * abs(lam) ** derivative * abs(ctx.exp(-lam * tau))
+                        for lam, w in zip(m.lam, self.weights(kind)))
+        pair_error = 0
         if self.pair is not None:
             pair_value, pair_error = self.pair.sum(pair_numerator(self.pair, kind, derivative),
                                                    tau)
-            coeff_err += pair_error
             magnitude += abs(pair_value)
-        rounding = ctx.eps * (m.N + 2) * magnitude
-        return Estimate(self.value(kind, tau, derivative),
-                        self.tail(kind, tau, derivative) + coeff_err + rounding)
+        return pair_error + ctx.eps * (m.N + 2) * magnitude
 
     def profile(self, eta, tau):
         """u*(η, τ) from (3.23) (real part; the modes come in conjugate pairs)."""
@@ -136,6 +143,18 @@ class Series:
         if self.pair is not None:
             total += self.pair.sum(_pair_diagonal(self.pair, power), 2 * tau)[0]
         return ctx.re(total)
+
+    def diagonal_estimate(self, tau, power):
+        """:meth:`diagonal` with the error of the sum itself, as :meth:`rounding` gives it
+        for the linear sums (the coefficients' errors are the caller's)."""
+        ctx, m = self.ctx, self.modes
+        magnitude = sum(abs(C**2 * B * lam**power * ctx.exp(-2 * lam * tau))
+                        for lam, C, B in zip(m.lam, m.C, m.norm))
+        error = 0
+        if self.pair is not None:
+            value, error = self.pair.sum(_pair_diagonal(self.pair, power), 2 * tau)
+            magnitude += abs(value)
+        return Estimate(self.diagonal(tau, power), error + ctx.eps * (m.N + 2) * magnitude)
 
     def pair_bound(self, tau, derivative=0):
         """Bound, valid for all τ' ≥ τ, on |d^k/dτ^k| of the confluent pair part of γ*."""

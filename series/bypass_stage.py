@@ -8,6 +8,7 @@ of :mod:`series.onset` (``variant="exact"``) or by the paper's two-term shortcut
 factors φ, ψ (3.35) of u_d* to detrainment, each with its error estimate.
 """
 
+import math
 from functools import cached_property
 
 from slump.eigen.errors import CheckFailed
@@ -18,7 +19,7 @@ from . import onset as onset_search
 from . import paper
 from .bypass import Series
 from .modal import MODES_MAX_MPMATH, Evaluators, modes_used
-from .shape import shape_factors, shape_from_sums
+from .shape import shape_estimates, shape_factors, shape_from_sums, shape_rates
 from .state import State
 from .transform import Transform
 
@@ -45,6 +46,13 @@ class Bypass:
 
     def _wp(self):
         return self.ctx.workdps(self.accuracy.working_dps)
+
+    def _onset_wp(self, tau):
+        """The working digits plus those τ has before the point: the sums at t_d* take
+        exponentials of λτ, whose rounding grows with τ (near S_c, τ_d ~ π/β is large:
+        1.5e15 with S_c given to 30 digits)."""
+        extra = math.ceil(math.log10(tau)) if tau > 1 else 0
+        return self.ctx.workdps(self.accuracy.working_dps + extra)
 
     # --- the onset of detrainment ------------------------------------------------------
     @cached_property
@@ -82,10 +90,10 @@ class Bypass:
                                                 onset_search.scan_limit(scan_series), values)
         if bracket is None:
             return onset_search.Onset(None, points, scan_series.modes.N)
-        with self._wp():
+        with self._onset_wp(bracket[1]):
             s = ev.at(bracket[0], ev.tol())
             tau = onset_search.refine(s, tuple(ctx.mpf(b) for b in bracket),
-                                      self.accuracy.dps)
+                                      self.accuracy.working_dps)
         return onset_search.Onset(tau, points, modes_used(s))
 
     @property
@@ -99,13 +107,13 @@ class Bypass:
         the Laplace inversion (exact variant), the two-term series (paper variant)."""
         if self.variant == "paper":
             return Series(self.evaluators.modes(paper.PAPER_MODES), truncated=True)
-        with self._wp():
+        with self._onset_wp(self.onset.tau.value):
             return self.evaluators.at(self.onset.tau.value, self.evaluators.tol())
 
     def _sampled(self, kind):
         """S or q at t_d*, its error widened by the rate times the error of τ_d."""
         s, tau = self.at_onset, self.onset.tau
-        with self._wp():
+        with self._onset_wp(tau.value):
             est = s.estimate(kind, tau.value)
             rate = abs(s.value(kind, tau.value, derivative=1))
             return Estimate(est.value, est.error + rate * tau.error)
@@ -115,7 +123,8 @@ class Bypass:
         """t_d* = t_e* + τ_d (3.29)-(3.30)."""
         te, tau = self.entrainment.te, self.onset.tau
         with self._wp():
-            return Estimate(te.value + tau.value, te.error + tau.error)
+            td = te.value + tau.value
+            return Estimate(td, te.error + tau.error + self.ctx.eps * abs(td))
 
     @cached_property
     def Sd(self):
@@ -129,21 +138,24 @@ class Bypass:
 
     @cached_property
     def shape(self):
-        """(φ, ψ) (3.35) of u_d*, with errors from a shifted onset and more modes."""
+        """(φ, ψ) (3.35) of u_d*, with errors from more modes, from the error of t_d*
+        (times the rates dφ/dτ, dψ/dτ) and from those of the coefficients."""
         s, tau = self.at_onset, self.onset.tau
-        with self._wp():
+        with self._onset_wp(tau.value):
             if isinstance(s, Transform):
                 return self._transform_shape(s, tau)
-            base = shape_factors(s, tau.value)
+            base = shape_estimates(s, tau.value)
             more = shape_factors(self._more_modes(s), tau.value)
-            step = self._onset_shift(tau)
-            shifted = shape_factors(s, tau.value + step)
+            rates = shape_rates(s, tau.value)
             coeff = 4 * self._amplitude_error(s, tau.value)
-            return tuple(Estimate(getattr(base, k), abs(getattr(more, k) - getattr(base, k))
-                                  + abs(getattr(shifted, k) - getattr(base, k)) * tau.error / step
-                                  + closed_form(getattr(base, k), self.ctx).error
-                                  + coeff * abs(getattr(base, k)))
-                         for k in ("phi", "psi"))
+            out = []
+            for k in ("phi", "psi"):
+                b = getattr(base, k)
+                out.append(Estimate(b.value, abs(getattr(more, k) - b.value) + b.error
+                                    + abs(getattr(rates, k)) * tau.error
+                                    + closed_form(b.value, self.ctx).error
+                                    + coeff * abs(b.value)))
+            return tuple(out)
 
     def _onset_shift(self, tau):
         """The shift of t_d* whose effect, scaled by τ_d's error, bounds that error's effect."""
@@ -215,7 +227,7 @@ class Bypass:
 
     def onset_profile(self, etas):
         """u_d*(η) at t_d* from the evaluator of the onset (the detrainment profile shape)."""
-        with self._wp():
-            s, tau = self.at_onset, self.onset.tau.value
+        s, tau = self.at_onset, self.onset.tau.value
+        with self._onset_wp(tau):
             return [s.profile(self.ctx.mpf(e), tau) for e in etas]
 

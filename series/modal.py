@@ -11,6 +11,7 @@ with n modes takes the first n of its precision's set.
 from slump.eigen import find_roots
 from slump.eigen.accuracy import hand_over
 from slump.eigen.errors import CheckFailed, InputError
+from slump.eigen.inputs import read_real
 from slump.eigen.pair import build_pair
 from slump.eigen.projection import project
 
@@ -30,12 +31,16 @@ KINDS = ("S", "q", "gamma")
 class Evaluators:
     """Root sets, modal series and the Laplace inversion of one bypass stage.
 
-    ``sf`` is the exact S_f* (all digits), ``entrainment`` the stage that gives h_e*,
-    ``regime`` the :class:`series.regime.Regime`, ``ran`` the record of stages run.
+    ``sf`` is the exact S_f* (an :class:`eigen.inputs.ExactReal` or any input it reads):
+    the roots take it at the working digits plus all digits given, the confluent pair at
+    the digits it works at.  ``entrainment`` is the stage that gives h_e*, ``regime``
+    the :class:`series.regime.Regime`, ``ran`` the record of stages run.
     """
 
     def __init__(self, sf, entrainment, accuracy, ctx, regime, ran):
-        self.sf, self.entrainment, self.accuracy, self.ctx = sf, entrainment, accuracy, ctx
+        self.exact = read_real(sf, "S_f*")
+        self.sf = self.exact.at(accuracy.working_dps)
+        self.entrainment, self.accuracy, self.ctx = entrainment, accuracy, ctx
         self.regime, self._ran = regime, ran
         self._rootsets, self._projections, self._pairs = {}, {}, {}
 
@@ -89,7 +94,7 @@ class Evaluators:
     def _pair(self, dps):
         if dps not in self._pairs:
             rs = self.rootset(MODES_START, dps)
-            pair = build_pair(rs.pair, self.sf, dps - self.accuracy.guard)
+            pair = build_pair(rs.pair, self.exact, dps - self.accuracy.guard)
             self._pairs[dps] = self._moved(pair)
         return self._pairs[dps]
 

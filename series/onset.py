@@ -27,6 +27,8 @@ from .bypass import pair_numerator
 MAX_POINTS = 2000
 #: Newton steps allowed in :func:`refine` (bisection safeguards them).
 MAX_NEWTON = 100
+#: units of the working precision in the error of t_d* for the rounding of τ and of λτ.
+ROUNDING = 4
 
 
 @dataclass(frozen=True)
@@ -203,6 +205,11 @@ def refine(series, bracket, dps):
     Newton's method safeguarded by bisection: γ* > 0 left of the zero and γ*' < 0 on the
     bracket (certified by :func:`scan`), so the sign of γ* keeps the bracket.  Value and
     slope come from the same evaluation (cached nodes for a Laplace inversion).
+
+    The error is a-posteriori: (|γ*(τ)| + its error bound)/|γ*'(τ)| (the residual and
+    what the series' estimate says of it: tails, coefficient and root errors, the pair's
+    quadrature and δ²), plus :data:`ROUNDING` units of the working precision in τ (its
+    rounding, and that of the products λτ whose exponentials the sums take).
     """
     ctx = series.ctx
     lo, hi = bracket
@@ -221,4 +228,4 @@ def refine(series, bracket, dps):
     slope = abs(series.value("gamma", tau, derivative=1))
     estimate = series.estimate("gamma", tau)
     err = (abs(estimate.value) + estimate.error) / slope
-    return Estimate(tau, err + abs(tau) * ctx.mpf(10) ** (-dps))
+    return Estimate(tau, err + ROUNDING * ctx.eps * abs(tau))

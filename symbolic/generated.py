@@ -469,6 +469,16 @@ def rate_group_printed(ctx, Sf):
     return -ctx.mpf(1)/ctx.mpf(2)*ctx.sqrt(ctx.pi)*(Sf - 1)*ctx.gamma(ctx.mpf(3)/ctx.mpf(8))/ctx.gamma(ctx.mpf(7)/ctx.mpf(8))
 
 
+def E_terms(ctx, lam, h):
+    """the two terms λF_{2/3}(-aλ), (16/5)h^{5/2}F_{8/3}(-aλ) of E and dE/dλ, their 0F1 values computed once."""
+    h_2 = h*h
+    h_4 = h_2*h_2
+    x0 = h**(ctx.mpf(3)/ctx.mpf(2))*lam
+    x1 = (ctx.mpf(-4)/ctx.mpf(9))*x0
+    x2 = ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), x1)
+    return lam*x2, (ctx.mpf(16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1), (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + x2,
+
+
 def arrest_newton_rates(ctx, S, v, U, Q0, phi, psi):
     """Q = 1/D refined from Q0, and d/ds of (S, v = w^{1/3})."""
     v_2 = v*v

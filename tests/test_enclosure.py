@@ -238,14 +238,19 @@ def test_solve_prints_enclosures(s_c):
     checks.verify(minimum=300)
 
 
-@pytest.mark.xfail(strict=True, reason="numerics: at S_f* = S_c (30 digits, just above "
-                   "critical damping) --dps 10 prints phi = 1.580461 +- 3.3e-6 and psi = "
-                   "3.756078 +- 1.3e-5; the truth (dps 20) is 1.5804750 and 3.7561629, "
-                   "4-7 times the estimated error away")
 def test_solve_at_the_critical_point_dps10(s_c):
+    """At S_f* = S_c (30 digits, 1e-31 above critical damping; t_d* ≈ 1.5e15) ``--dps 10``
+    prints enclosures (against the library at 20 digits), and every quantity's own
+    relative error estimate is below the 10 digits asked for.  (φ, ψ used to lie 4-7
+    times their printed error off, with errors of 3e-6: δ² had kept 13 digits, and the
+    sums at t_d* rounded βτ_d, cτ_d at the working digits.)"""
     checks = Checks()
     _check_solve(checks, s_c, BOTH_BACKENDS[:1])
     checks.verify(minimum=20)
+    av = slump.avalanche(s_c, dps=10)
+    for k in QUANTITIES:
+        est = getattr(av, k)
+        assert CTX.mpf(est.error) <= CTX.mpf("1e-10") * abs(CTX.mpf(est.value)), k
 
 
 # --- critical ----------------------------------------------------------------------------

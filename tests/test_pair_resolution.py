@@ -22,6 +22,7 @@ import pytest
 from slump.eigen import find_roots
 from slump.eigen.critical import find_critical, puiseux_pair
 from slump.eigen.errors import CheckFailed
+from slump.eigen.pair import build_pair
 
 getcontext().prec = 80
 
@@ -133,3 +134,23 @@ def test_too_close_for_the_precision(sign):
     with mpmath.workdps(120):
         for r, p in zip(rs.roots[:2], puiseux(closer)):
             assert abs(r.value - p) <= mpmath.mpf("1e-15") * abs(p)
+
+
+def test_confluent_delta2_keeps_its_digits():
+    """At S_f* = S_c rounded to 30 digits (1e-31 above it) δ² ≈ -4.2e-30 loses 29 digits
+    to cancellation in the moments, and t_d* ≈ π/β ≈ 1.5e15 has 16 digits before the
+    point.  build_pair raises its digits until both are paid for: δ² at dps 10 agrees
+    with δ² at dps 30 (reference) within its own error bound, and that bound is below
+    10^-(10 + 16) |δ²|, so β τ_d is good to the working digits.  (The first raise alone
+    used to stop at 13 correct digits, which put t_d* 60 off.)"""
+    sf = "1.49760057461493671450703293635"
+    pairs = {}
+    for dps in (10, 30):
+        region = find_roots(sf, 3, dps=dps, exclude_pair=True).pair
+        pairs[dps] = build_pair(region, sf, dps)
+    low, ref = pairs[10], pairs[30]
+    with mpmath.workdps(100):
+        assert mpmath.mpf("-4.3e-30") < ref.delta2 < mpmath.mpf("-4.2e-30")
+        assert abs(low.delta2 - ref.delta2) <= low.delta2_error + ref.delta2_error
+        assert low.delta2_error <= mpmath.mpf("1e-26") * abs(low.delta2)
+        assert low.digits >= 10 + 29 + 16
