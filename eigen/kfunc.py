@@ -5,9 +5,12 @@ branch-free form of the paper's K(λ) (3.25): ``λ^{1/6} K(λ) = c(h) λ E(λ)``
 :mod:`symbolic.bypass`.  The expressions come from :mod:`symbolic.generated`.
 """
 
+import functools
 from dataclasses import dataclass, field
 
 from slump.symbolic import generated as gen
+
+from .accuracy import private_context
 
 
 @dataclass
@@ -41,5 +44,16 @@ class KFunction:
         relative residual."""
         self.evaluations += 1
         self.derivative_evaluations += 1
-        inertia, slope, dE = gen.E_terms(self.ctx, lam, self.h)
+        inertia, slope, dE, _, _ = gen.E_terms(self.ctx, lam, self.h)
         return inertia - slope, dE, abs(inertia) + abs(slope)
+
+
+@functools.lru_cache(maxsize=4096)
+def float_root_check(lam, h, dps):
+    """:func:`symbolic.generated.E_terms` — E's two terms, dE/dλ, C_n, C'_n — at a
+    float64 root ``lam`` for the exact thickness ``h`` (an mpf), in mpmath at ``dps``
+    digits (a private context of its own): the second-precision values that the float64
+    checks of a root (:mod:`eigen.roots`) and of its coefficients
+    (:mod:`eigen.projection`) share.  Cached, so the second check costs nothing."""
+    ctx = private_context(dps)
+    return gen.E_terms(ctx, ctx.convert(lam), ctx.convert(h))

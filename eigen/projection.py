@@ -10,8 +10,9 @@ basal shear-rate coefficients are ``C'_n = C_n (h^{1/2} + λ_n²/(8h^{1/2}))``, 
 equals (3.28) at a root.  Quadrature is kept for the tests only.
 
 Errors: on the mpmath path the coefficients are recomputed at a second precision;
-on the float64 path they are recomputed in mpmath at ``CHECK_DPS`` digits.  Both add
-the propagated root error (|dC/dλ| times the root's error).
+on the float64 path they come from the mpmath check of the root at ``CHECK_DPS`` digits
+(the same 0F1 values, :func:`eigen.kfunc.float_root_check`).  Both add the propagated
+root error (|dC/dλ| times the root's error).
 """
 
 from dataclasses import dataclass, replace
@@ -20,6 +21,7 @@ from slump.symbolic import generated as gen
 
 from .accuracy import GLOBAL, GUARD, hand_over, private_context
 from .float64 import FLOAT64
+from .kfunc import float_root_check
 from .roots import CHECK_DPS
 
 
@@ -63,15 +65,20 @@ def coefficients(ctx, lam, h):
 FLOAT64_STEP = 1e-9
 
 
-def _checked(ctx, check, root, h, dps):
+def _checked(ctx, check, root, h, dps, check_h=None):
     """Coefficients of one root with errors from a second evaluation (in the mpmath
-    context ``check`` at ``dps`` digits) and from λ's error: |dC/dλ| by a difference
-    (in ``check`` over a step of half its digits; in doubles on the float64 path)."""
+    context ``check`` at ``dps`` digits; for a float64 root the values of its own check
+    at the exact h ``check_h``, :func:`eigen.kfunc.float_root_check`) and from λ's
+    error: |dC/dλ| by a difference (in ``check`` over a step of half its digits; in
+    doubles on the float64 path)."""
     C, P = coefficients(ctx, root.value, h)
     B = gen.norm_root(ctx, root.value, h)
     with check.workdps(dps):
         lam, hm = check.convert(root.value), check.convert(h)
-        Cx, Px = coefficients(check, lam, hm)
+        if check_h is not None:
+            Cx, Px = (check.convert(v) for v in float_root_check(root.value, check_h, dps)[3:])
+        else:
+            Cx, Px = coefficients(check, lam, hm)
         error = check.convert(root.error)
         if ctx is FLOAT64:
             step = max(root.error, abs(root.value) * FLOAT64_STEP)
@@ -112,9 +119,10 @@ def project(rootset, *, ctx=None):
 
 def _project(rootset, ctx, check, second):
     rows = []
+    check_h = getattr(rootset, "check_h", None) if ctx is FLOAT64 else None
     for root in rootset.roots:
         with ctx.workdps(rootset.dps + GUARD):
-            rows.append(_checked(ctx, check, root, rootset.h, second))
+            rows.append(_checked(ctx, check, root, rootset.h, second, check_h))
     C, P, B, errs = zip(*rows)
     return Modes(h=rootset.h, lam=tuple(r.value for r in rootset.roots),
                  lam_error=tuple(r.error for r in rootset.roots), C=C,

@@ -39,7 +39,7 @@ from . import newton
 from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
-from .kfunc import KFunction
+from .kfunc import KFunction, float_root_check
 from .validate import check_count, check_sf
 
 _MAX_NEWTON = 60
@@ -90,7 +90,8 @@ class RootSet:
     ``dps`` digits, or at the caller's precision when the caller passed it), or
     :data:`eigen.float64.FLOAT64` for the fast path.
     With ``pair`` set (a :class:`PairRegion`) the colliding pair was not resolved
-    and ``roots`` starts at n = 3.
+    and ``roots`` starts at n = 3.  ``check_h`` is the exact h_e* of the float64 path's
+    mpmath checks (None on the mpmath path).
     """
 
     sf: object
@@ -106,6 +107,7 @@ class RootSet:
     float_evaluations: int = 0
     ctx: object = None
     pair: object = None
+    check_h: object = None
 
     def values(self):
         return [r.value for r in self.roots]
@@ -516,6 +518,7 @@ def _find_roots(sf, n, dps, path, exclude_pair, ctx):
         roots = checked(kf, found[:wanted], dps, h, ctx, first=3 if skipped else 1)
         roots = _distinct_roots(close[:n] + roots)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
+                       check_h=h if path == "float64" else None,
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
                        derivative_evaluations=kf.derivative_evaluations,
@@ -559,23 +562,22 @@ def _checked_float(kf, found, dps, h, ctx, limit=1e-9, first=1):
     at the float64 root can (see :func:`_error_estimate`; plus the float64 rounding
     of λ itself).  A root whose
     estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h,
-    so the float64 rounding of h (which moves near-double roots a lot) is counted; it
-    and the check run in the mpmath context ``ctx``.
+    so the float64 rounding of h (which moves near-double roots a lot) is counted
+    (:func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check
+    reuses).
     """
-    check = KFunction(h, ctx)
     roots = []
     for i, (z, _, steps) in enumerate(found, start=first):
-        with ctx.workdps(CHECK_DPS):
-            value, slope, scale = check.checked(ctx.convert(z))
-            correction = value / slope
-            residual = float(abs(value) / scale)
+        inertia, slope, dE, _, _ = float_root_check(z, h, CHECK_DPS)
+        correction = (inertia - slope) / dE
+        residual = float(abs(inertia - slope) / (abs(inertia) + abs(slope)))
         err = 2 * float(abs(correction)) + FLOAT64.eps * abs(z)
         if err > limit * abs(z):
             raise CheckFailed(f"root {i} is ill-conditioned in float64 (error {err:.2e}); "
                               "use the mpmath path")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
-    kf.evaluations += check.evaluations
-    kf.derivative_evaluations += check.derivative_evaluations
+    kf.evaluations += len(found)  # the checks, one E and one dE/dλ each
+    kf.derivative_evaluations += len(found)
     return _distinct_roots(roots)
 
 

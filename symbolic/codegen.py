@@ -148,9 +148,11 @@ _Q = ((_dn.Q, _dn.newton_Q),)
 #: (name, arguments, expressions, reference, prelude): the prelude's (symbol, value) pairs
 #: are assigned first (here Q, one Newton step for 1/D from Q0) and returned first.
 SYSTEMS = [
-    ("E_terms", (lam, h), (bypass.E_inertia, bypass.E_slope, bypass.dE),
-     "the two terms λF_{2/3}(-aλ), (16/5)h^{5/2}F_{8/3}(-aλ) of E and dE/dλ, their 0F1 "
-     "values computed once", ()),
+    ("E_terms", (lam, h), (bypass.E_inertia, bypass.E_slope, bypass.dE, bypass.C_coef_root,
+                           bypass.C_coef_root * bypass.Cprime_ratio),
+     "the two terms λF_{2/3}(-aλ), (16/5)h^{5/2}F_{8/3}(-aλ) of E, dE/dλ, and C_n, C'_n in "
+     "the forms exact at a root: the second-precision check of a root and of its "
+     "coefficients, their 0F1 values computed once", ()),
     ("arrest_newton_rates", (S, _dn.v, _dn.U, _dn.Q0, phi, psi), _dn.newton_rhs[1:],
      "Q = 1/D refined from Q0, and d/ds of (S, v = w^{1/3})", _Q),
     ("arrest_newton_time_rate", (S, _dn.v, ub, _dn.Q0, phi, psi), _dn.newton_rhs[:1],

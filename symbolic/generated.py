@@ -470,13 +470,19 @@ def rate_group_printed(ctx, Sf):
 
 
 def E_terms(ctx, lam, h):
-    """the two terms λF_{2/3}(-aλ), (16/5)h^{5/2}F_{8/3}(-aλ) of E and dE/dλ, their 0F1 values computed once."""
+    """the two terms λF_{2/3}(-aλ), (16/5)h^{5/2}F_{8/3}(-aλ) of E, dE/dλ, and C_n, C'_n in the forms exact at a root: the second-precision check of a root and of its coefficients, their 0F1 values computed once."""
     h_2 = h*h
     h_4 = h_2*h_2
+    h_5 = h*h_4
+    lam_2 = lam*lam
     x0 = h**(ctx.mpf(3)/ctx.mpf(2))*lam
     x1 = (ctx.mpf(-4)/ctx.mpf(9))*x0
     x2 = ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), x1)
-    return lam*x2, (ctx.mpf(16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1), (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + x2,
+    x3 = ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1)
+    x4 = (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + x2
+    x5 = (ctx.mpf(256)/ctx.mpf(25))*h_5*x3*lam**(-2)*1/x4
+    x6 = ctx.sqrt(h)
+    return lam*x2, (ctx.mpf(16)/ctx.mpf(5))*x3*h**(ctx.mpf(5)/ctx.mpf(2)), x4, x5, x5*((ctx.mpf(1)/ctx.mpf(8))*lam_2*1/x6 + x6),
 
 
 def arrest_newton_rates(ctx, S, v, U, Q0, phi, psi):

@@ -25,7 +25,9 @@ from slump.eigen.float64 import FLOAT64
 from slump.symbolic import generated as gen
 
 #: generated functions counted as "E evaluations" (E itself and its λ-derivative).
-E_FAMILY = ("E", "dE")
+E_FAMILY = ("E", "dE", "E_terms")
+#: generated functions that evaluate E, resp. dE/dλ, among others (E_terms: both at once).
+_E_NAMES, _DE_NAMES = ("E", "E_terms"), ("dE", "E_terms")
 #: generated function -> its ``ctx.hyp0f1`` calls per call (read off the generated text;
 #: each function is one expression, so every call makes exactly these).
 HYP0F1_CALLS = {name: n for name, fn in vars(gen).items() if inspect.isfunction(fn)
@@ -80,12 +82,13 @@ class Counted:
 
     @property
     def evaluations(self):
-        """mpmath calls of E (the first name)."""
-        return self.mp.get(self.names[0], 0)
+        """mpmath evaluations of E (by E or E_terms)."""
+        return sum(self.mp.get(name, 0) for name in _E_NAMES)
 
     @property
     def derivative_evaluations(self):
-        return self.mp.get("dE", 0)
+        """mpmath evaluations of dE/dλ (by dE or E_terms)."""
+        return sum(self.mp.get(name, 0) for name in _DE_NAMES)
 
     @property
     def float_samples(self):
