@@ -55,5 +55,13 @@ def float_root_check(lam, h, dps):
     digits (a private context of its own): the second-precision values that the float64
     checks of a root (:mod:`eigen.roots`) and of its coefficients
     (:mod:`eigen.projection`) share.  Cached, so the second check costs nothing."""
-    ctx = private_context(dps)
+    ctx = _check_context(dps)
     return gen.E_terms(ctx, ctx.convert(lam), ctx.convert(h))
+
+
+@functools.lru_cache(maxsize=8)
+def _check_context(dps):
+    """The private context of :func:`float_root_check` at ``dps`` digits: made once (a
+    context costs about a millisecond) and only read, never set to another precision,
+    so threads share it safely."""
+    return private_context(dps)
