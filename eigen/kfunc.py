@@ -6,6 +6,7 @@ branch-free form of the paper's K(λ) (3.25): ``λ^{1/6} K(λ) = c(h) λ E(λ)``
 """
 
 import functools
+import threading
 from dataclasses import dataclass, field
 
 from slump.symbolic import generated as gen
@@ -59,9 +60,14 @@ def float_root_check(lam, h, dps):
     return gen.E_terms(ctx, ctx.convert(lam), ctx.convert(h))
 
 
-@functools.lru_cache(maxsize=8)
 def _check_context(dps):
-    """The private context of :func:`float_root_check` at ``dps`` digits: made once (a
-    context costs about a millisecond) and only read, never set to another precision,
-    so threads share it safely."""
-    return private_context(dps)
+    """The private context of :func:`float_root_check` at ``dps`` digits, one per thread
+    and precision, made once (a context costs about a millisecond): mpmath's functions
+    raise and restore their context's precision inside, so no two threads share one."""
+    contexts = _THREAD.__dict__.setdefault("contexts", {})
+    if dps not in contexts:
+        contexts[dps] = private_context(dps)
+    return contexts[dps]
+
+
+_THREAD = threading.local()

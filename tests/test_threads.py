@@ -65,6 +65,26 @@ def test_mixed_precision_threads_equal_serial(odd_global_precision):
         assert a == b, _tasks()[k]
 
 
+FLOAT64_SLOPES = ("1.7", "2.2", "3.0", "4.5", "7.7", "12.0")
+
+
+def _float64_roots(sf):
+    rs = roots.find_roots(sf, 12, path="float64")
+    return [(r.value, r.error, r.residual) for r in rs.roots]
+
+
+def test_float64_checks_in_threads_equal_serial():
+    """The float64 path's mpmath checks (eigen.kfunc.float_root_check: a context per
+    thread, results cached) give in ThreadPoolExecutor(4) exactly the serial values; the
+    cache is emptied before each run, so every check is evaluated in its thread."""
+    roots.float_root_check.cache_clear()
+    serial = [_float64_roots(sf) for sf in FLOAT64_SLOPES * 2]
+    roots.float_root_check.cache_clear()
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        threaded = list(pool.map(_float64_roots, FLOAT64_SLOPES * 2))
+    assert serial == threaded
+
+
 def test_private_context_results():
     """With ctx given, the numbers belong to it and its precision is restored."""
     ctx = mpmath.MPContext()
