@@ -158,14 +158,21 @@ class Avalanche:
         return self.detrainment.Sa if self.detrains else Estimate(self.ctx.mpf(0), 0)
 
     def errors(self):
-        """Relative error estimate of every computed scalar (None where not defined)."""
+        """Relative error estimate of every computed scalar (None where not defined).
+
+        The ratio is formed in mpmath, so a value far below the doubles' range (S_a*
+        ~ 1e-685 just above S_c) keeps its relative error; a zero value has relative
+        error 0 when exact and ``inf`` otherwise.
+        """
         out = {}
         for k in QUANTITIES:
             est = getattr(self, k)
             if est is None or est.value == self.ctx.inf:
                 out[k] = None
+            elif est.value == 0:
+                out[k] = 0.0 if est.error == 0 else math.inf
             else:
-                out[k] = float(est.error / max(abs(est.value), self.ctx.mpf(10) ** -300))
+                out[k] = float(est.error / abs(est.value))
         return out
 
     # --- states -------------------------------------------------------------------------

@@ -123,3 +123,17 @@ def test_solve_meets_rtol_other_rows(sf):
     ref = _reference(sf)
     for rtol in RTOLS:
         _check_grid(sf, ref, rtol)
+
+
+def test_relative_errors_of_values_below_the_doubles():
+    """Just above S_c (S_c + 1e-6, S_c to 60 digits) S_a* ≈ -7.4e-685 lies far below the
+    doubles' range: av.errors() still gives its relative error, error/|value| formed in
+    mpmath (it was 0.0, so solve() could accept S_a* on a relative error it never saw)."""
+    from slump.papers.bench.honesty import near_critical
+
+    av = Avalanche(near_critical(), dps=15)
+    sa = av.Sa
+    assert abs(sa.value) < mpmath.mpf("1e-600")
+    expected = sa.error / abs(sa.value)
+    assert expected > 0
+    assert abs(av.errors()["Sa"] / expected - 1) <= 1e-12, (av.errors()["Sa"], expected)
