@@ -16,20 +16,34 @@ The state is (S*, v = w^{1/3}); the rates and the Jacobian are polynomials in S*
 :mod:`slump.symbolic.codegen`), Q refined by Q <- Q(2 - DQ) alongside; t* is then one
 integral.  The series are in σ = τ/H with H about the radius of convergence, so that
 their coefficients are of order one, and in fixed point: coefficient k is an integer
-times 2^-P, P the context's precision plus :data:`GUARD_BITS` (absolute precision is
+times 2^-P, P the context's precision plus :func:`guard_bits` (absolute precision is
 what a step needs: it is evaluated at σ = h/H ≈ e^{-2}).  The result is the Taylor
 polynomial the recurrences give (``tests/test_taylor.py`` compares them), as mpf
 coefficient lists in powers of τ.  No global state is touched: fmpz arithmetic has no
 precision setting.
 """
 
+import math
 from types import SimpleNamespace
 
 from flint import fmpz, fmpz_poly
 from slump.symbolic import generated as gen
 
-#: bits beyond the context's precision of the fixed-point series.
+#: bits beyond the context's precision of the fixed-point series: a fixed part ...
 GUARD_BITS = 64
+#: ... and a part growing with the order.  The rounding of the fixed-point products is
+#: amplified through the iteration, in S* more than in t*: measured from the 40-digit
+#: start of S_f* = 3 (the same start at 20 more digits as reference), S_a* loses 5 bits
+#: at order 542, 27 at 896, 83 at 1250 and 126 at 1782 (300, 500, 700, 1000 digits;
+#: at order 1250 86 bits for S_f* = 2.2, 19 for 7.7), at most 0.16 bit per order;
+#: 64 bits alone made S_a*'s error 9x its estimate at 700 digits and 1e23x at 1000.
+#: Half a bit per order is three times that slope.
+GUARD_BITS_PER_ORDER = 0.5
+
+
+def guard_bits(order):
+    """Bits beyond the context's precision for series of order ``order``."""
+    return GUARD_BITS + math.ceil(GUARD_BITS_PER_ORDER * order)
 
 
 class _Ring:
@@ -161,7 +175,7 @@ def _fixed(x, P):
 def expand(ctx, y, order, phi, psi, H):
     """Coefficient lists (t, S, w, ub, U) of the arrest system at state ``y`` (mpf of
     ``ctx``) to ``order``, in powers of the step τ, from series in σ = τ/H."""
-    N, P = order + 1, ctx.prec + GUARD_BITS
+    N, P = order + 1, ctx.prec + guard_bits(order)
     sc = SimpleNamespace(mpf=lambda x: _Scalar(int(x) << P, P))
     series = lambda values, n: _Series(fmpz_poly(values), n, P)  # noqa: E731
     t0, S0, w0, u0, U0 = (_fixed(x, P) for x in y)

@@ -58,20 +58,23 @@ def test_plots_written(out):
 
 
 def test_precision_errors_measured(out):
-    """Every precision row has a finite achieved error below 10^-dps and a positive cost."""
+    """Every precision row has a finite achieved error below 10^-dps and within the run's
+    own estimate, and a positive cost."""
     rows = _read(out / "precision.csv")
     assert {r["quantity"] for r in rows} == {"lambda", "C", "Sc", "td", "ta", "Sa"}
     for r in rows:
         error = mpmath.mpf(r["error"])
         assert mpmath.isfinite(error) and error <= mpmath.mpf(10) ** -(int(r["dps"]) - 2), r
         assert float(r["seconds"]) > 0 and int(r["reference_dps"]) > int(r["dps"])
+        assert error <= mpmath.mpf(r["estimate"]), r  # the run's own estimate holds
 
 
 def test_targets_well_formed(out):
     rows = _read(out / "targets.csv")
     names = " ".join(r["target"] for r in rows)
     for word in ("baseline", "15 digits", "50 digits", "100 digits", "cxroots", "S_c",
-                 "start-up", "float64", "--dps 1000", "t_a*", "honesty", "tightness"):
+                 "start-up", "float64", "--dps 1000", "t_a*", "honesty", "tightness",
+                 "precision study"):
         assert word in names, word
     for r in rows:
         assert r["met"] in ("True", "False")

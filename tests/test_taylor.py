@@ -199,3 +199,28 @@ def test_step_size_from_the_last_two_terms():
     terms = [abs(c[9]) * h**9, abs(c[10]) * h**10]
     assert max(terms) <= ctx.mpf("1e-12") * (1 + ctx.mpf(10) ** -25)
     assert abs(max(terms) - ctx.mpf("1e-12")) <= ctx.mpf(10) ** -35
+
+
+@pytest.mark.slow
+def test_newton_arrest_honest_at_700_digits():
+    """The arrest stage from the 40-digit start of S_f* = 3 (inputs exact) at 700 digits
+    (order 1250, Newton's iteration) against the same start at 720: t_a*, S_a* within
+    their own estimates.  With 64 fixed guard bits S_a* lost 83 bits to the fixed-point
+    rounding and missed its estimate ninefold (series.taylor_newton.guard_bits).
+    Runtime: about 2 minutes."""
+    from slump.eigen.accuracy import Accuracy
+    from slump.papers.bench.integrator import start
+    from slump.series import detrainment
+
+    st = start()
+    runs = {}
+    for dps in (700, 720):
+        accuracy = Accuracy.of(dps=dps)
+        runs[dps] = detrainment.integrate(st, accuracy, accuracy.context())
+    low, high = runs[700], runs[720]
+    assert low.expansion == "newton"
+    for name in ("ta", "Sa"):
+        got, ref = getattr(low, name), getattr(high, name)
+        with mpmath.workdps(760):
+            assert abs(got.value - ref.value) <= got.error, name
+            assert got.error <= mpmath.mpf(10) ** -700 * abs(ref.value), name

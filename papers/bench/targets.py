@@ -7,7 +7,7 @@ or an optional package missing) says so in its note.
 """
 
 from . import avalanche_cost, honesty, precision, roots_compare
-from .common import Target, write_csv
+from .common import Target, context, write_csv
 
 COLUMNS = ("target", "measured", "goal", "met", "note")
 #: wall-clock budget of ``slump solve --sf 3.0 --dps 1000`` (seconds).
@@ -61,6 +61,15 @@ def _solve_1000(table):
     return float(rows[0]["seconds"]) if rows else None
 
 
+def _precision_honesty(table):
+    """(largest error/estimate over the precision study's rows, the rows above 1)."""
+    ctx = context(30)  # the errors of 1000-digit runs underflow a float
+    ratios = {f"{r['quantity']}@{r['dps']}":
+              ctx.mpmathify(str(r["error"])) / ctx.mpmathify(str(r["estimate"]))
+              for r in table}
+    return float(max(ratios.values())), [k for k, v in ratios.items() if v > 1]
+
+
 def evaluate(results, quick):
     """Targets from ``results`` = {study: rows} (rows as the studies return them)."""
     aval, roots = results["avalanche"], results["roots"]
@@ -82,6 +91,7 @@ def evaluate(results, quick):
     start = results["startup"][1]["ratio"]
     worst, loose = honesty.summary(results["honesty"])
     _, loose_arrest = honesty.summary(results["honesty"], "arrest")
+    precision_worst, precision_dishonest = _precision_honesty(results["precision"])
     full_only = "--quick runs it not" if quick else "see avalanche.csv"
     out = [
         _at_least("avalanche speed-up over baseline (S_f*=3, exact, rtol 1e-12)",
@@ -102,6 +112,9 @@ def evaluate(results, quick):
                  span("ta", arrest_exps, "30-300")),
         _at_most("honesty: largest true/claimed error ratio", worst, 1,
                  "every quantity and backend in honesty.csv"),
+        _at_most("honesty of the precision study: largest error/estimate", precision_worst, 1,
+                 "precision.csv, every quantity and digits; above 1: "
+                 + (", ".join(precision_dishonest) or "none")),
         _at_most("tightness: claims above the requested accuracy with the truth 100x below",
                  len(loose), 0, "honesty.csv, column tight: " + (", ".join(loose) or "none")),
         _at_most("tightness of t_a*, S_a* from exact inputs (the integrator's own claims)",
