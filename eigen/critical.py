@@ -72,8 +72,9 @@ class CriticalPoint:
 
     ``puiseux`` holds (a, b, c) of λ_{1,2} ≈ λ_c ∓ a ε^{1/2} + b ε ∓ c ε^{3/2},
     ε = S_c − S_f*; every ``*_error`` is the difference from a second solve at
-    ``dps + 2·GUARD`` digits.  ``residual`` is max(|E|, |E_λ|·λ_c) relative to the
-    terms of E; ``evaluations`` counts evaluations of E or one of its derivatives.
+    ``dps + 2·GUARD`` digits plus that solve's own error (:func:`_difference_bound`).
+    ``residual`` is max(|E|, |E_λ|·λ_c) relative to the terms of E; ``evaluations``
+    counts evaluations of E or one of its derivatives.
     The numbers belong to context ``ctx`` (:func:`find_critical`); the cached points
     are shared between threads and never change.
     """
@@ -187,8 +188,8 @@ def _critical_point(dps):
     system = _System(ctx)
     lo = _one_precision(system, dps + GUARD)
     hi = _one_precision(system, dps + 2 * GUARD)
-    errors = [abs(x - y) for x, y in zip(lo[:3], hi[:3], strict=True)]
-    p_errors = tuple(abs(x - y) for x, y in zip(lo[3], hi[3], strict=True))
+    errors = [_difference_bound(ctx, x, y) for x, y in zip(lo[:3], hi[:3], strict=True)]
+    p_errors = tuple(_difference_bound(ctx, x, y) for x, y in zip(lo[3], hi[3], strict=True))
     _check(ctx, lo, errors, p_errors, dps)
     return CriticalPoint(dps=dps, sf_crit=+lo[1], lambda_crit=+lo[0], he_crit=+lo[2],
                          puiseux=tuple(+c for c in lo[3]), sf_error=errors[1],
@@ -198,6 +199,13 @@ def _critical_point(dps):
 
 
 find_critical.cache_clear = _critical_point.cache_clear
+
+
+def _difference_bound(ctx, lo, hi):
+    """Error of ``lo`` from its difference to ``hi``, a solve with GUARD more digits: the
+    difference plus hi's own error, below 10^-(GUARD/2) of it (at least one unit of lo's
+    last digit when the two agree to it)."""
+    return abs(lo - hi) * (1 + ctx.mpf(10) ** -(GUARD // 2)) or ctx.eps * abs(lo)
 
 
 def _check(ctx, lo, errors, p_errors, dps):

@@ -39,6 +39,21 @@ def test_critical_value_at_two_precisions(dps):
     assert cp.sf_error < tol * cp.sf_crit and cp.lambda_error < tol * cp.lambda_crit
 
 
+@pytest.mark.parametrize("dps", [15, 20, 30])
+def test_critical_errors_cover_the_truth(dps):
+    """Every error of S_c, λ_c, h_e*(S_c) covers the distance to the 100-digit run
+    (h_e* from (3.7) at that S_c) and is within 1e-4 of it: the difference to the second
+    solve alone fell short of the truth in its 11th digit at 15 digits (bench, precision.csv)."""
+    cp = find_critical(dps)
+    with mpmath.workdps(120):
+        sc = mpmath.mpf(SF_CRIT_100)
+        truth = {"sf": (cp.sf_crit, sc), "lambda": (cp.lambda_crit, mpmath.mpf(LAMBDA_CRIT_100)),
+                 "he": (cp.he_crit, (mpmath.mpf(5) / 8) ** 0.25 * mpmath.sqrt(sc - 1))}
+        for name, (value, ref) in truth.items():
+            error = getattr(cp, f"{name}_error")
+            assert abs(value - ref) <= error <= abs(value - ref) * (1 + mpmath.mpf("1e-4")), name
+
+
 def test_he_crit_is_thickness_at_sf_crit():
     """h_e*(S_c) = (5/8)^{1/4}(S_c − 1)^{1/2}, (3.7), evaluated independently."""
     cp = find_critical(40)
