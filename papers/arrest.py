@@ -6,7 +6,7 @@ printed t_a*, S_a* of Table 2 could have come about needs arrest from changed in
 ū*/ū_d* or q*/q_e*) and fixed-step integrators.  This module is a float64
 implementation written directly from the paper's equations (independent of the
 library's generated right-hand sides); from the library's own onset it gives the
-library's t_a*, S_a* to about 1e-15 (tests/test_account.py).
+library's t_a*, S_a* to a few 1e-15 (docs/account.json; tests/test_account.py asserts 1e-13).
 
 Equations ((3.32), (3.36), (3.37))::
 
