@@ -54,12 +54,15 @@ class Series:
 
     def value(self, kind, tau, derivative=0):
         """Σ w_n (-λ_n)^d e^{-λ_n τ} for the first N modes (real part)."""
-        ctx, total = self.ctx, 0
-        for lam, wn in zip(self.modes.lam, self.weights(kind)):
-            total += wn * (-lam) ** derivative * ctx.exp(-lam * tau)
+        total = sum(self._terms(kind, tau, derivative))
         if self.pair is not None:
             total += self.pair.sum(pair_numerator(self.pair, kind, derivative), tau)[0]
-        return ctx.re(total)
+        return self.ctx.re(total)
+
+    def _terms(self, kind, tau, derivative):
+        ctx = self.ctx
+        return [wn * (-lam) ** derivative * ctx.exp(-lam * tau)
+                for lam, wn in zip(self.modes.lam, self.weights(kind))]
 
     def tail(self, kind, tau, derivative=0):
         """Bound on the modes n > N of ``value(kind, tau, derivative)``."""
@@ -97,8 +100,8 @@ class Series:
         raise ValueError(kind)
 
     def estimate(self, kind, tau, derivative=0):
-        """Truncated sum with its error: tail bound, weight errors, root errors and
-        :meth:`rounding`."""
+        """Truncated sum with its error: tail bound, weight errors, root errors and the
+        error of the sum itself (:meth:`summed`)."""
         m, ctx = self.modes, self.ctx
         coeff_err = 0
         for lam, w, ew, el in zip(m.lam, self.weights(kind), self.weight_errors(kind),
@@ -108,23 +111,27 @@ class Series:
             # d/dλ of (-λ)^d e^{-λτ}: (d/|λ| + τ) |λ|^d e^{-Re λ τ}
             sens = (derivative / abs(lam) + tau) * lam_d * decay * abs(w)
             coeff_err += ew * lam_d * decay + sens * el
-        return Estimate(self.value(kind, tau, derivative),
-                        self.tail(kind, tau, derivative) + coeff_err
-                        + self.rounding(kind, tau, derivative))
+        summed = self.summed(kind, tau, derivative)
+        return Estimate(summed.value,
+                        self.tail(kind, tau, derivative) + coeff_err + summed.error)
 
-    def rounding(self, kind, tau, derivative=0):
-        """Error of the sum itself: ε per term of the sum of the terms' magnitudes (which
-        covers the cancellation between C_1, C_2 ~ |S_f* - S_c|^{-1/2} near S_c), and the
-        confluent pair's own error (quadrature, δ²)."""
-        m, ctx = self.modes, self.ctx
-        magnitude = sum(abs(w) * abs(lam) ** derivative * abs(ctx.exp(-lam * tau))
-                        for lam, w in zip(m.lam, self.weights(kind)))
-        pair_error = 0
-        if self.pair is not None:
-            pair_value, pair_error = self.pair.sum(pair_numerator(self.pair, kind, derivative),
-                                                   tau)
-            magnitude += abs(pair_value)
-        return pair_error + ctx.eps * (m.N + 2) * magnitude
+    def summed(self, kind, tau, derivative=0):
+        """:meth:`value` with the error of the sum itself (truncation and the weights'
+        errors are the caller's)."""
+        pair = None if self.pair is None else self.pair.sum(
+            pair_numerator(self.pair, kind, derivative), tau)
+        return self._summed(self._terms(kind, tau, derivative), pair)
+
+    def _summed(self, terms, pair):
+        """Σ terms (+ the pair sum ``pair`` = (value, error)) with its error: ε per term of
+        the sum of the terms' magnitudes (which covers the cancellation between C_1, C_2
+        ~ |S_f* - S_c|^{-1/2} near S_c), and the confluent pair's own error (quadrature,
+        δ²)."""
+        ctx = self.ctx
+        total, magnitude, error = sum(terms), sum(abs(t) for t in terms), 0
+        if pair is not None:
+            total, magnitude, error = total + pair[0], magnitude + abs(pair[0]), pair[1]
+        return Estimate(ctx.re(total), error + ctx.eps * (self.modes.N + 2) * magnitude)
 
     def profile(self, eta, tau):
         """u*(η, τ) from (3.23) (real part; the modes come in conjugate pairs)."""
@@ -137,24 +144,22 @@ class Series:
 
     def diagonal(self, tau, power):
         """Σ C_n² B_n λ_n^p e^{-2λ_n τ}: the diagonal Gram sums D1 (p = 0), D2 (p = 1)."""
-        ctx, m = self.ctx, self.modes
-        total = sum(C**2 * B * lam**power * ctx.exp(-2 * lam * tau)
-                    for lam, C, B in zip(m.lam, m.C, m.norm))
+        total = sum(self._diagonal_terms(tau, power))
         if self.pair is not None:
             total += self.pair.sum(_pair_diagonal(self.pair, power), 2 * tau)[0]
-        return ctx.re(total)
+        return self.ctx.re(total)
 
     def diagonal_estimate(self, tau, power):
-        """:meth:`diagonal` with the error of the sum itself, as :meth:`rounding` gives it
+        """:meth:`diagonal` with the error of the sum itself, as :meth:`summed` gives it
         for the linear sums (the coefficients' errors are the caller's)."""
+        pair = None if self.pair is None else self.pair.sum(
+            _pair_diagonal(self.pair, power), 2 * tau)
+        return self._summed(self._diagonal_terms(tau, power), pair)
+
+    def _diagonal_terms(self, tau, power):
         ctx, m = self.ctx, self.modes
-        magnitude = sum(abs(C**2 * B * lam**power * ctx.exp(-2 * lam * tau))
-                        for lam, C, B in zip(m.lam, m.C, m.norm))
-        error = 0
-        if self.pair is not None:
-            value, error = self.pair.sum(_pair_diagonal(self.pair, power), 2 * tau)
-            magnitude += abs(value)
-        return Estimate(self.diagonal(tau, power), error + ctx.eps * (m.N + 2) * magnitude)
+        return [C**2 * B * lam**power * ctx.exp(-2 * lam * tau)
+                for lam, C, B in zip(m.lam, m.C, m.norm)]
 
     def pair_bound(self, tau, derivative=0):
         """Bound, valid for all τ' ≥ τ, on |d^k/dτ^k| of the confluent pair part of γ*."""

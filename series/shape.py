@@ -34,30 +34,28 @@ def shape_factors(series, tau):
 
 def shape_estimates(series, tau):
     """φ and ψ of ``series`` at ``tau`` as Estimates carrying the errors of the sums
-    S, ū, D1, D2 themselves (:meth:`Series.rounding`, :meth:`Series.diagonal_estimate`),
+    S, ū, D1, D2 themselves (:meth:`Series.summed`, :meth:`Series.diagonal_estimate`),
     propagated by :func:`shape_from_sums`; truncation and the coefficients' errors are
     the caller's."""
     h = series.modes.h
-    S = Estimate(series.value("S", tau), series.rounding("S", tau))
-    ub = Estimate(series.value("q", tau) / h, series.rounding("q", tau) / h)
+    S, q = series.summed("S", tau), series.summed("q", tau)
+    ub = Estimate(q.value / h, q.error / h)
     return shape_from_sums(series.ctx, h, S, ub, series.diagonal_estimate(tau, 0),
                            series.diagonal_estimate(tau, 1))
 
 
 def shape_rates(series, tau):
-    """dφ/dτ and dψ/dτ of the bypass profile of ``series`` at ``tau``, from the same
-    sums differentiated term by term: S' and ū' from the series, D1' = -2 D2 and
+    """dφ/dτ and dψ/dτ of the bypass profile of ``series`` at ``tau``
+    (:func:`symbolic.generated.shape_phi_rate`, ``shape_psi_rate``), from the same sums
+    differentiated term by term: S' and ū' from the series, D1' = -2 D2 and
     D2' = -2 Σ c_n² λ_n² B_n (each c_n² decays like e^{-2λ_n τ})."""
     ctx, h = series.ctx, series.modes.h
     S, dS = series.value("S", tau), series.value("S", tau, derivative=1)
     ub, dub = series.value("q", tau) / h, series.value("q", tau, derivative=1) / h
     D1, D2 = series.diagonal(tau, 0), series.diagonal(tau, 1)
     dD1, dD2 = -2 * D2, -2 * series.diagonal(tau, 2)
-    phi = gen.shape_phi(ctx, S, ub, h, D1)
-    psi = gen.shape_psi(ctx, S, ub, h, D2)
-    dphi = (dD1 + S * dS / (4 * h)) / ub**2 - 2 * phi * dub / ub
-    dpsi = h ** (ctx.mpf(3) / 2) * (dD2 + 2 * (dS * ub + S * dub)) / ub**2 - 2 * psi * dub / ub
-    return ShapeFactors(phi=dphi, psi=dpsi)
+    return ShapeFactors(phi=gen.shape_phi_rate(ctx, S, ub, h, D1, dS, dub, dD1),
+                        psi=gen.shape_psi_rate(ctx, S, ub, h, D2, dS, dub, dD2))
 
 
 def shape_from_sums(ctx, h, S, ub, D1, D2):

@@ -218,6 +218,13 @@ profile_dissipation = h ** R(3, 2) * (2 * S_sum * ub_sum + D2)
 #: (3.35a) φ = ∫u² dη / ub² and (3.35b) ψ = ∫η^{1/2} u_η² dη / ub² (h cancels).
 shape_phi = profile_square / ub_sum**2
 shape_psi = profile_dissipation / ub_sum**2
+#: dφ/dτ and dψ/dτ by the chain rule, from the rates dS, dub, dD1, dD2 of the sums (the
+#: sums differentiate term by term: dD1 = -2 D2 and dD2 = -2 Σ c_n² λ_n² B_n).
+dS_sum, dub_sum, dD1, dD2 = sp.symbols("dS_sum dub_sum dD1 dD2")
+shape_phi_rate = sum(sp.diff(shape_phi, x) * dx
+                     for x, dx in ((S_sum, dS_sum), (ub_sum, dub_sum), (D1, dD1)))
+shape_psi_rate = sum(sp.diff(shape_psi, x) * dx
+                     for x, dx in ((S_sum, dS_sum), (ub_sum, dub_sum), (D2, dD2)))
 
 
 # --- Laplace domain: the bypass stage at short times --------------------------------

@@ -254,6 +254,16 @@ def shape_psi(ctx, S_sum, ub_sum, h, D2):
     return h**(ctx.mpf(3)/ctx.mpf(2))*(D2 + 2*S_sum*ub_sum)/ub_sum**2
 
 
+def shape_phi_rate(ctx, S_sum, ub_sum, h, D1, dS_sum, dub_sum, dD1):
+    """dφ/dτ of (3.35a) from the rates of the sums."""
+    return (ctx.mpf(1)/ctx.mpf(4))*S_sum*dS_sum/(h*ub_sum**2) + dD1/ub_sum**2 - 2*dub_sum*(D1 + (ctx.mpf(1)/ctx.mpf(8))*S_sum**2/h)/ub_sum**3
+
+
+def shape_psi_rate(ctx, S_sum, ub_sum, h, D2, dS_sum, dub_sum, dD2):
+    """dψ/dτ of (3.35b) from the rates of the sums."""
+    return dD2*h**(ctx.mpf(3)/ctx.mpf(2))/ub_sum**2 + 2*dS_sum*h**(ctx.mpf(3)/ctx.mpf(2))/ub_sum + dub_sum*(2*S_sum*h**(ctx.mpf(3)/ctx.mpf(2))/ub_sum**2 - 2*h**(ctx.mpf(3)/ctx.mpf(2))*(D2 + 2*S_sum*ub_sum)/ub_sum**3)
+
+
 def detr_dS_dt(ctx, h, ub):
     """(3.32)."""
     return -8*h*ub

@@ -24,7 +24,7 @@ import pytest
 from slump.eigen import find_roots
 from slump.eigen.projection import project
 from slump.series.bypass import Series
-from slump.series.shape import shape_factors
+from slump.series.shape import shape_factors, shape_rates
 from slump.symbolic import generated as gen
 
 CTX = mpmath.mp
@@ -236,3 +236,18 @@ def test_shape_factors_equal_quadrature(modes30, tau):
         assert abs(sh.psi - psi) <= mpmath.mpf(10) ** -22 * psi, (sh.psi, psi)
         # the mean velocity is the discharge series over h (3.26)
         assert abs(ub * h - Series(m).value("q", t)) <= mpmath.mpf(10) ** -22 * abs(ub * h)
+
+
+def test_shape_rates_equal_the_derivative(modes30):
+    """dφ/dτ, dψ/dτ of series.shape_rates (the chain rule of symbolic.bypass on the sums
+    differentiated term by term) equal mpmath.diff of series.shape_factors (an independent
+    numerical derivative, extrapolated at raised precision) on the same 6-mode series of
+    S_f* = 3.0 at τ = 0.3; tolerance 1e-25 relative at dps 30 (observed 3e-30)."""
+    series = Series(modes30["3.0"])
+    with mpmath.workdps(30):
+        t = mpmath.mpf("0.3")
+        rates = shape_rates(series, t)
+        for k in ("phi", "psi"):
+            numerical = mpmath.diff(lambda x, k=k: getattr(shape_factors(series, x), k), t)
+            got = getattr(rates, k)
+            assert abs(got - numerical) <= mpmath.mpf(10) ** -25 * abs(numerical), (k, got)
