@@ -1,14 +1,14 @@
 """The drums of the paper's Tables 3 and 4 (papers.printed rows) in physical units.
 
-Thin glue over :mod:`series.dimensional`: a printed row (L, D, θ_c in mm and deg) with χ
-and g becomes a :class:`~series.dimensional.Drum`, and with θ_f and S_f* its scales
+Thin glue over :mod:`series.physical.dimensional`: a printed row (L, D, θ_c in mm and deg) with χ
+and g becomes a :class:`~series.physical.dimensional.Drum`, and with θ_f and S_f* its scales
 H, T, U, Q (2.29)-(2.31) and S_e ((2.37) inverted).
 """
 
 from fractions import Fraction
 
 from slump.eigen.accuracy import Accuracy
-from slump.series import dimensional as dim
+from slump.series.physical import dimensional as dim
 
 #: the scenes' gravity (mm/s²), 9.81 m/s².
 GRAVITY = "9810"
@@ -39,5 +39,5 @@ def slope_scale(row, theta_f, sf, dps=15):
 
 
 def scales(row, chi, Se, g=GRAVITY, dps=15):
-    """The :class:`series.dimensional.Scales` of a row with slope scale ``Se``."""
+    """The :class:`series.physical.dimensional.Scales` of a row with slope scale ``Se``."""
     return dim.scales(drum(context(dps), row, chi, g), Se, dps)

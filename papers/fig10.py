@@ -9,7 +9,7 @@ dθ/dt and orbit for the two events of Fischer et al. (2008) with θ_f = 25.64 a
 
 Sources: S*(t*), q*(t*) from ``slump.avalanche(sf).sample(times)`` (S_f* = 1/Θ_e); θ from
 tan θ = tan θ_c + S_e S* ((2.22), (2.32d)) with S_e from θ_f ((2.37) inverted) and
-t - t_f = T t* with T of (2.30) (``series.dimensional``); the rate is the analytic
+t - t_f = T t* with T of (2.30) (``series.physical.dimensional``); the rate is the analytic
 derivative of that θ(t) through (2.33), dθ/dt = cos²θ S_e (−8 q*)/T, so it is 0 at
 failure and extremal at t_e.  Computation writes fig10.csv; plotting reads it.
 

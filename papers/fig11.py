@@ -11,7 +11,7 @@ model is drawn.  Colours as in the paper: D = 2.5 mm magenta, 4 mm blue, 6 mm gr
 Exact variant (the peak state does not depend on the variant).
 
 Source: ``slump.avalanche("2.70").profile(eta, t_e*)`` and ``.he``; H, U from
-``series.dimensional.scales``.  Computation writes fig11.csv; plotting reads it.
+``series.physical.dimensional.scales``.  Computation writes fig11.csv; plotting reads it.
 
 Command: ``python -m slump.papers.fig11 --out DIR [--quick]``.
 Runtime: about 2 s.

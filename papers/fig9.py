@@ -8,7 +8,7 @@ paper: Fischer et al. (2008) blue, Balmforth & McElwaine (2018) magenta, Kasper 
 (2021) green.  Exact variant.  Computation writes fig9.csv (model) and fig9_data.csv
 (paper points); plotting reads them only.
 
-Source: ``slump.avalanche(sf).te, .ta, .Sa``; T from ``series.dimensional.scales``.
+Source: ``slump.avalanche(sf).te, .ta, .Sa``; T from ``series.physical.dimensional.scales``.
 
 Command: ``python -m slump.papers.fig9 --out DIR [--quick]``.
 Runtime: --quick about 5 s (the three case values of S_f*); full about 20 s (31 values of

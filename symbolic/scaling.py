@@ -7,7 +7,7 @@ vanish identically when the derivation and the printed forms agree (exercised by
 
 Symbols are dimensional: L, D, H in any one length unit, g in that unit per s²,
 T in s, angles in radians.  Conversions to the units the user sees (mm, s,
-degrees) are made by :mod:`series.dimensional`.
+degrees) are made by :mod:`series.physical.dimensional`.
 
 One printing slip is corrected by the derivation: (5.7) as printed divides by
 ``θ_f - θ_c`` but equates to ``-t̂_e (S_f* - 1)``, which is the group normalised

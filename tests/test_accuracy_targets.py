@@ -1,6 +1,6 @@
 """Accuracy as the input (issue 5): achieved error at or below the requested rtol.
 
-Independent reference: an :class:`series.avalanche.Avalanche` at 40 digits (mpmath
+Independent reference: an :class:`series.model.avalanche.Avalanche` at 40 digits (mpmath
 path, extrapolation integrator; its own estimates are below 1e-37), and for the roots
 :func:`eigen.find_roots` at 40 digits.  The closed-form projection is checked against
 mpmath.quad of the bilinear form B((S,u),(T,v)) = −ST/(8h) + ∫uv dη
@@ -15,7 +15,7 @@ from slump.eigen.accuracy import FLOAT64_RTOL
 from slump.eigen.projection import project
 from slump.papers.bench.baseline import quadrature_C
 from slump.papers.bench.common import context
-from slump.series.avalanche import Avalanche, solve
+from slump.series.model.avalanche import Avalanche, solve
 
 SF = "3.0"
 REF_DPS = 40

@@ -1,4 +1,4 @@
-"""The detrainment stage to arrest (series.detrainment): values, estimates, states.
+"""The detrainment stage to arrest (series.model.detrainment.arrest): values, estimates, states.
 
 References, each test names its own:
 
@@ -20,9 +20,9 @@ from slump.eigen.accuracy import Accuracy
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.estimate import Estimate
 from slump.eigen.float64 import FLOAT64
-from slump.series import detrainment
-from slump.series.avalanche import solve
-from slump.series.detrainment import DetrainmentStart, check_start, integrate
+from slump.series.model.avalanche import solve
+from slump.series.model.detrainment import arrest as detrainment
+from slump.series.model.detrainment.arrest import DetrainmentStart, check_start, integrate
 from slump.symbolic import generated as gen
 
 DATA = json.loads((pathlib.Path(__file__).parent / "data" / "arrest_gbs.json").read_text())

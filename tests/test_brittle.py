@@ -13,7 +13,7 @@ import mpmath
 import pytest
 from slump.eigen import find_roots
 from slump.eigen.errors import CheckFailed
-from slump.series.avalanche import Avalanche
+from slump.series.model.avalanche import Avalanche
 
 QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 LIMIT = (15 * mpmath.sqrt(mpmath.pi) / 64) ** (mpmath.mpf(2) / 3)

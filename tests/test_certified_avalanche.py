@@ -1,4 +1,4 @@
-"""The certified avalanche (series.certified): proven balls from failure to arrest.
+"""The certified avalanche (series.proof.avalanche): proven balls from failure to arrest.
 
 Expected values: the uncertified solver (slump.avalanche, an independent code path:
 mpmath roots, heuristic tails, a float scan for t_d*, GBS extrapolation for t_a*) at
@@ -21,9 +21,9 @@ from flint import acb, arb
 from slump.eigen.arb import workprec
 from slump.eigen.enclose import to_fraction
 from slump.eigen.errors import CheckFailed, InputError
-from slump.series.ball_onset import first_zero
-from slump.series.ball_series import BallSeries
-from slump.series.certified import QUANTITIES, certify_avalanche
+from slump.series.proof.avalanche import QUANTITIES, certify_avalanche
+from slump.series.proof.onset import first_zero
+from slump.series.proof.sums import BallSeries
 
 DPS = 20
 
@@ -163,12 +163,12 @@ def test_threads_give_the_same_balls():
 
 
 def test_arrest_recurrences_match_the_generated_right_hand_sides():
-    """The Taylor coefficients of series.ball_arrest (hand-written recurrences in
+    """The Taylor coefficients of series.proof.arrest (hand-written recurrences in
     (t, S, P = S w)) equal those from arb_series arithmetic on the generated arrest_*
     right-hand sides in (t, S, w), to 40 digits, for 30 orders."""
     from flint import arb_series
     from slump.eigen.arb import ARB
-    from slump.series.ball_arrest import _taylor
+    from slump.series.proof.arrest import _taylor
     from slump.symbolic import generated as gen
 
     order = 30
@@ -204,7 +204,7 @@ def test_examples():
     checked above against the independent solver)."""
     import doctest
 
-    import slump.series.certified as module
+    import slump.series.proof.avalanche as module
 
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0

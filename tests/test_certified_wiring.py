@@ -19,8 +19,8 @@ from slump.eigen.certify import certify_critical
 from slump.eigen.critical import find_critical
 from slump.eigen.enclose import to_fraction
 from slump.eigen.errors import InputError
-from slump.series import certified
-from slump.series.cli import main
+from slump.series.app.cli import main
+from slump.series.proof import avalanche as certified
 
 DPS = 20
 
@@ -97,7 +97,7 @@ def test_certified_critical_box_holds_the_80_digit_double_root():
 
 
 def test_sc_bracket_holds_the_certified_box():
-    """series.certified.SC_LOWER < S_c < SC_UPPER, with the box at 40 digits inside."""
+    """series.proof.avalanche.SC_LOWER < S_c < SC_UPPER, with the box at 40 digits inside."""
     box = certify_critical(find_critical(40))
     lo, hi = Fraction(certified.SC_LOWER), Fraction(certified.SC_UPPER)
     sc, r = to_fraction(box.sf_crit), to_fraction(box.radius_sf)

@@ -29,7 +29,7 @@ from slump.eigen.enclose import to_fraction
 from slump.eigen.errors import CheckFailed
 from slump.eigen.inputs import read_real
 from slump.eigen.roots import find_roots
-from slump.series.certified import certified_roots
+from slump.series.proof.avalanche import certified_roots
 from slump.symbolic import generated as gen
 
 
@@ -123,7 +123,7 @@ def test_certified_root_sets_hold_double_precision_values(sf, n, reason):
     paper): the printed balls of λ_k, C_k, C'_k hold the mpmath values at 40 digits, the
     count of the circle is proven and equals the number of roots, the exterior roots are
     proven real, and every certified real root beyond sqrt(8h) has B_k > 0 and C_k < 0
-    (the sign lemma of series.ball_series)."""
+    (the sign lemma of series.proof.sums)."""
     roots = certified_roots(sf, n, dps=20)
     k = len(roots.modes)
     assert k >= n and roots.complete and roots.count.proven and roots.count.count == k

@@ -1,10 +1,10 @@
-"""The ``slump`` console script (series.cli:main), run as a subprocess.
+"""The ``slump`` console script (series.app.cli:main), run as a subprocess.
 
 Source of the expected behaviour: the interface section of issue 2 (stage and regime
 names, "inf"/null conventions, exit status 2 with a one-line message for bad input) and
 the output contract of the shipped schema (slump/series/output/schema.json: every quantity
 ``{"value", "error"}`` or ``{"re", "im", "error"}`` with decimal strings).  Numbers are
-checked against the library (eigen.find_roots, series.avalanche) at a higher precision;
+checked against the library (eigen.find_roots, series.model.avalanche) at a higher precision;
 tolerances stated per test.
 """
 
@@ -24,7 +24,7 @@ STAGES = {"entrainment", "bypass", "detrainment", "rest"}
 
 
 def slump(*args, timeout=240):
-    """Run ``python -m slump.series.cli ARGS`` from a neutral directory; return the result."""
+    """Run ``python -m slump.series.app.cli ARGS`` from a neutral directory; return the result."""
     return subprocess.run([sys.executable, "-m", "slump", *args], capture_output=True,
                           text=True, timeout=timeout, cwd="/")
 
@@ -185,7 +185,7 @@ class _Terminal(io.StringIO):
 @pytest.mark.parametrize("quiet", [False, True])
 def test_progress_bar_only_on_a_terminal_and_not_with_quiet(quiet, monkeypatch, capsys):
     """tqdm's bar goes to stderr when it is a terminal, unless --quiet; never to stdout."""
-    from slump.series.cli import main
+    from slump.series.app.cli import main
 
     fake = _Terminal()
     monkeypatch.setattr(sys, "stderr", fake)

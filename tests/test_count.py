@@ -70,7 +70,7 @@ def test_count_is_the_same_at_another_precision(ctx):
 def test_prove_count_holds_the_first_n_roots():
     """prove_count at S_f* = 5.3 (not in the paper): a proven circle holding at least the
     first 5 roots and exactly as many mpmath roots as it counts."""
-    from slump.series.certified import prove_count
+    from slump.series.proof.avalanche import prove_count
 
     count = prove_count("5.3", 5, dps=20)
     values = [m.lam.value for m in slump.roots("5.3", count.count + 3, dps=20).modes]

@@ -1,4 +1,4 @@
-"""Scales of paper §2.3 and the unit conversions of series.dimensional.
+"""Scales of paper §2.3 and the unit conversions of series.physical.dimensional.
 
 Sources of expected values: the SymPy derivation (symbolic.scaling check_* functions,
 which vanish identically), the printed forms (2.29)-(2.31) evaluated independently here
@@ -12,7 +12,7 @@ import mpmath
 import pytest
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
-from slump.series import dimensional as dim
+from slump.series.physical import dimensional as dim
 from slump.symbolic import scaling
 
 DRUM = dim.Drum(L=mpmath.mpf(500), D=mpmath.mpf(1), chi=mpmath.mpf(1), g=mpmath.mpf(9810),
@@ -90,7 +90,7 @@ def test_slope_length_and_its_domain():
 def test_quantity_json_carries_unit():
     """A dimensional quantity (an Estimate with a unit) serialises with its unit, printed by
     the enclosure rule; infinity stays 'inf'; a dimensionless one has no unit."""
-    from slump.series.output import records
+    from slump.series.quantities import records
 
     q = Estimate(mpmath.mpf("1.5"), mpmath.mpf("1e-10"), "s")
     # the binary mpf of 1e-10 lies just above 1e-10, so the error rounds up to 1.1e-10

@@ -1,4 +1,4 @@
-"""Direct solver against the semi-analytic solution (paper §3, ``series.avalanche``).
+"""Direct solver against the semi-analytic solution (paper §3, ``series.model.avalanche``).
 
 Entrainment (3.2)–(3.16) and bypass (3.22)–(3.30) are exact solutions of the model, so the direct
 milestones and time series must agree with them within the direct solver's Richardson error bar
@@ -10,11 +10,11 @@ is the closure error, which the direct solver resolves (measured at S_f = 2.2:
 import mpmath
 import numpy as np
 import pytest
-from slump.series.avalanche import Avalanche
 from slump.series.direct.compare import against_semianalytic
 from slump.series.direct.reference import sample_levels
 from slump.series.direct.solver import Controls, Resolution
 from slump.series.direct.summary import ladder, milestones, solve_levels
+from slump.series.model.avalanche import Avalanche
 from slump.symbolic import generated as gen
 
 LADDER = ladder(Resolution(20, 0.04), 4)

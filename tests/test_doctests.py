@@ -9,7 +9,7 @@ import importlib
 
 import pytest
 
-MODULES = ["slump", "slump.series.api", "slump.eigen.estimate", "slump.eigen.enclose"]
+MODULES = ["slump", "slump.series.app.api", "slump.eigen.estimate", "slump.eigen.enclose"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -32,7 +32,7 @@ from contextlib import redirect_stdout
 import mpmath
 import pytest
 import slump
-from slump.series.cli import main
+from slump.series.app.cli import main
 
 SLOPES = ("1.3", "1.52", "1.9", "2.7", "5.3", "7.7", "25")
 MODES = 6

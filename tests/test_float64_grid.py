@@ -5,7 +5,7 @@ difference is the rtol run's true error); every true/claimed ratio is at most 1.
 
 import pytest
 import slump
-from slump.series.avalanche import FLOAT64_SF_MAX, QUANTITIES
+from slump.series.model.avalanche import FLOAT64_SF_MAX, QUANTITIES
 
 GRID = ["1.000001", "1.01", "1.3", "2.2", "5.3", "25"]
 BRITTLE = ["33", "60", "120", "1000", "10000"]

@@ -18,8 +18,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import parse_decimal
-from slump.series import scenes
-from slump.series.cli import common
+from slump.series.app.cli import common
+from slump.series.physical import scenes
 
 FUZZ = settings(max_examples=300, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])

@@ -36,10 +36,10 @@ from slump.eigen.estimate import Estimate as Ball
 from slump.eigen.float64 import FLOAT64
 from slump.eigen.projection import project
 from slump.eigen.validate import N_MAX
-from slump.series.avalanche import Avalanche
-from slump.series.bypass import Series, pair_numerator
-from slump.series.detrainment import DetrainmentStart, integrate
-from slump.series.shape import shape_factors
+from slump.series.model.avalanche import Avalanche
+from slump.series.model.bypass.shape import shape_factors
+from slump.series.model.bypass.sums import Series, pair_numerator
+from slump.series.model.detrainment.arrest import DetrainmentStart, integrate
 
 getcontext().prec = 80
 
@@ -530,7 +530,7 @@ ARREST = ("2.2", "3.0", "4.6")
 
 
 def start_of(av):
-    """The DetrainmentStart the Avalanche builds (same expressions as series.avalanche)."""
+    """The DetrainmentStart the Avalanche builds (same expressions as series.model.avalanche)."""
     ball = lambda e: Ball(e.value, e.error)  # noqa: E731
     with mpmath.workdps(av.dps + 10):
         return DetrainmentStart(td=ball(av.td), Sd=ball(av.Sd), he=ball(av.he),

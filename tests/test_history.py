@@ -18,8 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from slump.eigen.errors import InputError
-from slump.series import history, scenes
-from slump.series.cli import main
+from slump.series.app.cli import main
+from slump.series.app.output.scenes import write as write_scene
+from slump.series.physical import history, scenes
 
 SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
 TRUE_THETA_C, TRUE_THETA_E = 26.2, 0.37
@@ -116,7 +117,7 @@ def test_angle_space_fit_is_biased_as_expected(noisy):
 
 def test_cli_analyse(tmp_path, noisy, capsys):
     """`slump analyse FILE --json` reads the CSV the scene writes and reports θ_c in deg."""
-    scenes.write(noisy, tmp_path)
+    write_scene(noisy, tmp_path)
     csv = next(tmp_path.glob("*_sawtooth_history.csv"))
     assert main(["analyse", str(csv), "--json", "--out", str(tmp_path / "a")]) == 0
     import json

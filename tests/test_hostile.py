@@ -32,11 +32,12 @@ class Computed(BaseException):
 
 
 def _forbid(monkeypatch):
-    import slump.series.cli.compare as compare_cmd
-    import slump.series.cli.table as table_cmd
-    import slump.series.direct.options as options
+    import slump.series.app.cli.compare as compare_cmd
+    import slump.series.app.cli.direct_options as options
+    import slump.series.app.cli.table as table_cmd
     from slump.papers.bench import suite
-    from slump.series import api, history, scenes
+    from slump.series.app import api
+    from slump.series.physical import history, scenes
 
     def boom(*args, **kwargs):
         raise Computed("a computation started")

@@ -26,8 +26,8 @@ import time
 from pathlib import Path
 
 import pytest
-from slump.eigen.table import COLUMNS, TableFile, TableSpec, read_rows
-from slump.series.cli import main
+from slump.series.app.cli import main
+from slump.series.app.table import COLUMNS, TableFile, TableSpec, read_rows
 
 SLOW_TABLE = ["table", "--sf-from", "1.6", "--sf-to", "2.6", "--points", "20", "--n", "3",
               "--dps", "1500", "--chunk-size", "2", "--workers", "2", "--quiet"]
@@ -37,9 +37,21 @@ LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
 EXIT_WITHIN = 30
 
 
+def _interruptible(preexec=None):
+    """The child's set-up: Ctrl-C back at its default (a shell running the tests in the
+    background starts them with SIGINT ignored, which the child would inherit), then
+    ``preexec``."""
+    def apply():
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        if preexec is not None:
+            preexec()
+    return apply
+
+
 def start(args, cwd, preexec=None):
     return subprocess.Popen([sys.executable, "-m", "slump", *args], cwd=cwd, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=preexec)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=_interruptible(preexec))
 
 
 def wait_for(condition, timeout=240, what="condition"):

@@ -14,8 +14,8 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pytest
-from slump.series.cli import main
-from slump.series.output import schema
+from slump.series.app.cli import main
+from slump.series.app.output import schema
 
 SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
 LADDER = ["--grid", "16", "--levels", "3", "--quiet"]

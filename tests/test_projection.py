@@ -23,8 +23,8 @@ import mpmath
 import pytest
 from slump.eigen import find_roots
 from slump.eigen.projection import project
-from slump.series.bypass import Series
-from slump.series.shape import shape_factors, shape_rates
+from slump.series.model.bypass.shape import shape_factors, shape_rates
+from slump.series.model.bypass.sums import Series
 from slump.symbolic import generated as gen
 
 CTX = mpmath.mp
@@ -195,7 +195,8 @@ def test_sum_C_f_converges_to_u0(modes32):
 
 def test_shape_factors_of_bagnold_profile(modes32):
     """At τ = 0 the series is the Bagnold profile u_0, whose shape factors are φ = 5/4 and
-    ψ = 5/2 in closed form; series.shape on 8, 16, 32 modes converges to them with errors
+    ψ = 5/2 in closed form; series.model.bypass.shape on 8, 16, 32 modes converges to them with
+    errors
     decreasing by ≥ 8× per doubling and below 1e-8 (φ) and 1e-10 (ψ) at N = 32
     (observed 3.0e-9 and 3.2e-12)."""
     errs = []
@@ -211,7 +212,8 @@ def test_shape_factors_of_bagnold_profile(modes32):
 
 @pytest.mark.parametrize("tau", ["0.3", "0.52"])
 def test_shape_factors_equal_quadrature(modes30, tau):
-    """φ, ψ from series.shape (closed-form Gram entries) equal quadrature of (3.35) on the
+    """φ, ψ from series.model.bypass.shape (closed-form Gram entries) equal quadrature of (3.35) on
+    the
     profile u = Re Σ c_n f_n, c_n = C_n e^{-λ_n τ} (6 modes, S_f* = 3.0):
     φ = ∫u² dη/ū², ψ = ∫η^{1/2}u_η² dη/ū², ū = ∫u dη.  Independent method: mpmath.quad
     of the profile and of Σ c_n f_n'; tolerance 1e-22 relative at dps 30."""

@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 from slump.eigen import find_roots
 from slump.eigen.projection import project
-from slump.series.avalanche import Avalanche
+from slump.series.model.avalanche import Avalanche
 from slump.symbolic import generated as gen
 
 #: fixed seed, no example database, no shrinking (a failing S_f* is reported as drawn:

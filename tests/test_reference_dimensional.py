@@ -10,10 +10,10 @@ import mpmath
 import numpy as np
 import pytest
 from slump.eigen.estimate import Estimate
-from slump.series import dimensional as dim
-from slump.series import scenes
-from slump.series.cli import main
-from slump.series.direct.dimensional_output import PROFILE_HEADER, SERIES_HEADER
+from slump.series.app.cli import main
+from slump.series.physical import dimensional as dim
+from slump.series.physical import scenes
+from slump.series.physical.reference_units import PROFILE_HEADER, SERIES_HEADER
 
 CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
 CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet", "--samples", "41"]
@@ -51,7 +51,7 @@ def case1_scales():
 
 
 def _back(values, scale):
-    """Dimensional floats -> dimensionless floats by series.dimensional.dimensionless."""
+    """Dimensional floats -> dimensionless floats by series.physical.dimensional.dimensionless."""
     return np.array([float(dim.dimensionless(Estimate(mpmath.mpf(v), 0, scale.unit),
                                              scale).value) for v in values])
 

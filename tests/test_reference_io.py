@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 from slump.eigen.errors import InputError
-from slump.series.cli import main
+from slump.series.app.cli import main
 from slump.series.direct.compare import compare_series
 from slump.series.direct.reference import compute_reference, read_series, write_reference
 from slump.series.direct.solver import Resolution

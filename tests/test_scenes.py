@@ -14,12 +14,12 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
-import slump.series.detrainment as detrainment_module
-import slump.series.modal as modal_module
+import slump.series.model.bypass.modal as modal_module
+import slump.series.model.detrainment.arrest as detrainment_module
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
-from slump.series import scenes
-from slump.series.cli import main
+from slump.series.app.cli import main
+from slump.series.physical import scenes
 
 SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
 BAD = Path(__file__).resolve().parent / "data" / "bad_scenes"

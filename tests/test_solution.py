@@ -1,4 +1,4 @@
-"""One avalanche from failure to arrest (series.avalanche): hand-offs, balances, Table 2.
+"""One avalanche from failure to arrest (series.model.avalanche): hand-offs, balances, Table 2.
 
 Sources: the closed forms of §3.1 (entrainment), the balance laws (3.18)-(3.19), (3.32)-
 (3.34) checked by finite differences and quadrature, the paper's Table 2 (compared after
@@ -10,15 +10,16 @@ Discrepancies with Table 2 in exact mode (recorded; ours asserted, printed value
 * S_f* = 3.0: S_d* = −1.1084760… (paper −1.109), q_d* = 0.1915791… (paper 0.191),
   t_a* = 1.3949726… (paper 1.391).
   The printed t_d* agrees with ours for both rows.  Paper mode (two-term sampling
-  (3.29)-(3.30), series.paper) reproduces the printed S_d*, q_d* for 3.0 (tested below);
+  (3.29)-(3.30), series.model.bypass.paper) reproduces the printed S_d*, q_d* for 3.0 (tested
+  below);
   t_a* is off by 0.004 in both modes and both rows — unexplained.
 """
 
 import mpmath
 import pytest
 from slump.eigen.errors import InputError
-from slump.series.avalanche import Avalanche
-from slump.series.bypass import Series
+from slump.series.model.avalanche import Avalanche
+from slump.series.model.bypass.sums import Series
 from slump.symbolic import generated as gen
 
 DELTA = mpmath.mpf("1e-3")
@@ -143,7 +144,7 @@ def test_table2_exact_mode(av14, av22, av30, sf, name, printed, ours):
         assert rounded_as(value, printed) != printed
 
 
-#: paper mode (two-term t_d estimate (3.30) and two-term sampling, series.paper)
+#: paper mode (two-term t_d estimate (3.30) and two-term sampling, series.model.bypass.paper)
 TABLE2_PAPER = [
     ("2.2", "td", "1.547", None), ("2.2", "Sd", "-0.453", None), ("2.2", "qd", "0.045", None),
     ("2.2", "phi", "1.57", None), ("2.2", "psi", "3.70", None),

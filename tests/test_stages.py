@@ -14,9 +14,9 @@ from slump.eigen.accuracy import Accuracy
 from slump.eigen.critical import find_critical
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import read_real
-from slump.series.avalanche import QUANTITIES, Avalanche
-from slump.series.entrainment import Entrainment
-from slump.series.regime import Regime
+from slump.series.model.avalanche import QUANTITIES, Avalanche
+from slump.series.model.entrainment import Entrainment
+from slump.series.model.regime import Regime
 
 WEAK_26 = "1.00000000000000000000000001"  # 1 + 1e-26
 WEAK_40 = "1." + "0" * 39 + "1"  # 1 + 1e-40

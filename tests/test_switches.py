@@ -19,10 +19,10 @@ from slump.eigen.accuracy import FLOAT64_RTOL, Accuracy
 from slump.eigen.errors import CheckFailed
 from slump.eigen.estimate import Estimate as Ball
 from slump.eigen.projection import project
-from slump.series.avalanche import Avalanche, solve
-from slump.series.bypass import Series
-from slump.series.detrainment import NEWTON_DPS, DetrainmentStart, integrate
-from slump.series.regime import PAIR_WINDOW
+from slump.series.model.avalanche import Avalanche, solve
+from slump.series.model.bypass.sums import Series
+from slump.series.model.detrainment.arrest import NEWTON_DPS, DetrainmentStart, integrate
+from slump.series.model.regime import PAIR_WINDOW
 from slump.symbolic import generated as gen
 
 getcontext().prec = 80

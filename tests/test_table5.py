@@ -77,7 +77,7 @@ def test_rotation_ratios():
 
 def test_model_peak_rate_matches_table3():
     """The model's (dθ/dt)_e of table5 (public avalanche + dimensional scales) equals the
-    scene path of papers.table3 (series.scenes) to 1e-10."""
+    scene path of papers.table3 (series.physical.scenes) to 1e-10."""
     from slump.papers import table3
 
     rows = {r[0]: r[3] for r in table3.compute() if r[1] == "peak_rate"}

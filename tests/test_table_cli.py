@@ -1,4 +1,4 @@
-"""Root tables (eigen.table) and the ``slump table`` / ``slump critical`` commands.
+"""Root tables (series.app.table) and the ``slump table`` / ``slump critical`` commands.
 
 Expected values: the same table computed in one piece (one continuation run, in
 process) for the chunked/pooled and resumed runs; S_c to 20 digits from
@@ -12,7 +12,8 @@ import json
 
 import mpmath
 import pytest
-from slump.eigen.table import (
+from slump.series.app.cli import main
+from slump.series.app.table import (
     COLUMNS,
     SETTINGS_MARK,
     TableSpec,
@@ -20,7 +21,6 @@ from slump.eigen.table import (
     compute_chunk,
     read_rows,
 )
-from slump.series.cli import main
 
 VALUE_COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "C_re", "C_im", "Cprime_re", "Cprime_im")
 #: crosses S_c ≈ 1.4976 between the 2nd and 3rd point.

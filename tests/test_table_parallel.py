@@ -13,8 +13,8 @@ import json
 
 import mpmath
 import pytest
-from slump.eigen.table import TableSpec, build_table, compute_chunk, read_rows
-from slump.series.cli import main
+from slump.series.app.cli import main
+from slump.series.app.table import TableSpec, build_table, compute_chunk, read_rows
 
 SPEC = TableSpec("1.45", "1.75", 6, 3, 30)
 TRIALS = 6

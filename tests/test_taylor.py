@@ -8,7 +8,8 @@ Sources of the expected values, each test says which:
   SymPy (an independent way to the same coefficients);
 * the tangents (variational recurrences) against central differences of the plain
   recurrences at 50 digits;
-* Newton's iteration on power series (series.taylor_newton) against the recurrences.
+* Newton's iteration on power series (series.model.detrainment.taylor_newton) against the
+recurrences.
 """
 
 import math
@@ -16,7 +17,7 @@ import math
 import mpmath
 import pytest
 import sympy as sp
-from slump.series import taylor, taylor_newton
+from slump.series.model.detrainment import taylor, taylor_newton
 from slump.symbolic import codegen, detrainment
 from slump.symbolic import generated as gen
 
@@ -157,7 +158,7 @@ def test_tangents_equal_central_differences(direction):
 
 
 def _scaled_state(ctx):
-    """The scaled detrainment start of S_f* = 3 (series.detrainment's variables)."""
+    """The scaled detrainment start of S_f* = 3 (series.model.detrainment.arrest's variables)."""
     k = ctx.mpf("1.10847600827185435688")
     u0 = ctx.mpf("0.152357286623397964498") / k
     w0 = ctx.mpf("1.25743342968293540832") ** (ctx.mpf(3) / 2) / u0
@@ -167,7 +168,8 @@ def _scaled_state(ctx):
 
 @pytest.mark.parametrize("dps", [40, 90])
 def test_newton_series_equal_recurrences(dps):
-    """series.taylor_newton.expand (fixed-point power series, Newton's iteration) gives the
+    """series.model.detrainment.taylor_newton.expand (fixed-point power series, Newton's iteration)
+    gives the
     Taylor polynomial of the recurrences: every coefficient times 0.2^k (a step of the
     run) agrees to 10^-(dps-3), for the series variable scaled by the radius estimate
     and by twice it."""
@@ -206,11 +208,11 @@ def test_newton_arrest_honest_at_700_digits():
     """The arrest stage from the 40-digit start of S_f* = 3 (inputs exact) at 700 digits
     (order 1250, Newton's iteration) against the same start at 720: t_a*, S_a* within
     their own estimates.  With 64 fixed guard bits S_a* lost 83 bits to the fixed-point
-    rounding and missed its estimate ninefold (series.taylor_newton.guard_bits).
+    rounding and missed its estimate ninefold (series.model.detrainment.taylor_newton.guard_bits).
     Runtime: about 2 minutes."""
     from slump.eigen.accuracy import Accuracy
     from slump.papers.bench.integrator import start
-    from slump.series import detrainment
+    from slump.series.model.detrainment import arrest as detrainment
 
     st = start()
     runs = {}

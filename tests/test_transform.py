@@ -1,4 +1,4 @@
-"""The Laplace-domain bypass stage (series.transform) against independent references.
+"""The Laplace-domain bypass stage (series.model.bypass.transform) against independent references.
 
 References: closed-form inverse transforms (Talbot rule itself), the modal series
 (3.22)-(3.27) where it converges (an independent method: residues instead of a
@@ -12,10 +12,10 @@ import functools
 import mpmath
 import pytest
 from slump.eigen.errors import CheckFailed
-from slump.series import modal as modal_module
-from slump.series import onset as onset_module
-from slump.series.avalanche import Avalanche
-from slump.series.transform import Transform, talbot_nodes
+from slump.series.model.avalanche import Avalanche
+from slump.series.model.bypass import modal as modal_module
+from slump.series.model.bypass import onset as onset_module
+from slump.series.model.bypass.transform import Transform, talbot_nodes
 from slump.symbolic import generated as gen
 
 

@@ -2,7 +2,7 @@
 
 Cases (column ``case``):
 
-* ``baseline``: :func:`series.avalanche.solve` at rtol = 1e-12 (method ``ours``, the
+* ``baseline``: :func:`series.model.avalanche.solve` at rtol = 1e-12 (method ``ours``, the
   path it ends on in ``path``) against :func:`papers.bench.baseline.solve` at the
   same rtol (method ``baseline``), one after the other in the same process;
 * ``paths``: the float64 path (``Avalanche(rtol=1e-11)``) against the mpmath path
@@ -13,7 +13,7 @@ Cases (column ``case``):
 * ``critical`` (full run only): the same at S_c + 1e-6 (:func:`papers.bench.honesty.
   near_critical`), 15 and 60 digits;
 * ``certified``: the cost of proof at 30 digits: ``Avalanche(dps=30)`` (method
-  ``dps30``) against :func:`series.certified.certify_avalanche` at 30 digits to arrest
+  ``dps30``) against :func:`series.proof.avalanche.certify_avalanche` at 30 digits to arrest
   (``certified30``) and to the onset of detrainment only (``certified30_onset``, no
   t_a*, S_a*: their errors are left out); ``estimate`` of a certified row is its
   largest proven radius.
@@ -24,8 +24,8 @@ Avalanche at ``reference_dps`` digits; ``estimate`` is the run's own largest err
 estimate (None for the baseline).  Runtime: about 15 s (full: about 1 min more).
 """
 
-from slump.series.avalanche import Avalanche, solve
-from slump.series.certified import certify_avalanche
+from slump.series.model.avalanche import Avalanche, solve
+from slump.series.proof.avalanche import certify_avalanche
 
 from . import baseline, honesty
 from .common import measure, reference_avalanche, rel_error, seconds_per_E, write_csv

@@ -6,8 +6,8 @@ import math
 import sys
 
 from slump.eigen.errors import InputError
-from slump.series.cli import common
-from slump.series.output import records
+from slump.series.app.cli import common
+from slump.series.quantities import records
 
 NAME = "bench"
 HELP = "benchmark suite: error against cost, side-by-side comparisons, targets (CSV + PNG)"

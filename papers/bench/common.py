@@ -145,7 +145,7 @@ def seconds_per_E(dps, lam="26.3155150636", h="1.25743342968294"):
 def reference_avalanche(sf, dps):
     """A fully evaluated Avalanche at ``dps`` digits, computed once per process (references
     only: timed runs always start from a fresh object)."""
-    from slump.series.avalanche import Avalanche
+    from slump.series.model.avalanche import Avalanche
 
     av = Avalanche(sf, dps=dps)
     av.errors()

@@ -1,12 +1,12 @@
 """Honesty study: the error each quantity claims against its true error, per backend.
 
-For each case (S_f*, accuracy) an :class:`series.avalanche.Avalanche` is computed in full
+For each case (S_f*, accuracy) an :class:`series.model.avalanche.Avalanche` is computed in full
 and every quantity (h_e*, t_e*, q_e*, t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a*) is compared with
 an Avalanche at the case's digits + :data:`REFERENCE_EXTRA`: ``true`` =
 |value − reference|/|reference|, ``claimed`` = error/|value| (its own estimate), ``ratio``
 = true/claimed (honest: ≤ 1).  A claim is ``tight`` unless it exceeds the requested
 accuracy ``target`` while the true error is 100 times below it.  Rows with method
-``arrest`` test the integrator alone: :func:`series.detrainment.integrate` from the
+``arrest`` test the integrator alone: :func:`series.model.detrainment.arrest.integrate` from the
 case's detrainment start with the inputs taken as exact (so t_a*, S_a* claim their
 numerical error only), against the same integration :data:`REFERENCE_EXTRA` digits
 higher.
@@ -19,9 +19,9 @@ above S_c (where the amplitudes are ~1e-685) at dps 20 and 40; quick: S_f* = 3 a
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.estimate import Estimate
 from slump.eigen.float64 import FLOAT64
-from slump.series import detrainment
-from slump.series.avalanche import QUANTITIES, Avalanche
-from slump.series.regime import critical_point
+from slump.series.model.avalanche import QUANTITIES, Avalanche
+from slump.series.model.detrainment import arrest as detrainment
+from slump.series.model.regime import critical_point
 
 from .common import context, reference_avalanche, rel_error, write_csv
 

@@ -1,9 +1,10 @@
 """Integrator study: the arrest stage alone, error and cost against the accuracy asked for.
 
 The detrainment start (t_d*, S_d*, h_e*, ū_d* = q_d*/h_e*, φ, ψ) of S_f* = 3 comes from a
-:data:`START_DPS`-digit :class:`series.avalanche.Avalanche`, taken as exact (zero input
+:data:`START_DPS`-digit :class:`series.model.avalanche.Avalanche`, taken as exact (zero input
 errors: the study measures the integrator, not its inputs).  The reference t_a*, S_a* is
-:func:`series.detrainment.integrate` from that start at :data:`REF_DPS` digits (Newton's
+:func:`series.model.detrainment.arrest.integrate` from that start at :data:`REF_DPS` digits
+(Newton's
 iteration; its numerical errors are about 1e-95).  Rows (column ``method``):
 
 * ``dop853``: SciPy's DOP853 on the same arrest system in float64 (the generated
@@ -31,7 +32,7 @@ from scipy.integrate import solve_ivp
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.estimate import Estimate
 from slump.eigen.float64 import FLOAT64
-from slump.series import detrainment
+from slump.series.model.detrainment import arrest as detrainment
 from slump.symbolic import generated as gen
 
 from .common import best_of, context, reference_avalanche, rel_error, write_csv

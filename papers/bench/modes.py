@@ -2,15 +2,15 @@
 
 For S_f* = 3 at 30 digits: S*, q* and γ* at τ = t* − t_e* ∈ :data:`TAUS`, and t_d* as the
 first zero of the N-term γ* series, each compared with the converged value (the
-:class:`series.avalanche.Avalanche` series at the same τ, whose tail is below
+:class:`series.model.avalanche.Avalanche` series at the same τ, whose tail is below
 10^-40, and its certified t_d*).  The N-term sums keep the real part, so N = 1 keeps
 half of the conjugate pair λ_1, λ_2 (the paper uses N = 2).  t_d*(N) is the first
 sign change of γ* on a grid of step 10^-3 in τ, refined by bisection; where the
 truncated γ* has no zero before 2τ_d the error is left empty.  Runtime: about 2 s.
 """
 
-from slump.series.avalanche import Avalanche
-from slump.series.bypass import Series
+from slump.series.model.avalanche import Avalanche
+from slump.series.model.bypass.sums import Series
 
 from .common import rel_error, write_csv
 

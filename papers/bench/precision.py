@@ -2,7 +2,7 @@
 
 For S_f* = 3: the roots λ_1..λ_8 (:func:`eigen.find_roots`), the coefficients C_1..C_8
 (roots plus :func:`eigen.projection.project`), S_c (:func:`eigen.critical.find_critical`),
-t_d* and the arrest values t_a*, S_a* (:class:`series.avalanche.Avalanche`).  Each run at D
+t_d* and the arrest values t_a*, S_a* (:class:`series.model.avalanche.Avalanche`).  Each run at D
 digits is compared with an independent run at ``reference_dps(D)`` digits (never with
 its own error estimate, which is reported alongside).  Cost: the smallest wall-clock
 seconds of :data:`REPEAT` runs, mpmath calls of E and dE/dλ (counted by patching
@@ -25,7 +25,7 @@ quick: about 10 s).
 
 from slump.eigen import critical, find_roots
 from slump.eigen.projection import project
-from slump.series.avalanche import Avalanche
+from slump.series.model.avalanche import Avalanche
 
 from .common import (
     context,

@@ -3,7 +3,7 @@
 Commands (each run :data:`REPEAT` times, quick: once; the smallest wall-clock time is kept):
 
 * ``bare``:  ``python -c "import numpy, scipy.special, mpmath"``;
-* ``solve``: ``python -m slump.series.cli solve --sf 3 --rtol 1e-10`` (what the ``slump``
+* ``solve``: ``python -m slump.series.app.cli solve --sf 3 --rtol 1e-10`` (what the ``slump``
   script runs; the console-script wrapper adds nothing measurable).
 
 ``startup.csv`` has one row per command (``ratio`` = seconds / bare seconds).

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 from slump.eigen.errors import CheckFailed, InputError
-from slump.eigen.files import file_digest, write_csv, write_json
+from slump.series.app.files import file_digest, write_csv, write_json
 
 from .observables import Observables, profile, sample
 from .richardson import richardson_array

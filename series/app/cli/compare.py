@@ -1,0 +1,53 @@
+"""``slump compare FILE --sf X``: error norms of a series CSV against the direct reference.
+
+FILE is checked before anything is solved: UTF-8, a ``t`` column and any of S, h, q,
+gamma_b, u_s (each optionally with ``<column>_err``), every cell a finite plain number;
+a file written by ``slump reference`` must still match the row count and SHA-256 of its
+sidecar.  Exit status 1 when any column differs beyond its tolerance.
+"""
+
+from slump.series.app.cli import common
+from slump.series.app.cli.direct_options import (
+    add_solver_arguments,
+    check_sf,
+    resolutions_from,
+    solve_ladder,
+)
+from slump.series.direct.compare import compare_table
+from slump.series.direct.reference import read_series, sidecar_check
+from slump.series.quantities import records
+
+NAME = "compare"
+HELP = "compare another solver's time series (reference CSV format) with the direct solution"
+
+
+def add_arguments(parser):
+    parser.add_argument("file", type=common.input_file("series FILE"), metavar="FILE",
+                        help="series CSV with columns t and any of S, h, q, gamma_b, u_s")
+    add_solver_arguments(parser)
+    parser.add_argument("--rel-tol", type=common.real("--rel-tol", 0, 1), default=0.0,
+                        metavar="R", help="extra tolerance relative to each column's maximum, "
+                                          "in [0, 1] (default 0)")
+    common.add_json(parser)
+
+
+def run(args):
+    sf = check_sf(args.sf)
+    resolutions_from(args)  # checked before anything is read or solved
+    sidecar = sidecar_check(args.file)
+    table = read_series(args.file)
+    report = compare_table(table, args.file, sf, solve_ladder(args, sf), args.rel_tol)
+    if args.json:
+        result = {"file": str(args.file), "sf": args.sf.text, "count": report.count,
+                  "sidecar": sidecar, "flagged": report.flagged,
+                  "columns": [{"name": c.name, "max_abs": records.number(c.max_abs),
+                               "rms": records.number(c.rms), "worst": records.number(c.worst),
+                               "flagged": c.flagged} for c in report.columns]}
+        common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
+    else:
+        print(f"{report.path}: {report.count} times, S_f={args.sf.text} (sidecar: {sidecar})")
+        print(f"{'column':8s} {'max|diff|':>12s} {'rms':>12s} {'max/tol':>10s}")
+        for c in report.columns:
+            mark = "  FLAGGED" if c.flagged else ""
+            print(f"{c.name:8s} {c.max_abs:12.4e} {c.rms:12.4e} {c.worst:10.3g}{mark}")
+    return 1 if report.flagged else 0

@@ -1,0 +1,130 @@
+"""``slump solve --sf X [--dps D | --rtol R] [--variant exact|paper] [--at T,T,...] [--certify]
+[--json]``: one avalanche from failure to arrest (paper §3), each quantity with its
+absolute error, and the states S*, q*, h*, γ*, surface velocity at the times given.
+
+``--certify`` proves every quantity (:func:`slump.series.proof.avalanche.certify_avalanche`):
+each error is then a proven radius (``"radius"`` in the JSON) and the result adds a
+``"certificate"`` (the proven root count and circle, what each ball rests on).  It needs
+S_f* > S_c, ``--dps`` (not ``--rtol``), the exact variant and no ``--at`` (states at
+given times are not certified); these are refused before any work (exit 2)."""
+
+from slump.eigen.certify import check_certify
+from slump.eigen.errors import InputError
+from slump.series.app import api
+from slump.series.app.cli.common import (
+    accuracy,
+    add_json,
+    add_precision,
+    add_quiet,
+    add_sf,
+    emit,
+    progress,
+    shown_proven,
+    table,
+    times,
+)
+from slump.series.proof.avalanche import check_underdamped
+from slump.series.quantities import records
+
+NAME = "solve"
+HELP = "one avalanche from failure to arrest: t_e, t_d, t_a, S_a and states at given times"
+
+#: the avalanche's scalar quantities, in the order of the paper (Table 2).
+QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
+STATE_FIELDS = ("S", "q", "h", "gamma", "u_surface")
+
+
+def add_arguments(parser):
+    add_sf(parser, help_extra="; S_f* <= 1 is the regime 'none'")
+    add_precision(parser)
+    parser.add_argument("--variant", choices=("exact", "paper"), default="exact",
+                        help="exact (default): t_d* from the full series; paper: the "
+                             "two-term shortcuts behind the paper's Table 2")
+    parser.add_argument("--at", type=times(), default=[], metavar="T,T,...",
+                        help="comma-separated times t* (from failure, >= 0) for the states")
+    parser.add_argument("--certify", action="store_true",
+                        help="prove every quantity (Arb balls: Krawczyk roots with a proven "
+                             "count, interval Newton for t_d*, validated Taylor integration "
+                             "to arrest); S_f* > S_c, --dps only, no --at")
+    add_json(parser)
+    add_quiet(parser)
+
+
+def result_record(av, sf, times_given, digits, bar, radii=None):
+    """The JSON result of an avalanche: quantities, then the states at ``times_given``.
+
+    ``radii`` maps quantity names to proven radii about the computed values (a certified
+    avalanche's); each is printed by the same enclosure rule beside the error."""
+    radii = radii or {}
+    quantities = {}
+    for name in QUANTITIES:
+        bar.describe(name)
+        quantities[name] = records.estimate(getattr(av, name), digits, radius=radii.get(name))
+        bar.update()
+    states = []
+    for t in times_given:
+        s = av.state_at(t.text)
+        states.append({"t": t.text, "stage": s.stage,
+                       **{f: records.estimate(getattr(s, f), digits) for f in STATE_FIELDS}})
+        bar.update()
+    return {"sf": sf.text, "regime": av.regime, "variant": av.variant,
+            "quantities": quantities, "states": states}
+
+
+def _check_certify(args):
+    """InputError (exit 2) for what a certified solve cannot do, before any work."""
+    check_certify(args.rtol)
+    if args.variant != "exact":
+        raise InputError("--certify proves the full-series solution: --variant paper (the "
+                         "two-term shortcuts) cannot be certified")
+    if args.at:
+        raise InputError("--certify proves the milestones only: states at --at times are "
+                         "not certified (drop --at, or drop --certify)")
+    check_underdamped(args.sf)
+
+
+def certificate_record(av):
+    """What a certified avalanche's balls rest on: the proven count of its root set and
+    the proof behind each quantity."""
+    c = av.roots.count
+    return {"count": c.count, "count_proven": bool(c.proven),
+            "contour": {"centre": records.number(c.centre), "radius": records.number(c.radius)},
+            "basis": dict(av.proven)}
+
+
+def run(args):
+    if args.certify:
+        _check_certify(args)
+    acc = accuracy(args)
+    total = len(QUANTITIES) + len(args.at)
+    with progress(args, total=total, desc="slump solve") as bar:
+        av = api.avalanche(args.sf, dps=args.dps, rtol=args.rtol, variant=args.variant,
+                           certify=args.certify)
+        radii = {k: q.error for k, q in av.quantities.items()} if args.certify else None
+        result = result_record(av, args.sf, args.at, records.asked_digits(acc), bar, radii)
+    if args.certify:
+        result["certificate"] = certificate_record(av)
+        block = records.accuracy_block(acc, certified=True, backend="mpmath")
+    else:
+        block = records.accuracy_block(av.accuracy)
+        block["rtol"] = None if args.rtol is None else repr(args.rtol)
+    if args.json:
+        emit(args, NAME, block, result)
+        return 0
+    if args.certify:
+        c = result["certificate"]
+        print(f"S_f* = {args.sf.text}  regime: {av.regime}  certified ({av.dps} digits; "
+              f"{c['count']} roots, count proven in |λ| < {float(c['contour']['radius']):.6g})")
+        table([[k, shown_proven(v), c["basis"].get(k, "-")]
+               for k, v in result["quantities"].items()],
+              ["quantity", "value ± proven radius", "proven by"])
+        return 0
+    print(f"S_f* = {args.sf.text}  regime: {av.regime}  variant: {av.variant}  "
+          f"backend: {av.backend} ({av.accuracy.dps} digits)")
+    table([[k, records.shown(v)] for k, v in result["quantities"].items()],
+          ["quantity", "value ± error"])
+    if result["states"]:
+        print()
+        table([[s["t"], s["stage"], *(records.shown(s[f]) for f in STATE_FIELDS)]
+               for s in result["states"]], ["t", "stage", *STATE_FIELDS])
+    return 0

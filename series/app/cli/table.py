@@ -1,0 +1,146 @@
+"""``slump table --sf-from A --sf-to B --points M --out FILE``: λ_n, C_n, C'_n on a grid of
+S_f* by continuation through critical damping (resumable, parallel, on a dask cluster
+with ``--scheduler``); see :mod:`slump.series.app.table` for the file and its guarantees."""
+
+import re
+
+from slump.eigen.errors import InputError
+from slump.series.app.cli import common
+from slump.series.app.files import atomic_text
+from slump.series.app.table import POINTS_MAX, TableFile, TableSpec, iter_rows, sweep
+from slump.series.quantities import records
+
+NAME = "table"
+HELP = "root table λ_n, C_n, C'_n on a grid of S_f* (continuation; resumable, parallel)"
+_SCHEDULER = re.compile(r"(tcp|tls)://[A-Za-z0-9.\-\[\]:]+:(\d{1,5})", re.ASCII)
+#: seconds allowed to connect to a dask scheduler.
+CONNECT_TIMEOUT = 10
+
+
+def add_arguments(parser):
+    for flag, which in (("--sf-from", "first"), ("--sf-to", "last")):
+        parser.add_argument(flag, type=common.slope(above_one=True), required=True,
+                            metavar="X", help=f"{which} S_f* of the grid (1 < S_f* <= "
+                                              f"{common.SF_MAX:.0e})")
+    parser.add_argument("--points", type=common.count("--points", 1, POINTS_MAX), required=True,
+                        metavar="M", help=f"number of grid points, 1..{POINTS_MAX}")
+    parser.add_argument("--n", type=common.count("--n (number of roots)", 1, common.ROOTS_MAX),
+                        default=3, metavar="N",
+                        help=f"roots per point, 1..{common.ROOTS_MAX} (default 3)")
+    common.add_precision(parser, rtol_note=common.RTOL_DIGITS_ONLY)
+    parser.add_argument("--certify", action="store_true",
+                        help="prove every row (Krawczyk discs, balls of C_n, C'_n, a proven "
+                             "root count at each S_f*): errors become proven radii, column "
+                             "'proven' is 1; --dps only, N <= 200")
+    parser.add_argument("--format", choices=("csv", "json"), default="csv",
+                        help="format of the FILE (default csv); json is written at the end "
+                             "from the resume file FILE.partial.csv")
+    parser.add_argument("--out", required=True, metavar="FILE",
+                        help="output FILE (csv: also the resume file; rerun the same command "
+                             "to finish an interrupted table)")
+    parser.add_argument("--chunk-size", type=common.count("--chunk-size", 1, POINTS_MAX),
+                        default=None, metavar="K",
+                        help="grid points per continuation run (default: a few runs per "
+                             "worker, at most 64 points each)")
+    parser.add_argument("--workers", type=common.count("--workers", 1, 1024), default=None,
+                        metavar="W", help="local worker processes (default: one per core)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help="run the chunks on this dask.distributed scheduler instead of "
+                             "local processes (needs the 'distributed' extra)")
+    common.add_json(parser, "a summary")
+    common.add_quiet(parser)
+
+
+def _check_scheduler(address):
+    match = _SCHEDULER.fullmatch(address)
+    if match is None or not 1 <= int(match.group(2)) <= 65535:
+        raise InputError(f"--scheduler must look like tcp://HOST:PORT (port 1..65535), "
+                         f"got {common._short(address)!r}")
+
+
+def _client(address):
+    """A dask client of ``address``; InputError if dask is missing or unreachable."""
+    try:
+        import distributed
+    except ImportError:
+        raise InputError("--scheduler needs dask.distributed: pip install "
+                         "'slump[distributed]'") from None
+    try:
+        return distributed.Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"--scheduler {address}: cannot connect ({exc})") from None
+
+
+def json_row(row):
+    """A table row (dict of strings) as the JSON record of the schema."""
+    def part(name, radius=False):
+        """λ's radius is its disc's; C, C' of a proven row: the error, a proven radius."""
+        out = {"re": row[f"{name}_re"], "im": row[f"{name}_im"], "error": row[f"{name}_error"]}
+        if radius and row["radius"]:
+            out["radius"] = row["radius"] if name == "lambda" else row[f"{name}_error"]
+        return out
+
+    proven = row["proven"] == "1"
+    return {"sf": row["sf"], "n": int(row["n"]), "lambda": part("lambda", True),
+            "C": part("C", proven), "Cprime": part("Cprime", proven), "proven": proven,
+            "iterations": int(row["iterations"])}
+
+
+def _write_json(args, block, summary, work):
+    """Stream the rows of the resume file ``work`` into the JSON FILE (atomically)."""
+    env = records.envelope(NAME, args.inputs, block, {**summary, "rows": []})
+    head, tail = records.dumps(env).rsplit('"rows": []', 1)
+    with atomic_text(args.out) as fh:
+        fh.write(head + '"rows": [')
+        for k, row in enumerate(iter_rows(work)):
+            fh.write(("," if k else "") + "\n  " + records.dumps(json_row(row), indent=None))
+        fh.write("\n ]" + tail + "\n")
+
+
+def run(args):
+    acc = common.accuracy(args)
+    spec = TableSpec(args.sf_from.text, args.sf_to.text, args.points, args.n, acc.dps,
+                     args.certify, rtol=acc.rtol)
+    spec.grid()  # bad grids fail here, before any file is touched
+    out = common.check_out_file(args.out)
+    work = out if args.format == "csv" else common.check_out_file(
+        out.with_name(out.name + ".partial.csv"), "--out (resume file)")
+    if args.scheduler is not None:
+        _check_scheduler(args.scheduler)
+    client = executor = None
+    try:
+        if args.scheduler is not None:
+            client = _client(args.scheduler)
+            executor = client.get_executor()
+        with TableFile(spec, work) as table:
+            resumed = len(table.done)
+            try:
+                with common.progress(args, total=args.points, desc="slump table",
+                                     unit="point", refresh=False) as bar:
+                    bar.update(resumed)
+                    sweep(spec, table, executor=executor, workers=args.workers,
+                          chunk_size=args.chunk_size, progress=bar,
+                          digits=records.asked_digits(acc))
+            except KeyboardInterrupt:
+                raise common.Interrupted(
+                    f"table: the points finished so far are in {work}; run the same command "
+                    "again to compute the rest") from None
+            summary = {"out": str(out), "format": args.format,
+                       "grid": {"sf_from": args.sf_from.text, "sf_to": args.sf_to.text,
+                                "points": args.points},
+                       "n": args.n, "points_computed": args.points - resumed,
+                       "points_resumed": resumed}
+            # continuation runs in mpmath, whatever backend an rtol suggests
+            block = records.accuracy_block(acc, certified=args.certify, backend="mpmath")
+            if args.format == "json":
+                _write_json(args, block, summary, work)
+                work.unlink()
+    finally:
+        if client is not None:
+            client.close()
+    if args.json:
+        common.emit(args, NAME, block, summary)
+    else:
+        print(f"wrote {out}: {args.points} points x {args.n} roots "
+              f"({args.points - resumed} computed now, {resumed} from the file)")
+    return 0

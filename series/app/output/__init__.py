@@ -1,0 +1,20 @@
+"""What the commands write: one JSON envelope, quantities by the enclosure rule, safe files.
+
+* :mod:`.records` turns estimates into the JSON shapes of the shipped schema
+  (``schema.json`` beside this file, JSON Schema 2020-12): ``{"value", "error"}``,
+  complex ``{"re", "im", "error"}``, ``"radius"`` where certified, ``"unit"`` where
+  dimensional, every number a decimal string printed by the enclosure rule of
+  :mod:`slump.eigen.enclose`;
+* files are written by :mod:`slump.series.app.files`: whole or not at all (temporary file,
+  fsync, rename), rows appended whole, an output locked against a second writer.
+"""
+
+from importlib import resources
+
+
+def schema():
+    """The JSON Schema of every command's ``--json`` output (a dict)."""
+    import json
+
+    text = resources.files(__name__).joinpath("schema.json").read_text(encoding="utf-8")
+    return json.loads(text)

@@ -1,0 +1,434 @@
+"""Root tables λ_n, C_n, C'_n (paper table 1, (3.22)-(3.28)) on a grid of S_f*.
+
+The grid ``S_f* = A + k (B − A)/(M − 1)`` is split into chunks of consecutive points;
+each chunk is one continuation run (:func:`eigen.continuation.track`, cold start at
+its first point), independent of the others, so chunks can go to any
+:class:`concurrent.futures.Executor`: a local pool of worker processes by default,
+a thread pool, or ``distributed.Client(...).get_executor()`` for a dask cluster.
+
+The table file (:class:`TableFile`) is written so that it cannot be corrupted:
+
+* its first line records the settings (grid, n, dps or rtol, certify, variant, slump
+  version, format version) as JSON after ``# slump table``; a resume with other
+  settings is refused and says which differ;
+* rows are appended whole, one write and one fsync per finished chunk; a write that
+  fails (a full disk) is cut back to the last whole row, and a torn last row left by a
+  killed process is detected and dropped when the file is opened again;
+* the file is locked (``flock``) while a sweep writes it: a second writer is refused;
+* resuming computes only the grid points whose N rows are not in the file yet; the
+  file is read line by line, never whole.
+
+Rows are appended in the order chunks finish (sort by ``sf`` and ``n`` if needed).
+Every number is printed by the enclosure rule (:func:`eigen.enclose.enclose`): the
+truth lies within ``*_error`` of the printed λ, C, C' (and within ``radius`` of the
+printed λ when certified).  With ``certify`` each point's roots are proven
+(:func:`eigen.certify.certify_first` at the exact grid value): λ, C, C' are the
+midpoints of their balls, every ``*_error`` is a proven radius, ``radius`` is the
+radius of λ's Krawczyk disc, and ``proven`` is ``1`` (the first n roots are proven to
+be all the roots of a circle whose count is proven); uncertified rows have an empty
+``radius`` and ``proven`` ``0``.  Ctrl-C cancels the queued chunks, stops the local
+workers and keeps every row written; the local workers also exit if the parent dies.
+"""
+
+import concurrent.futures
+import csv
+import io
+import json
+import math
+import multiprocessing
+import os
+import signal
+import threading
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import mpmath
+from slump.eigen.accuracy import DPS_MAX, DPS_MIN
+from slump.eigen.certify import certify_first, check_certify, mode_estimates
+from slump.eigen.continuation import track
+from slump.eigen.enclose import enclose_complex
+from slump.eigen.errors import InputError
+from slump.eigen.estimate import Estimate
+from slump.eigen.inputs import read_real
+from slump.eigen.projection import project
+from slump.eigen.validate import check_count
+from slump.series.app.files import Appender, locked
+from slump.series.quantities.records import version
+
+COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
+           "Cprime_re", "Cprime_im", "Cprime_error", "radius", "proven", "iterations")
+#: first characters of the settings line of a table file.
+SETTINGS_MARK = "# slump table "
+FORMAT_VERSION = 3
+#: digits of the grid values beyond the table's dps.
+GRID_GUARD = 10
+#: largest number of grid points.
+POINTS_MAX = 100_000
+#: most grid points per chunk by default (a chunk's rows are written when it ends).
+CHUNK_MAX = 64
+#: seconds between checks for finished chunks (and for Ctrl-C).
+POLL = 0.2
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    """What to compute: the grid, the number of roots, the digits (``dps``; ``rtol``
+    when the digits came from a relative tolerance), certification."""
+
+    sf_from: str
+    sf_to: str
+    points: int
+    n: int
+    dps: int
+    certify: bool = False
+    rtol: float | None = None
+
+    def grid(self):
+        """The grid values as decimal strings with ``dps + 10`` significant digits."""
+        if isinstance(self.dps, bool) or not isinstance(self.dps, int) or not (
+                DPS_MIN <= self.dps <= DPS_MAX):
+            raise InputError(f"dps must be an integer from {DPS_MIN} to {DPS_MAX}, "
+                             f"got {self.dps!r}")
+        check_count(self.n)
+        if self.certify:
+            check_certify(self.rtol, self.n)
+        if isinstance(self.points, bool) or not isinstance(self.points, int) or not (
+                1 <= self.points <= POINTS_MAX):
+            raise InputError(f"points must be an integer from 1 to {POINTS_MAX}, "
+                             f"got {self.points!r}")
+        a, b = read_real(self.sf_from, "sf_from"), read_real(self.sf_to, "sf_to")
+        if a.compare(1) <= 0 or b.compare(1) <= 0:
+            raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
+                             "stage otherwise)")
+        if self.points > 1 and _exact(a) == _exact(b):
+            raise InputError("--sf-from and --sf-to must differ for more than one point")
+        ctx = mpmath.MPContext()
+        ctx.dps = self.dps + GRID_GUARD + max(a.digits or 0, b.digits or 0)
+        lo, hi = a.at(self.dps + GRID_GUARD), b.at(self.dps + GRID_GUARD)
+        step = (ctx.mpf(hi) - lo) / max(1, self.points - 1)
+        return [ctx.nstr(lo + k * step, self.dps + GRID_GUARD) for k in range(self.points)]
+
+    def settings(self):
+        """What a table file records about how it was computed."""
+        return {"format_version": FORMAT_VERSION, "slump": version(),
+                "sf_from": str(self.sf_from), "sf_to": str(self.sf_to),
+                "points": self.points, "n": self.n, "dps": self.dps,
+                "rtol": None if self.rtol is None else repr(float(self.rtol)),
+                "certify": bool(self.certify), "variant": None}
+
+
+def _exact(x):
+    """The exact rational value of an ExactReal."""
+    return Fraction(x.numerator, x.denominator) * Fraction(10) ** x.exponent
+
+
+# --- computing one chunk -----------------------------------------------------------------
+def _cells(value, error, digits):
+    """(re, im, error) strings of a real or complex number by the enclosure rule (the parts
+    taken exactly, never rounded by arithmetic)."""
+    im = getattr(value, "imag", 0)  # mpc of any context (a private one's is no mpmath.mpc)
+    p = enclose_complex(value.real, im, error, digits)
+    return p["re"], p["im"], p["error"]
+
+
+def _row(sf_text, n, lam, C, Cprime, radius, steps, digits):
+    """One row of Estimates λ, C, C' (``radius`` the proven disc radius of λ, or None)."""
+    proven = radius is not None
+    cells = (sf_text, str(n), *_cells(lam.value, lam.error, digits),
+             *_cells(C.value, C.error, digits), *_cells(Cprime.value, Cprime.error, digits),
+             _cells(lam.value, radius, digits)[2] if proven else "", str(int(proven)),
+             str(steps))
+    return dict(zip(COLUMNS, cells, strict=True))
+
+
+def _estimated_rows(point, sf_text, digits):
+    modes = project(point)
+    return [_row(sf_text, root.n, Estimate(root.value, root.error),
+                 Estimate(modes.C[k], modes.C_error[k]),
+                 Estimate(modes.Cprime[k], modes.Cprime_error[k]), None, root.newton_steps,
+                 digits)
+            for k, root in enumerate(point.roots)]
+
+
+def _certified_rows(point, sf_text, n, dps, digits):
+    """Rows of the first ``n`` roots proven at the exact grid value ``sf_text``, the
+    continuation roots (at least n + 2) only starting points."""
+    cert = certify_first(read_real(sf_text, "S_f*"), [r.value for r in point.roots], n, dps)
+    ctx = mpmath.MPContext()
+    ctx.dps = dps + GRID_GUARD + 10
+    return [_row(sf_text, m.n, *mode_estimates(m, ctx), m.radius, root.newton_steps, digits)
+            for m, root in zip(cert.modes[:n], point.roots)]
+
+
+def compute_chunk(sf_values, n, dps, certify=False, digits=None):
+    """Rows (dicts of strings, :data:`COLUMNS`) for consecutive grid values by one
+    continuation run, printed to ``digits`` (default ``dps``) significant digits; also
+    the E evaluations it cost.  Picklable for executors."""
+    # certified: two roots more as starting points, so that they end past the pair
+    path = track(sf_values, n + 2 if certify else n, dps)
+    rows = []
+    for sf_text, point in zip(sf_values, path.points, strict=True):
+        if certify:
+            rows += _certified_rows(point, sf_text, n, dps, digits or dps)
+        else:
+            rows += _estimated_rows(point, sf_text, digits or dps)
+    return rows, path.evaluations
+
+
+# --- the table file ----------------------------------------------------------------------
+def _csv_line(cells):
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(cells)
+    return buf.getvalue()
+
+
+def _settings_line(settings):
+    return SETTINGS_MARK + json.dumps(settings, sort_keys=True) + "\n"
+
+
+class TableFile:
+    """An open, locked table file: its settings checked, a torn tail dropped, the points
+    already complete in :attr:`done`.  Use as a context manager."""
+
+    def __init__(self, spec, path, what="--out"):
+        self.spec, self.path, self.what = spec, Path(path), what
+        self.grid = spec.grid()
+        self.done = set()
+        #: rows dropped from the tail when the file was opened (a torn or partial point).
+        self.dropped = 0
+        self._lock = self._appender = None
+
+    def __enter__(self):
+        self._lock = locked(self.path, self.what)
+        fd = self._lock.__enter__()
+        try:
+            self._appender = Appender(fd)
+            counts, end = self._scan()
+            os.ftruncate(fd, end)
+            if end == 0:
+                self._appender.append(_settings_line(self.spec.settings())
+                                      + _csv_line(COLUMNS))
+            self.done = {sf for sf, c in counts.items() if c >= self.spec.n} & set(self.grid)
+        except BaseException:
+            self._lock.__exit__(None, None, None)
+            raise
+        return self
+
+    def __exit__(self, *exc):
+        return self._lock.__exit__(*exc)
+
+    def _damaged(self, line_no):
+        return InputError(f"{self.what} {self.path}: line {line_no} is damaged (not a whole "
+                          "row) and is not at the end, so resuming cannot repair the file; "
+                          "choose another file")
+
+    def _scan(self):
+        """({sf: rows}, offset to keep): everything after the last whole row of the last
+        complete point is dropped.  InputError for a foreign or damaged file or for other
+        settings."""
+        counts, line_no, offset = {}, 0, 0
+        point_start, current, bad = 0, None, None
+        with open(self.path, "rb") as fh:
+            for raw in fh:
+                line_no += 1
+                if bad is not None:
+                    raise self._damaged(bad)
+                whole = raw.endswith(b"\n")
+                text = raw.decode("utf-8", errors="replace")
+                if line_no <= 2 and not whole:
+                    return {}, 0  # torn while the file was being created
+                if line_no == 1:
+                    self._check_settings(text)
+                elif line_no == 2:
+                    if text != _csv_line(COLUMNS):
+                        raise InputError(f"{self.what} {self.path}: line 2 is not the header "
+                                         "of a slump table")
+                else:
+                    cells = next(csv.reader([text]), [])
+                    if not whole or len(cells) != len(COLUMNS):
+                        bad = line_no
+                        continue
+                    if cells[0] != current:
+                        current, point_start = cells[0], offset
+                    counts[current] = counts.get(current, 0) + 1
+                offset += len(raw)
+        if current is not None and counts[current] < self.spec.n:
+            self.dropped = counts.pop(current)
+            offset = point_start
+        self.dropped += bad is not None
+        return counts, offset
+
+    def _check_settings(self, text):
+        if not text.startswith(SETTINGS_MARK):
+            raise InputError(f"{self.what} {self.path} exists and is not a slump table file "
+                             f"(its first line does not start with {SETTINGS_MARK.strip()!r}); "
+                             "choose another file")
+        try:
+            recorded = json.loads(text[len(SETTINGS_MARK):])
+        except json.JSONDecodeError:
+            raise InputError(f"{self.what} {self.path}: the settings line is damaged") from None
+        wanted = self.spec.settings()
+        differ = [f"{k} {json.dumps(recorded.get(k))} (now {json.dumps(v)})"
+                  for k, v in wanted.items() if recorded.get(k) != v]
+        if differ:
+            raise InputError(f"{self.what} {self.path} was computed with other settings: "
+                             f"{', '.join(differ)}; resume with the same settings or choose "
+                             "another file")
+
+    def append(self, rows):
+        """Append ``rows`` (dicts of strings) whole, synced to disk (an OSError names the
+        file; the file is left ending in a whole row)."""
+        try:
+            self._appender.append("".join(_csv_line([r[c] for c in COLUMNS]) for r in rows))
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
+
+
+def read_rows(path):
+    """Rows of a table file as dicts of strings (empty if the file does not exist);
+    read line by line."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    with path.open(newline="", encoding="utf-8") as f:
+        first = f.readline()
+        if not first.startswith(SETTINGS_MARK):
+            f.seek(0)
+        return [row for row in csv.DictReader(f) if None not in row.values()
+                and len(row) == len(COLUMNS)]
+
+
+# --- the sweep ---------------------------------------------------------------------------
+def pending_chunks(grid, done, size):
+    """Runs of consecutive not-yet-computed grid values, cut into chunks of ``size``."""
+    chunks, run = [], []
+    for sf in grid + [None]:
+        if sf is not None and sf not in done:
+            run.append(sf)
+            continue
+        chunks += [run[i:i + size] for i in range(0, len(run), size)]
+        run = []
+    return chunks
+
+
+def default_chunk_size(points, workers=None):
+    """A few chunks per worker, each of at most :data:`CHUNK_MAX` points (at least 2:
+    a chunk's first point is a cold start)."""
+    workers = workers or os.cpu_count() or 1
+    return max(2, min(CHUNK_MAX, math.ceil(points / (4 * workers))))
+
+
+def _watch_parent(parent):
+    """In a worker: exit as soon as the parent process is gone (it was killed)."""
+    while True:
+        threading.Event().wait(0.5)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _init_worker(parent):
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # terminate() stops a worker at once
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+
+
+class WorkerPool(concurrent.futures.Executor):
+    """Local worker processes that ignore Ctrl-C (the parent stops them), exit when the
+    parent dies, and can be stopped at once with :meth:`terminate`."""
+
+    def __init__(self, workers=None):
+        self._pool = multiprocessing.get_context("fork").Pool(
+            workers or os.cpu_count() or 1, initializer=_init_worker, initargs=(os.getpid(),))
+
+    def submit(self, fn, /, *args, **kwargs):
+        future = concurrent.futures.Future()
+        future.set_running_or_notify_cancel()
+        self._pool.apply_async(fn, args, kwargs, callback=future.set_result,
+                               error_callback=future.set_exception)
+        return future
+
+    def terminate(self):
+        self._pool.terminate()
+        self._pool.join()
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        if cancel_futures or not wait:
+            self.terminate()
+            return
+        self._pool.close()
+        self._pool.join()
+
+
+def sweep(spec, table, *, executor=None, workers=None, chunk_size=None, progress=None,
+          digits=None):
+    """Compute the points of ``spec`` missing from the open :class:`TableFile` ``table``
+    and append them; returns the E evaluations spent.
+
+    ``executor`` runs the chunks (default: a :class:`WorkerPool` of ``workers``
+    processes, one per core by default); ``progress`` is an
+    object with ``update(points)``; ``digits`` the significant digits printed (default
+    ``spec.dps``).  An exception or Ctrl-C cancels the queued chunks (and stops the
+    local workers); the rows already appended stay.
+    """
+    chunks = pending_chunks(table.grid, table.done, chunk_size
+                            or default_chunk_size(len(table.grid), workers))
+    if not chunks:
+        return 0
+    own = executor is None
+    pool = WorkerPool(min(workers or os.cpu_count() or 1, len(chunks))) if own else executor
+    pending, evaluations = {}, 0
+    try:
+        for c in chunks:
+            pending[pool.submit(compute_chunk, c, spec.n, spec.dps, spec.certify,
+                                digits)] = c
+        while pending:
+            finished, _ = concurrent.futures.wait(
+                pending, timeout=POLL, return_when=concurrent.futures.FIRST_COMPLETED)
+            for fut in finished:
+                chunk = pending.pop(fut)
+                rows, cost = fut.result()
+                table.append(rows)
+                evaluations += cost
+                if progress is not None:
+                    progress.update(len(chunk))
+    except BaseException:
+        for fut in pending:
+            fut.cancel()
+        if own:
+            pool.terminate()
+        raise
+    if own:
+        pool.shutdown()
+    return evaluations
+
+
+def build_table(spec, out, *, executor=None, chunk_size=None, progress=None, collect=True):
+    """Compute (or finish) the table ``spec`` into the file ``out``.
+
+    Returns (rows of the grid in grid order, E evaluations spent in this call); with
+    ``collect=False`` the rows are not read back (an empty list is returned).
+    """
+    with TableFile(spec, out) as table:
+        evaluations = sweep(spec, table, executor=executor, chunk_size=chunk_size,
+                            progress=progress)
+        rows = _sorted_rows(read_rows(out), table.grid, spec.n) if collect else []
+    return rows, evaluations
+
+
+def _sorted_rows(rows, grid, n):
+    order = {sf: i for i, sf in enumerate(grid)}
+    keep = {}
+    for row in rows:
+        if row["sf"] in order:
+            keep[(row["sf"], int(row["n"]))] = row
+    return [keep[sf, k] for sf in grid for k in range(1, n + 1) if (sf, k) in keep]
+
+
+def iter_rows(path):
+    """The rows of a table file one by one (dicts of strings), without reading it whole."""
+    with Path(path).open(newline="", encoding="utf-8") as f:
+        first = f.readline()
+        if not first.startswith(SETTINGS_MARK):
+            f.seek(0)
+        yield from csv.DictReader(f)

@@ -1,0 +1,3 @@
+"""Physical units (paper §2.3, §5): the scales (:mod:`.dimensional`), drum scenes in TOML
+(:mod:`.scenes`), inclination histories (:mod:`.history`) and the direct reference in units
+(:mod:`.reference_units`)."""
