@@ -27,7 +27,6 @@ from dataclasses import dataclass, replace
 import mpmath
 
 from .errors import InputError
-from .float64 import FLOAT64
 
 #: guard digits: the work runs at dps + GUARD, the checks at dps + 2·GUARD.
 GUARD = 10
@@ -101,6 +100,8 @@ class Accuracy:
         """A new private context at ``dps`` (default :attr:`working_dps`) digits; the
         float64 context on the float64 backend."""
         if self.backend == "float64":
+            from .float64 import FLOAT64
+
             return FLOAT64
         return private_context(self.working_dps if dps is None else dps)
 

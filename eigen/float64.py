@@ -10,8 +10,6 @@ from contextlib import nullcontext
 from types import SimpleNamespace
 
 import numpy as np
-import scipy.optimize as so
-import scipy.special as sc
 
 
 def _sqrt(x):
@@ -23,6 +21,8 @@ def _sqrt(x):
 
 def _findroot(f, bracket, solver=None, **_):
     """Bracketed root (Brent) for a ``(a, b)`` bracket; mirrors mpmath.findroot's call."""
+    import scipy.optimize as so
+
     a, b = (float(v) for v in bracket)
     return so.brentq(lambda x: float(np.real(f(x))), a, b, xtol=1e-300,
                      rtol=4 * np.finfo(float).eps)
@@ -34,7 +34,25 @@ def _nstr(x, n=6, **_):
     return f"{float(x):.{n}g}"
 
 
-FLOAT64 = SimpleNamespace(
+#: the SciPy special functions, imported on first use (SciPy takes most of a second to
+#: import, and a command that never evaluates them should not pay for it).
+_SPECIAL = {"gamma": "gamma", "hyp0f1": "hyp0f1", "hyp2f1": "hyp2f1", "besselj": "jv"}
+
+
+class _Float64(SimpleNamespace):
+    """The float64 context: NumPy names at once, SciPy's special functions on first use."""
+
+    def __getattr__(self, name):
+        if name not in _SPECIAL:
+            raise AttributeError(name)
+        import scipy.special as sc
+
+        value = getattr(sc, _SPECIAL[name])
+        setattr(self, name, value)
+        return value
+
+
+FLOAT64 = _Float64(
     name="float64",
     mpf=float,
     mpc=complex,
@@ -51,10 +69,6 @@ FLOAT64 = SimpleNamespace(
     conj=np.conj,
     sign=np.sign,
     isfinite=np.isfinite,
-    gamma=sc.gamma,
-    hyp0f1=sc.hyp0f1,
-    hyp2f1=sc.hyp2f1,
-    besselj=sc.jv,
     findroot=_findroot,
     nstr=_nstr,
     workdps=lambda dps: nullcontext(),

@@ -31,8 +31,6 @@ to the inertia term; there the ratio decays like (10/9)μ/z², z = aλ, μ = (8/
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize as so
-import scipy.special as sc
 from slump.symbolic import generated as gen
 
 from . import newton
@@ -124,6 +122,8 @@ def bessel_zeros(count):
     beta = (k - 5 / 12) * np.pi
     x = beta + 5 / (72 * beta)
     nu = -1 / 3
+    import scipy.special as sc  # SciPy where it is used: ``import slump`` stays fast
+
     for _ in range(8):
         x = x - sc.jv(nu, x) / (0.5 * (sc.jv(nu - 1, x) - sc.jv(nu + 1, x)))
     return x
@@ -250,6 +250,8 @@ def _core_seeds(layout, k_core):
     radius = layout.midpoint(k_core)
     expected = 1 + k_core
     brackets = _real_brackets(layout, radius)
+    import scipy.optimize as so  # SciPy where it is used: ``import slump`` stays fast
+
     real = [so.brentq(lambda x: gen.E(FLOAT64, x, layout.h), a, b, xtol=1e-300, rtol=1e-15)
             for a, b in brackets]
     m = expected - len(real)
@@ -271,6 +273,8 @@ def _core_seeds(layout, k_core):
 
 def _annulus_seeds(layout, k_core, n_more):
     """One real root per annulus between consecutive midpoint circles."""
+    import scipy.optimize as so
+
     seeds, worst = [], 0.0
     for k in range(k_core + 1, k_core + 1 + n_more):
         worst = max(worst, layout.ratio(layout.midpoint(k)))

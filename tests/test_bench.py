@@ -74,7 +74,7 @@ def test_targets_well_formed(out):
     names = " ".join(r["target"] for r in rows)
     for word in ("baseline", "15 digits", "50 digits", "100 digits", "cxroots", "S_c",
                  "start-up", "float64", "--dps 1000", "t_a*", "honesty", "tightness",
-                 "precision study"):
+                 "precision study", "slump --help", "import slump"):
         assert word in names, word
     for r in rows:
         assert r["met"] in ("True", "False")

@@ -42,7 +42,8 @@ Files written to DIR (columns in order; every writer asserts its header):
     a run 20 digits higher), claimed (the run's relative estimate), ratio (true/claimed),
     target (the accuracy asked for), honest (ratio ≤ 1), tight (False when the claim
     exceeds the target while the truth is 100 times below it).
-``startup.csv`` (:mod:`~papers.bench.startup`) — process start to exit:
+``startup.csv`` (:mod:`~papers.bench.startup`) — process start to exit of ``slump solve``,
+    ``slump --help`` and ``import slump`` against a bare import:
     command, seconds (smallest of the runs), runs, ratio (to the bare import).
 ``imports.csv`` (:mod:`~papers.bench.startup`) — what ``slump solve`` imports:
     module, cumulative_us, in_bare.

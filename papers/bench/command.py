@@ -56,7 +56,7 @@ def run(args):
     width = max(len(t.target) for t in found)
     for t in found:
         measured = "-" if t.measured is None else f"{t.measured:.3g}"
-        print(f"{t.target.ljust(width)}  {measured:>9}  {t.goal:>7}  "
-              f"{'met' if t.met else 'MISSED'}  {t.note}")
+        verdict = "not measured" if t.measured is None else ("met" if t.met else "MISSED")
+        print(f"{t.target.ljust(width)}  {measured:>9}  {t.goal:>7}  {verdict}  {t.note}")
     print(f"wrote {out}/targets.csv")
     return 0

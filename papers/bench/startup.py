@@ -1,10 +1,13 @@
-"""Start-up study: ``slump solve`` from process start to exit against a bare interpreter.
+"""Start-up study: ``slump solve``, ``slump --help`` and ``import slump`` from process start
+to exit, against a bare interpreter.
 
 Commands (each run :data:`REPEAT` times, quick: once; the smallest wall-clock time is kept):
 
 * ``bare``:  ``python -c "import numpy, scipy.special, mpmath"``;
-* ``solve``: ``python -m slump.series.app.cli solve --sf 3 --rtol 1e-10`` (what the ``slump``
-  script runs; the console-script wrapper adds nothing measurable).
+* ``solve``: ``python -m slump solve --sf 3 --rtol 1e-10`` (what the ``slump``
+  script runs; the console-script wrapper adds nothing measurable);
+* ``help``: ``python -m slump --help`` (goal :data:`HELP_GOAL` seconds);
+* ``import``: ``python -c "import slump"`` (goal :data:`IMPORT_GOAL` seconds).
 
 ``startup.csv`` has one row per command (``ratio`` = seconds / bare seconds).
 ``imports.csv`` lists the costliest imports of the solve command (``python -X
@@ -24,6 +27,10 @@ REPEAT = 5
 GOAL = 3.0
 BARE = ("-c", "import numpy, scipy.special, mpmath")
 SOLVE = ("-m", "slump", "solve", "--sf", "3", "--rtol", "1e-10")
+HELP = ("-m", "slump", "--help")
+IMPORT = ("-c", "import slump")
+#: wall-clock goals (seconds) of ``slump --help`` and ``import slump``.
+HELP_GOAL, IMPORT_GOAL = 0.5, 0.6
 TOP = 12
 
 COLUMNS = ("command", "seconds", "runs", "ratio")
@@ -57,11 +64,27 @@ def import_times(args):
 def rows(quick=False):
     repeat = 1 if quick else REPEAT
     bare = _seconds(BARE, repeat)
-    solve = _seconds(SOLVE, repeat)
-    return [{"command": " ".join(("python",) + BARE), "seconds": bare, "runs": repeat,
-             "ratio": 1.0},
-            {"command": "slump " + " ".join(SOLVE[2:]), "seconds": solve, "runs": repeat,
-             "ratio": solve / bare}]
+    out = [{"command": " ".join(("python",) + BARE), "seconds": bare, "runs": repeat,
+            "ratio": 1.0}]
+    for command, args in ((command_name(SOLVE), SOLVE), (command_name(HELP), HELP),
+                          (command_name(IMPORT), IMPORT)):
+        seconds = _seconds(args, repeat)
+        out.append({"command": command, "seconds": seconds, "runs": repeat,
+                    "ratio": seconds / bare})
+    return out
+
+
+def command_name(args):
+    """How a row names the command ``args``: ``slump ...`` or ``python -c ...``."""
+    if args[:2] == ("-m", "slump"):
+        return "slump " + " ".join(args[2:])
+    return " ".join(("python",) + args)
+
+
+def seconds_of(table, args):
+    """The seconds of the row of ``args`` (None when the row is absent)."""
+    found = [r["seconds"] for r in table if r["command"] == command_name(args)]
+    return float(found[0]) if found else None
 
 
 def import_rows():

@@ -6,7 +6,7 @@ measured in the same run; a target whose measurement is not in the run (a --quic
 or an optional package missing) says so in its note.
 """
 
-from . import avalanche_cost, honesty, precision, roots_compare
+from . import avalanche_cost, honesty, precision, roots_compare, startup
 from .common import Target, context, write_csv
 
 COLUMNS = ("target", "measured", "goal", "met", "note")
@@ -88,7 +88,8 @@ def evaluate(results, quick):
         return text + (f" (--quick: not the target's {target_range} range)" if quick else "")
     ours = [r for r in aval if r["case"] == "baseline" and r["method"] == "ours"][0]
     sweep, sweep_note = _sweep(roots)
-    start = results["startup"][1]["ratio"]
+    start = startup.seconds_of(results["startup"], startup.SOLVE)
+    bare = results["startup"][0]["seconds"]
     worst, loose = honesty.summary(results["honesty"])
     _, loose_arrest = honesty.summary(results["honesty"], "arrest")
     precision_worst, precision_dishonest = _precision_honesty(results["precision"])
@@ -132,8 +133,14 @@ def evaluate(results, quick):
         _at_least("root sweep: continuation speed-up over cxroots", sweep, 10, sweep_note),
         _at_most("cost growth exponent, roots lambda_1..8", fitted("lambda"), 2, span("lambda")),
         _at_most("cost growth exponent, S_c", fitted("Sc"), 2, span("Sc")),
-        _at_most("start-up: slump solve / bare import", start, 3,
-                 "see imports.csv for the imports it pays for"),
+        _at_most("start-up: slump solve / bare import", None if start is None else start / bare,
+                 3, "see imports.csv for the imports it pays for"),
+        _at_most("start-up: slump --help (seconds)",
+                 startup.seconds_of(results["startup"], startup.HELP), startup.HELP_GOAL,
+                 "wall clock, best of the runs"),
+        _at_most("start-up: import slump (seconds)",
+                 startup.seconds_of(results["startup"], startup.IMPORT), startup.IMPORT_GOAL,
+                 "wall clock, best of the runs"),
         _at_least("float64 path speed-up over mpmath path at equal accuracy",
                   avalanche_cost.ratio(aval, "paths", "mpmath", "float64"), 1,
                   "Avalanche(rtol=1e-11) vs Avalanche(dps=15); errors in avalanche.csv"),

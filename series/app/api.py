@@ -12,7 +12,6 @@ import mpmath
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.enclose import format_error
 from slump.eigen.estimate import Estimate
-from slump.eigen.float64 import FLOAT64
 from slump.eigen.inputs import ExactReal, read_real
 from slump.series.model.text_table import table_text
 
@@ -153,6 +152,8 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
         rs = roots_to_tolerance(value.text, n, rtol)
     else:
         rs = find_roots(value.text, n, dps=accuracy.dps)
+    from slump.eigen.float64 import FLOAT64
+
     if rs.ctx is not FLOAT64:  # what computed the roots: rtol may have moved to mpmath
         accuracy = replace(accuracy, backend="mpmath", dps=rs.dps)
     modes = project(rs)

@@ -45,13 +45,10 @@ from pathlib import Path
 
 import mpmath
 from slump.eigen.accuracy import DPS_MAX, DPS_MIN
-from slump.eigen.certify import certify_first, check_certify, mode_estimates
-from slump.eigen.continuation import track
 from slump.eigen.enclose import enclose_complex
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
 from slump.eigen.inputs import read_real
-from slump.eigen.projection import project
 from slump.eigen.validate import check_count
 from slump.series.app.files import Appender, locked
 from slump.series.quantities.records import version
@@ -92,6 +89,8 @@ class TableSpec:
                              f"got {self.dps!r}")
         check_count(self.n)
         if self.certify:
+            from slump.eigen.certify import check_certify
+
             check_certify(self.rtol, self.n)
         if isinstance(self.points, bool) or not isinstance(self.points, int) or not (
                 1 <= self.points <= POINTS_MAX):
@@ -143,6 +142,8 @@ def _row(sf_text, n, lam, C, Cprime, radius, steps, digits):
 
 
 def _estimated_rows(point, sf_text, digits):
+    from slump.eigen.projection import project
+
     modes = project(point)
     return [_row(sf_text, root.n, Estimate(root.value, root.error),
                  Estimate(modes.C[k], modes.C_error[k]),
@@ -154,6 +155,8 @@ def _estimated_rows(point, sf_text, digits):
 def _certified_rows(point, sf_text, n, dps, digits):
     """Rows of the first ``n`` roots proven at the exact grid value ``sf_text``, the
     continuation roots (at least n + 2) only starting points."""
+    from slump.eigen.certify import certify_first, mode_estimates
+
     cert = certify_first(read_real(sf_text, "S_f*"), [r.value for r in point.roots], n, dps)
     ctx = mpmath.MPContext()
     ctx.dps = dps + GRID_GUARD + 10
@@ -165,6 +168,8 @@ def compute_chunk(sf_values, n, dps, certify=False, digits=None):
     """Rows (dicts of strings, :data:`COLUMNS`) for consecutive grid values by one
     continuation run, printed to ``digits`` (default ``dps``) significant digits; also
     the E evaluations it cost.  Picklable for executors."""
+    from slump.eigen.continuation import track  # the root finder: imported where it works
+
     # certified: two roots more as starting points, so that they end past the pair
     path = track(sf_values, n + 2 if certify else n, dps)
     rows = []

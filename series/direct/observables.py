@@ -9,7 +9,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 from slump.eigen.errors import InputError
 
 from .solver import ENTRAINMENT, basal_ratio
@@ -65,6 +64,8 @@ def _interior_state(traj, t):
 
     def t_of(sigma):
         return _lagrange(sig, sigma) @ times[idx] - t
+
+    from scipy.optimize import brentq  # SciPy on first use: fast start-up
 
     sigma = brentq(t_of, traj.sigma[k], traj.sigma[k + 1], xtol=1e-15, rtol=1e-15)
     return _lagrange(sig, sigma) @ traj.states[idx], traj.stages[lo]

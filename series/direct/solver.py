@@ -33,8 +33,6 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import solve_banded
-from scipy.optimize import brentq
 from slump.eigen.errors import CheckFailed, InputError
 
 from .grid import Grid, make_grid
@@ -227,6 +225,8 @@ class _Stepper:
         band, cols, rows, corner = _newton_blocks(self.grid, y, self.hs, b)
         r_c, grad = _constraint(self.grid, y, stage)
         border = np.vstack((np.hstack((rows, corner)), grad))
+        from scipy.linalg import solve_banded  # SciPy on first use: fast start-up
+
         solved = solve_banded((1, 1), band, np.column_stack((residual[:n], cols)))
         schur = border[:, n:] - border[:, :n] @ solved[:, 1:]
         rhs = -np.append(residual[n:], r_c) + border[:, :n] @ solved[:, 0]
@@ -368,6 +368,8 @@ class _Run:
                 f"basal regime chatters at t={self.x[-2]:.6g} ({self.stage}); "
                 "try a finer resolution"
             )
+        from scipy.optimize import brentq
+
         return brentq(slack, 0.0, delta, xtol=1e-14 * delta, rtol=4 * np.finfo(float).eps)
 
     def trajectory(self, complete):

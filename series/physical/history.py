@@ -21,7 +21,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import savgol_filter
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
 from slump.series.physical.scenes import NUMPY_CTX, Table
@@ -131,6 +130,8 @@ def smooth(t, theta, window=WINDOW):
     if window % 2 == 0 or window <= ORDER or window > t.size:
         raise InputError(f"smoothing window must be odd, > {ORDER} and ≤ {t.size}; got {window}")
     dt = float(np.median(np.diff(t)))
+    from scipy.signal import savgol_filter  # SciPy on first use: fast start-up
+
     return (savgol_filter(theta, window, ORDER),
             savgol_filter(theta, window, ORDER, deriv=1, delta=dt))
 

@@ -81,7 +81,8 @@ def build_parser(commands, chosen=None):
     for name in [chosen] if chosen else list(commands):
         module = importlib.import_module(commands[name])
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
-        module.add_arguments(p)
+        if chosen:  # ``slump --help`` lists the commands: their flags are not needed
+            module.add_arguments(p)
         found[module.NAME] = (module, p)
     return parser, found
 

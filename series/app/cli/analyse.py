@@ -10,7 +10,6 @@ from pathlib import Path
 
 from slump.series.app.cli import common
 from slump.series.app.files import write_csv
-from slump.series.physical import history
 from slump.series.quantities import records
 
 NAME = "analyse"
@@ -20,6 +19,8 @@ DIGITS = 10
 
 
 def add_arguments(parser):
+    from slump.series.physical import history  # NumPy, SciPy: not for ``slump --help``
+
     parser.add_argument("file", type=common.input_file("history FILE"), metavar="FILE",
                         help="CSV with columns 't (s)' and 'theta (deg)'")
     parser.add_argument("--window", type=common.count("--window", history.ORDER + 2, 1001),
@@ -36,6 +37,8 @@ def add_arguments(parser):
 
 
 def run(args):
+    from slump.series.physical import history
+
     if args.window % 2 == 0:
         raise common.UsageError(f"argument --window: must be odd, got {args.window}")
     out = common.check_out_dir(args.out) if args.out else None

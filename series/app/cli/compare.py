@@ -13,8 +13,6 @@ from slump.series.app.cli.direct_options import (
     resolutions_from,
     solve_ladder,
 )
-from slump.series.direct.compare import compare_table
-from slump.series.direct.reference import read_series, sidecar_check
 from slump.series.quantities import records
 
 NAME = "compare"
@@ -32,6 +30,9 @@ def add_arguments(parser):
 
 
 def run(args):
+    from slump.series.direct.compare import compare_table
+    from slump.series.direct.reference import read_series, sidecar_check
+
     sf = check_sf(args.sf)
     resolutions_from(args)  # checked before anything is read or solved
     sidecar = sidecar_check(args.file)

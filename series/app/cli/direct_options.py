@@ -8,14 +8,6 @@ direct solver works in IEEE double, so it needs S_f* − 1 ≥ :data:`SF_EXCESS_
 
 from slump.eigen.errors import InputError
 from slump.series.app.cli import common
-from slump.series.direct.solver import Controls, Resolution
-from slump.series.direct.summary import (
-    DEFAULT_BASE,
-    DEFAULT_LEVELS,
-    ladder,
-    milestones,
-    solve_levels,
-)
 
 #: coarsest-level intervals, levels and finest intervals accepted.
 GRID_MIN, GRID_MAX = 4, 4096
@@ -27,8 +19,13 @@ SF_EXCESS_MIN = 1e-6
 T_MAX = 1e4
 
 
-def add_solver_arguments(parser, sf_required=True, levels=DEFAULT_LEVELS):
-    """--sf, --grid, --dsigma, --levels, --t-max, --quiet."""
+def add_solver_arguments(parser, sf_required=True, levels=None):
+    """--sf, --grid, --dsigma, --levels (default ``levels``, or the solver's), --t-max,
+    --quiet.  The direct solver (NumPy, SciPy) is imported here and in the functions below,
+    not with the module, so that ``slump --help`` starts fast."""
+    from slump.series.direct.summary import DEFAULT_BASE, DEFAULT_LEVELS
+
+    levels = DEFAULT_LEVELS if levels is None else levels
     common.add_sf(parser, above_one=True, required=sf_required,
                   help_extra="" if sf_required else "; optional with --scene")
     parser.add_argument("--grid", type=common.count("--grid (intervals)", GRID_MIN, GRID_MAX),
@@ -60,6 +57,9 @@ def check_sf(sf):
 
 def resolutions_from(args):
     """The ladder of resolutions the options describe (checked)."""
+    from slump.series.direct.solver import Resolution
+    from slump.series.direct.summary import ladder
+
     finest = args.grid * 2 ** (args.levels - 1)
     if finest > FINEST_MAX:
         raise InputError(f"--grid {args.grid} with --levels {args.levels} needs {finest} "
@@ -68,11 +68,15 @@ def resolutions_from(args):
 
 
 def controls_from(args):
+    from slump.series.direct.solver import Controls
+
     return Controls(t_max=args.t_max, progress=False)
 
 
 def run_ladder(args, sf=None):
     """:func:`solve_ladder` and the milestones: (trajectories, milestones)."""
+    from slump.series.direct.summary import milestones
+
     trajs = solve_ladder(args, sf)
     return trajs, milestones(trajs)
 
@@ -81,6 +85,8 @@ def solve_ladder(args, sf=None):
     """Solve the ladder level by level (a progress bar on a terminal); returns the
     trajectories.  Ctrl-C raises :class:`~slump.series.app.cli.common.Interrupted` saying what
     was completed."""
+    from slump.series.direct.summary import solve_levels
+
     sf = check_sf(args.sf if sf is None else sf)
     resolutions, controls = resolutions_from(args), controls_from(args)
     trajs = []

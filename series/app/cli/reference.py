@@ -13,14 +13,10 @@ SHA-256, which ``slump compare`` verifies.
 import json
 import math
 
-import numpy as np
 from slump.eigen.errors import InputError
 from slump.series.app.cli import common
 from slump.series.app.cli.direct_options import add_solver_arguments, check_sf, run_ladder
 from slump.series.app.files import atomic_directory, directory_lock
-from slump.series.direct.reference import build_reference, default_times, write_reference
-from slump.series.physical import scenes
-from slump.series.physical.reference_units import scene_scales, write_dimensional
 from slump.series.quantities import records
 
 NAME = "reference"
@@ -61,6 +57,9 @@ def scene_of(args):
         if args.sf is None:
             raise InputError("give --sf X or --scene FILE")
         return None, check_sf(args.sf)
+    from slump.series.physical import scenes
+    from slump.series.physical.reference_units import scene_scales
+
     ss = scene_scales(scenes.load(args.scene, args.variant), args.variant)
     sf = float(ss.sf)
     if args.sf is not None and not math.isclose(float(args.sf), sf, rel_tol=SF_AGREEMENT):
@@ -88,6 +87,10 @@ def _is_reference(path):
 
 
 def run(args):
+    import numpy as np
+    from slump.series.direct.reference import build_reference, default_times, write_reference
+    from slump.series.physical.reference_units import write_dimensional
+
     ss, sf = scene_of(args)
     out = _check_target(args.out)
     if args.at is not None and len(args.at) > PROFILES_MAX:

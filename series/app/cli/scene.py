@@ -6,8 +6,6 @@ one CSV per sampled output into DIR (created if missing; nothing is written on e
 """
 
 from slump.series.app.cli import common
-from slump.series.app.output.scenes import write as write_scene
-from slump.series.physical import scenes
 from slump.series.quantities import records
 
 NAME = "scene"
@@ -25,6 +23,8 @@ def add_arguments(parser):
 
 
 def _text(result, record):
+    from slump.series.physical import scenes
+
     lines = [f"scene {result.scene} ({result.path})", f"ran: {', '.join(result.ran)}"]
     for name, value in result.outputs:
         shown = record["outputs"][name]
@@ -41,6 +41,9 @@ def _text(result, record):
 
 
 def run(args):
+    from slump.series.app.output.scenes import write as write_scene
+    from slump.series.physical import scenes
+
     scene = scenes.load(args.file, args.variant)
     out = common.check_out_dir(args.out) if args.out else None
     with common.progress(args, total=len(scene.outputs), desc="slump scene",

@@ -8,7 +8,6 @@ each error is then a proven radius (``"radius"`` in the JSON) and the result add
 S_f* > S_c, ``--dps`` (not ``--rtol``), the exact variant and no ``--at`` (states at
 given times are not certified); these are refused before any work (exit 2)."""
 
-from slump.eigen.certify import check_certify
 from slump.eigen.errors import InputError
 from slump.series.app import api
 from slump.series.app.cli.common import (
@@ -23,7 +22,6 @@ from slump.series.app.cli.common import (
     table,
     times,
 )
-from slump.series.proof.avalanche import check_underdamped
 from slump.series.quantities import records
 
 NAME = "solve"
@@ -73,6 +71,9 @@ def result_record(av, sf, times_given, digits, bar, radii=None):
 
 def _check_certify(args):
     """InputError (exit 2) for what a certified solve cannot do, before any work."""
+    from slump.eigen.certify import check_certify
+    from slump.series.proof.avalanche import check_underdamped
+
     check_certify(args.rtol)
     if args.variant != "exact":
         raise InputError("--certify proves the full-series solution: --variant paper (the "

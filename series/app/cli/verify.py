@@ -9,7 +9,6 @@ milestones; for t_a, S_a the difference is the error of the closure (3.31).
 from slump.series.app import api
 from slump.series.app.cli import common
 from slump.series.app.cli.direct_options import add_solver_arguments, run_ladder
-from slump.series.direct.compare import against_semianalytic
 from slump.series.quantities import records
 
 NAME = "verify"
@@ -26,6 +25,8 @@ def add_arguments(parser):
 
 
 def run(args):
+    from slump.series.direct.compare import against_semianalytic
+
     acc = common.accuracy(args)
     trajs, m = run_ladder(args)
     with common.progress(args, total=1, desc="slump verify (semi-analytic)") as bar:

@@ -8,7 +8,6 @@ from functools import cached_property
 from types import SimpleNamespace
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.errors import CheckFailed
 from slump.eigen.estimate import Estimate
@@ -173,6 +172,8 @@ def _sawtooth(run):
     t_star, S_star, q_star = curve(run.av, cfg["curve_samples"])
     T = float(run.scales.T.value)
     # Hermite interpolation with the model's own slope dS*/dt* = −8 q* (2.33)
+    from scipy.interpolate import CubicHermiteSpline  # SciPy on first use
+
     S_of_t = CubicHermiteSpline(t_star * T, S_star, -8 * q_star / T)
     t = np.arange(0.0, t_end, dt)
     theta = _assemble(t, events, S_of_t, t_star[-1] * T, S_star[-1], s)
