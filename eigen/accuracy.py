@@ -22,6 +22,7 @@ digits the user gave, however many more than ``dps`` they are.
 
 import dataclasses
 import math
+import operator
 from dataclasses import dataclass, replace
 
 import mpmath
@@ -36,6 +37,8 @@ DEFAULT_DPS = 20
 DPS_MIN, DPS_MAX = 5, 5000
 #: an rtol asks for ceil(-log10 rtol) + RTOL_DIGITS digits on the mpmath backend.
 RTOL_DIGITS = 3
+#: digits printed beyond those an rtol asks for (so the rounding stays below rtol/10).
+RTOL_EXTRA_DIGITS = 2
 #: largest accepted rtol, and the smallest rtol the float64 backend is trusted with.
 RTOL_MAX = 1e-2
 FLOAT64_RTOL = 1e-12
@@ -77,6 +80,15 @@ class Accuracy:
     def __repr__(self):
         asked = f"rtol={self.rtol:g}" if self.rtol is not None else f"dps={self.dps}"
         return f"Accuracy({asked}, backend={self.backend!r})"
+
+    @property
+    def digits(self):
+        """Significant digits printed: ``dps``, or for an rtol two digits past it (at most
+        ``dps``).  Every result prints its numbers to these digits, never more than one
+        past the first uncertain digit."""
+        if self.rtol is None:
+            return self.dps
+        return min(self.dps, math.ceil(-math.log10(self.rtol)) + RTOL_EXTRA_DIGITS)
 
     @property
     def working_dps(self):
@@ -168,9 +180,13 @@ def is_complex(x):
 
 
 def check_dps(dps):
-    """``dps`` as an int in [DPS_MIN, DPS_MAX], or InputError."""
-    if isinstance(dps, bool) or not isinstance(dps, int):
+    """``dps`` as an int in [DPS_MIN, DPS_MAX] (an int or a NumPy integer), or InputError."""
+    if isinstance(dps, bool) or getattr(getattr(dps, "dtype", None), "kind", "") == "b":
         raise InputError(f"dps must be an integer, got {dps!r}")
+    try:
+        dps = operator.index(dps)
+    except TypeError:
+        raise InputError(f"dps must be an integer, got {dps!r}") from None
     if not DPS_MIN <= dps <= DPS_MAX:
         raise InputError(f"dps must be between {DPS_MIN} and {DPS_MAX}, got {dps}")
     return dps
@@ -178,7 +194,7 @@ def check_dps(dps):
 
 def check_rtol(rtol):
     """``rtol`` as a float in (0, 1e-2], or InputError."""
-    if isinstance(rtol, bool):
+    if isinstance(rtol, bool) or getattr(getattr(rtol, "dtype", None), "kind", "") in ("b", "c"):
         raise InputError(f"rtol must be a number, got {rtol!r}")
     try:
         value = float(rtol)

@@ -48,6 +48,7 @@ import mpmath
 from flint import acb, arb
 from slump.symbolic import generated as gen
 
+from .accuracy import private_context
 from .arb import (
     ARB,
     ArbContext,
@@ -66,8 +67,8 @@ from .errors import CheckFailed, InputError
 from .estimate import Estimate
 
 __all__ = ["ARB", "ArbContext", "CertifiedMode", "CertifiedRoots", "CriticalBox", "as_estimate",
-           "certify_critical", "certify_first", "certify_modes", "certify_root",
-           "certify_roots", "check_certify", "krawczyk_root", "mode_estimates",
+           "certified_roots", "certify_critical", "certify_first", "certify_modes",
+           "certify_root", "certify_roots", "check_certify", "krawczyk_root", "mode_estimates",
            "place_circle", "to_acb", "to_arb"]
 
 GUARD = 20
@@ -75,28 +76,27 @@ GUARD = 20
 START_DIGITS = 20
 #: most roots a certified circle may hold.
 MAX_ROOTS = 200
+#: digits of the mpmath starting points of a certificate (Newton's method in Arb refines
+#: them to the digits asked for).
+START_DPS = 15
 #: box half-widths tried, as multiples of the root's error estimate.
 _WIDENINGS = (10**3, 10**6, 10**12)
 #: box half-widths tried about a refined root, as multiples of the first one.
 _BOX_WIDENINGS = (1, 2**10, 2**20)
 
 
-def check_certify(rtol=None, n=None):
+def check_certify(rtol=None, n=None, *, flags=False):
     """InputError unless a certificate can be asked for: balls are proven to ``dps``
     digits, so a relative tolerance ``rtol`` (which picks an estimated path, float64 or
-    mpmath) is refused, as is a root set of more than :data:`MAX_ROOTS` roots."""
+    mpmath) is refused, as is a root set of more than :data:`MAX_ROOTS` roots.  The
+    message names the Python arguments, or with ``flags`` the command-line flags."""
+    dps, rtol_name, n_name = ("--dps", "--rtol", "--n") if flags else ("dps", "rtol", "n")
     if rtol is not None:
-        raise InputError("certify proves balls to a number of digits: give dps (--dps), "
-                         "not rtol (--rtol), which chooses an estimated float64/mpmath path")
+        raise InputError(f"certify proves balls to a number of digits: give {dps}, not "
+                         f"{rtol_name}, which chooses an estimated float64/mpmath path")
     if n is not None and n > MAX_ROOTS:
         raise InputError(f"at most {MAX_ROOTS} roots can be certified (the proven count "
-                         f"needs a circle holding them all), got n = {n}")
-
-
-def _context(dps):
-    ctx = mpmath.MPContext()
-    ctx.dps = dps
-    return ctx
+                         f"needs a circle holding them all), got {n_name} = {n}")
 
 
 def _sf_ball(sf, dps, ctx):
@@ -155,7 +155,7 @@ def krawczyk_root(z, sf, r, ctx=None):
     """Certified radius ρ < r of a disc about z holding the unique root of the box of
     half-width r about z, or None if the Krawczyk test fails (at the current flint
     precision); ``sf`` is the ball of S_f*."""
-    ctx = ctx or _context(30)
+    ctx = ctx or private_context(30)
     zt = to_acb(z)
     K = _krawczyk(zt, to_arb(r), lambda x: gen.E_sf_00(ARB, x, sf),
                   lambda x: gen.E_sf_10(ARB, x, sf))
@@ -175,7 +175,7 @@ def certify_root(z, error, sf, dps):
     """Certified radius (an mpf) of a disc about the mpmath root ``z`` holding exactly one
     root; ``sf`` is S_f* as an mpf read at ``dps + 20`` digits (the ball covers the
     decimal read).  ``error`` (the estimate of |z − root|) is only a hint."""
-    ctx = _context(dps + GUARD)
+    ctx = private_context(dps + GUARD)
     prec = _prec_bits(dps)
     with workprec(prec):
         ball = _sf_ball(sf, dps, ctx)
@@ -244,7 +244,8 @@ class CertifiedRoots:
     ``count`` the proven :class:`~slump.eigen.count.Count` of the disc, equal to
     ``len(modes)``, so the set is complete.  ``exterior_real`` says every root outside
     the disc is proven real and larger than the radius (``reason`` says by which root);
-    ``h`` is the ball of h_e* and ``bits`` the precision of the balls.
+    ``h`` is the ball of h_e* and ``bits`` the precision of the balls; ``evaluations``
+    counts the E evaluations of the mpmath starting points.
     """
 
     h: arb
@@ -253,6 +254,7 @@ class CertifiedRoots:
     exterior_real: bool
     reason: str
     bits: int
+    evaluations: int = 0
 
     @property
     def complete(self):
@@ -355,7 +357,7 @@ def certify_modes(sf, values, radius, dps):
         When a Krawczyk test fails, two discs overlap, a disc reaches the circle or the
         proven count of the circle differs from ``len(values)``.
     """
-    ctx = _context(dps + GUARD)
+    ctx = private_context(dps + GUARD)
     prec = _prec_bits(dps)
     modes, centres, radii = [], [], []
     for n, z in enumerate(values, start=1):
@@ -428,7 +430,7 @@ def place_circle(sf, values, n, radius_needed=0):
     (κ advancing by π, Newton's method in a 20-digit private context) where it is too
     short.  Only a placement: :func:`certify_modes` proves what the circle holds."""
     values = list(values)
-    ctx = _context(START_DIGITS)
+    ctx = private_context(START_DIGITS)
     h = gen.he(ctx, sf.at(START_DIGITS))
     k = n
     while True:
@@ -472,6 +474,38 @@ def certify_first(sf, values, n, dps, radius_needed=0):
     return certify_modes(sf, values[:k], R, dps)
 
 
+def certified_roots(sf, n, dps, start=None, radius_needed=0):
+    """The first ``n`` roots of (3.25), and the next ones up to a circle, certified: the
+    one path to a certified root set (``slump.roots(certify=True)``, a certified avalanche).
+
+    Parameters
+    ----------
+    sf : ExactReal
+        S_f* > 1 as given (:func:`slump.eigen.inputs.read_real`).
+    n : int
+        Roots that must lie in the certified disc.
+    dps : int
+        Digits of the balls.
+    start : RootSet, optional
+        Starting points: the mpmath roots of :func:`slump.eigen.roots.find_roots` (by
+        default its first n + 2 at :data:`START_DPS` digits, so that they end past a pair).
+    radius_needed : number, optional
+        Smallest radius of the circle.
+
+    Returns
+    -------
+    CertifiedRoots
+        Balls of λ_k, C_k, C'_k for every root in |λ| < R (at least ``n``), disjoint,
+        with the proven count of the circle.
+    """
+    from .roots import find_roots
+
+    if start is None:
+        start = find_roots(sf.text, n + 2, dps=START_DPS)
+    cert = certify_first(sf, [r.value for r in start.roots], n, dps, radius_needed)
+    return replace(cert, evaluations=start.evaluations)
+
+
 # --- the double root ------------------------------------------------------------------
 @dataclass(frozen=True)
 class CriticalBox:
@@ -507,7 +541,7 @@ def _inverse_mid(J):
 
 def krawczyk_critical(lam, sf, r, ctx=None):
     """(ρ_λ, ρ_S) for the box of half-width r about (lam, sf), or None."""
-    ctx = ctx or _context(30)
+    ctx = ctx or private_context(30)
     xt = [to_arb(lam), to_arb(sf)]
     X = [to_arb(lam, r), to_arb(sf, r)]
     F = [v.real for v in _system(*xt)]
@@ -528,7 +562,7 @@ def krawczyk_critical(lam, sf, r, ctx=None):
 
 def certify_critical(cp):
     """Certified box about the double root of :class:`eigen.critical.CriticalPoint`."""
-    ctx = _context(cp.dps + GUARD)
+    ctx = private_context(cp.dps + GUARD)
     with workprec(_prec_bits(cp.dps)):
         error = max(ctx.mpf(cp.lambda_error), ctx.mpf(cp.sf_error))
         floor = ctx.mpf(10) ** (-(cp.dps + GUARD // 2))

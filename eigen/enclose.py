@@ -11,6 +11,17 @@ rule holds to the last digit (Arb prints its balls the same way).
 {'value': '0.66667', 'error': '3.4e-6'}
 >>> enclose(complex(1.5, -0.25), 0.0, 3)
 {'re': '1.50', 'im': '-0.250', 'error': '0'}
+
+How many digits: :func:`printed_digits` — those asked for, never more than one past the
+first uncertain digit (:func:`meaningful_digits`; no other limit: a 1000-digit S_c prints
+its 1000 digits).  :func:`record` gives the strings of one value (∞ as ``"inf"``, zero as
+``"0"``) and :func:`text` the one line ``v ± e`` that the Python reprs and the commands'
+text output both print:
+
+>>> text(record(2 / 3, 1e-17, 5))
+'0.66667 ± 3.4e-6'
+>>> text(record(complex(1.5, -0.25), 1e-3, 3))
+'(1.50-0.250j) ± 5.1e-3'
 """
 
 import math
@@ -19,14 +30,17 @@ from fractions import Fraction
 
 import mpmath
 
+from .errors import CheckFailed
+
 #: significant digits of every printed error or radius.
 ERROR_DIGITS = 2
 #: plain notation is used for decimal exponents in [PLAIN_MIN, digits).
 PLAIN_MIN = -5
-#: digits printed when the error is zero or the value is exact.
+#: digits printed when the error is zero and no number of digits was asked for.
 EXACT_DIGITS = 17
-#: most digits :func:`meaningful_digits` asks for.
-MAX_MEANINGFUL = 60
+#: most digits ever printed (the longest number :func:`slump.eigen.inputs.parse_decimal`
+#: reads back); only an error far below any working precision comes near it.
+MAX_DIGITS = 100_000
 #: binary exponents beyond which a number is printed in a private mpmath context with a
 #: bounded rounding instead of exactly (an exact rational of 2^(10^15) cannot be formed:
 #: such values occur, e.g. S_d* ~ e^{-10^15} just above critical damping).
@@ -76,9 +90,9 @@ def _round(x, digits, up=False):
 
 
 def _text(sign, q, k, digits):
-    """Decimal string of sign·q·10^k with ``digits`` significant digits kept."""
+    """Decimal string of sign·q·10^k with ``digits`` significant digits kept ("0" for 0)."""
     if q == 0:
-        return "0." + "0" * max(digits - 1, 1) if digits > 1 else "0"
+        return "0"
     mantissa = str(q).rjust(digits, "0")
     exponent = k + digits - 1
     lead = "-" if sign < 0 else ""
@@ -205,17 +219,96 @@ def _error_text_mp(ctx, bound):
 
 def meaningful_digits(value, error):
     """Digits worth printing for ``value`` with ``error``: one past the first uncertain
-    digit (at most :data:`MAX_MEANINGFUL`; :data:`EXACT_DIGITS` for a zero error)."""
+    digit (:data:`EXACT_DIGITS` for a zero error; 1 for a zero value, which prints "0")."""
     size = abs(value)
-    if error == 0 or size == 0:
+    if size == 0:
+        return 1
+    if error == 0:
         return EXACT_DIGITS
     if _extreme(size) or _extreme(error):
         ctx = mpmath.MPContext()
         ratio = ctx.mpf(size) / ctx.mpf(error)
         if ratio <= 1:
             return 1
-        return max(1, min(MAX_MEANINGFUL, int(ctx.floor(ctx.log10(ratio))) + 2))
+        return max(1, min(MAX_DIGITS, int(ctx.floor(ctx.log10(ratio))) + 2))
     ratio = to_fraction(size) / to_fraction(error)
     if ratio <= 1:
         return 1
-    return max(1, min(MAX_MEANINGFUL, _decimal_exponent(ratio) + 2))
+    return max(1, min(MAX_DIGITS, _decimal_exponent(ratio) + 2))
+
+
+def printed_digits(value, error, asked=None):
+    """Significant digits printed for ``value`` ± ``error`` when ``asked`` digits were asked
+    for (None: as many as are meaningful): the digits asked, never more than one past the
+    first uncertain digit; an exact value (zero error) prints the digits asked."""
+    if asked is None:
+        return meaningful_digits(value, error)
+    if abs(value) == 0:
+        return 1
+    return max(1, asked if error == 0 else min(asked, meaningful_digits(value, error)))
+
+
+# --- one value as strings, and as the one line every output prints ----------------------
+def parts(value):
+    """(real, imaginary or None) of a real or complex number of any numeric type (an mpc
+    of any context has ``real`` and ``imag`` but is no ``numbers.Complex``)."""
+    if isinstance(value, numbers.Real):
+        return value, None
+    if isinstance(value, numbers.Complex) or hasattr(value, "_mpc_"):
+        return value.real, value.imag
+    if hasattr(value, "dtype") and getattr(value.dtype, "kind", "") == "c":  # NumPy complex
+        return value.real, value.imag
+    return value, None
+
+
+_MPF_SPECIAL = {-123: "nan", -456: "inf", -789: "-inf"}  # mpmath's (0, 0, exp, bc) codes
+
+
+def kind(x):
+    """"finite", "inf", "-inf" or "nan" of a real number of any type (an mpf beyond the
+    float range is finite)."""
+    raw = getattr(x, "_mpf_", None)
+    if raw is not None:
+        _, man, exp, _ = raw
+        return "finite" if man or not exp else _MPF_SPECIAL[exp]
+    try:
+        f = float(x)
+    except OverflowError:  # an int or Fraction beyond the float range
+        return "finite"
+    if math.isnan(f):
+        return "nan"
+    return "finite" if math.isfinite(f) else ("inf" if f > 0 else "-inf")
+
+
+def record(value, error, digits=None, *, complex_=False):
+    """The strings of ``value`` ± ``error`` by the enclosure rule, printed to
+    :func:`printed_digits` (``digits`` asked for, or None): ``{"value", "error"}``, or
+    ``{"re", "im", "error"}`` for a complex value (``complex_`` prints a real one so).
+    An infinite real value with a zero error is ``{"value": "inf", "error": "0"}``; NaN,
+    or an infinite error, raises CheckFailed (it is never printed)."""
+    re, im = parts(value)
+    kinds = {kind(re)} | ({kind(im)} if im is not None else set())
+    if kind(error) != "finite":
+        raise CheckFailed(f"the error of {value!r} is not finite: {error!r}")
+    if kinds == {"finite"}:
+        d = printed_digits(value, error, digits)
+        if complex_ or im is not None:
+            return enclose_complex(re, 0 if im is None else im, error, d)
+        return enclose(value, error, d)
+    if im is None and not complex_ and kinds <= {"inf", "-inf"} and error == 0:
+        return {"value": kinds.pop(), "error": "0"}
+    raise CheckFailed(f"a computed value is not finite: {value!r} ± {error!r}")
+
+
+def text(rec):
+    """The one line of a :func:`record`: ``v ± e``; complex ``(re+imj) ± e`` (Python's
+    spelling, so that it pastes into ``complex(...)``), a zero imaginary part left out;
+    ``inf`` for an infinite value."""
+    if "re" in rec:
+        if rec["im"] == "0":
+            return f"{rec['re']} ± {rec['error']}"
+        sign = "" if rec["im"].startswith("-") else "+"
+        return f"({rec['re']}{sign}{rec['im']}j) ± {rec['error']}"
+    if rec["value"] in ("inf", "-inf"):
+        return rec["value"]
+    return f"{rec['value']} ± {rec['error']}"

@@ -11,3 +11,8 @@ class InputError(SlumpError, ValueError):
 
 class CheckFailed(SlumpError, ArithmeticError):
     """A computed value failed its residual or second-precision check."""
+
+
+class UnitError(SlumpError, TypeError):
+    """Quantities of different units were added, subtracted or compared (or a unit string
+    could not be read); nothing is converted silently."""

@@ -15,10 +15,18 @@ What a value means:
   of other scripts, underscores, fractions such as ``3/1``, ``inf`` or ``nan``;
 * int, Fraction, Decimal and mpf are exact (an mpf is its binary value);
 * a float stands for its shortest repr, the decimal the user typed: ``2.2`` is
-  2.2, not 2.20000000000000017763568394002504646778106689453125.
+  2.2, not 2.20000000000000017763568394002504646778106689453125;
+* NumPy numbers act as Python's: a floating scalar (float16, float32, float64,
+  longdouble) stands for its shortest repr in its own type (``np.float32(2.2)`` is 2.2),
+  an integer scalar is exact, and a 0-d array is its element; NumPy bools and complex
+  numbers are refused, as Python's are.
+
+Counts (:func:`read_count`) are anything ``operator.index`` accepts (int, NumPy integers;
+not bools, not floats); flags (:func:`read_flag`) are bools (Python's or NumPy's).
 """
 
 import math
+import operator
 import re
 from dataclasses import dataclass
 from decimal import Decimal
@@ -91,8 +99,12 @@ class ExactReal:
             value = value * ctx.mpf(10) ** self.exponent
         return value
 
+    def fraction(self):
+        """The exact value as a Fraction."""
+        return Fraction(self.numerator, self.denominator) * Fraction(10) ** self.exponent
+
     def __float__(self):
-        return float(Fraction(self.numerator, self.denominator) * Fraction(10) ** self.exponent)
+        return float(self.fraction())
 
     def compare(self, other):
         """-1, 0 or 1 as this value is below, equal to or above the int ``other``."""
@@ -148,6 +160,8 @@ def read_real(x, name="value"):
     """
     if isinstance(x, ExactReal):
         return x
+    if hasattr(x, "dtype") and hasattr(x, "shape"):  # NumPy scalars and 0-d arrays
+        return _read_numpy(x, name)
     if isinstance(x, bool) or x is None:
         raise InputError(f"{name} must be a real number, got {x!r}")
     if isinstance(x, str):
@@ -176,6 +190,49 @@ def read_real(x, name="value"):
         num, den = (man << exp, 1) if exp >= 0 else (man, 1 << -exp)
         return ExactReal(num, den, 0, None, x.context.nstr(x, 20))
     raise InputError(f"{name} must be a real number, got {type(x).__name__} {x!r}")
+
+
+def _read_numpy(x, name):
+    """A NumPy scalar or 0-d array as an ExactReal (module docstring)."""
+    if x.shape != ():
+        raise InputError(f"{name} must be one number, got an array of shape {x.shape}")
+    item = x[()]  # the scalar of a 0-d array (a scalar gives itself)
+    kind = x.dtype.kind
+    if kind in "iu":
+        return read_real(int(item), name)
+    if kind == "f":
+        if not math.isfinite(float(item)):
+            raise InputError(f"{name} must be finite, got {item!r}")
+        return parse_decimal(str(item), name)  # NumPy's shortest repr of its own type
+    if kind == "b":
+        raise InputError(f"{name} must be a real number, got the bool {item!r}")
+    if kind == "c":
+        raise InputError(f"{name} must be real, got the complex number {item!r}")
+    if kind == "O":
+        return read_real(item, name)
+    raise InputError(f"{name} must be a real number, got {x.dtype} {item!r}")
+
+
+def read_count(n, name, lo, hi):
+    """``n`` as an int in [lo, hi] (anything ``operator.index`` takes: int, NumPy integers;
+    bools and floats are refused), or InputError naming ``name``."""
+    if isinstance(n, bool) or getattr(getattr(n, "dtype", None), "kind", "") == "b":
+        raise InputError(f"{name} must be an integer, got {n!r}")
+    try:
+        value = operator.index(n)
+    except TypeError:
+        raise InputError(f"{name} must be an integer, got {type(n).__name__} {n!r}") from None
+    if not lo <= value <= hi:
+        raise InputError(f"{name} must be an integer from {lo} to {hi}, got {value}")
+    return value
+
+
+def read_flag(x, name):
+    """``x`` as a bool (Python's or NumPy's), or InputError: ``certify="yes"`` is refused,
+    not taken as true."""
+    if isinstance(x, bool) or getattr(getattr(x, "dtype", None), "kind", "") == "b":
+        return bool(x)
+    raise InputError(f"{name} must be True or False, got {x!r}")
 
 
 def _int_text(n):

@@ -4,18 +4,31 @@ import math
 
 from .accuracy import is_complex, private_context
 from .errors import InputError
+from .inputs import read_count
 
 #: largest number of modes / roots a call may ask for (cost grows like N·dps²).
 N_MAX = 400
+#: largest S_f* accepted (the float64 seeding of the root finder fails near 1e5).
+SF_MAX = 10_000
 
 
 def check_count(n, name="n"):
-    """Return ``n`` as an int in [1, N_MAX] or raise InputError."""
-    if isinstance(n, bool) or not isinstance(n, int):
-        raise InputError(f"{name} must be an integer, got {n!r}")
-    if not 1 <= n <= N_MAX:
-        raise InputError(f"{name} must be between 1 and {N_MAX}, got {n}")
-    return n
+    """Return ``n`` as an int in [1, N_MAX] (an int or a NumPy integer) or raise
+    InputError."""
+    return read_count(n, name, 1, N_MAX)
+
+
+def check_slope(value, name="sf", above_one=False):
+    """The exact S_f* ``value`` (an ExactReal) if it is at most :data:`SF_MAX` (and above 1
+    with ``above_one``: no bypass stage otherwise), or InputError naming ``name``; decided
+    on the exact value before any work."""
+    if value.compare(SF_MAX) > 0:
+        raise InputError(f"{name} = {value} is above {SF_MAX:.0e}, the limit of the method "
+                         "(the float64 seeding of the root finder fails near 1e5)")
+    if above_one and value.compare(1) <= 0:
+        raise InputError(f"{name} must exceed 1, got {value} (S_f* <= 1 is the regime "
+                         "'none': no avalanche, no bypass stage)")
+    return value
 
 
 def check_sf(sf, dps, ctx=None):

@@ -29,7 +29,7 @@ import numpy as np
 from . import figdata as fd
 from . import modal
 
-COLUMNS = ("S_f", "stage", "valid", "t", "S", "q")
+COLUMNS = ("sf", "stage", "valid", "t", "S", "q")
 #: end of the bypass curves (and of the overdamped complete solution).
 T_END = 4
 #: failure slopes of the γ* = 0 locus (full run; --quick uses the underdamped paper values).
@@ -38,7 +38,7 @@ SF_LOCUS = ("1.52", "1.55", "1.6", "1.7", "1.8", "2.0", "2.2", "2.6", "3.0", "3.
 
 
 def _row(sf, stage, valid, t, S, q):
-    return {"S_f": sf, "stage": stage, "valid": int(valid), "t": float(t), "S": float(S),
+    return {"sf": sf, "stage": stage, "valid": int(valid), "t": float(t), "S": float(S),
             "q": float(q)}
 
 
@@ -94,7 +94,7 @@ def compute(out, quick):
 
 def _curves(ax, rows, x, stage, continuation=True, lw=1.2):
     for sf in fd.SF_PAPER:
-        sel = fd.select(rows, S_f=sf, stage=stage)
+        sel = fd.select(rows, sf=sf, stage=stage)
         for valid, style in (("1", "-"), ("0", (0, (8, 4)))):
             part = [r for r in sel if r["valid"] == valid]
             if part and (valid == "1" or continuation):
@@ -102,7 +102,7 @@ def _curves(ax, rows, x, stage, continuation=True, lw=1.2):
                         ls=style, lw=lw)
     if stage == "entrainment" and x == "S":  # label the curves at their peak
         for sf in fd.SF_PAPER:
-            peak = max(fd.select(rows, S_f=sf, stage="entrainment"), key=lambda r: fd.num(r, "q"))
+            peak = max(fd.select(rows, sf=sf, stage="entrainment"), key=lambda r: fd.num(r, "q"))
             ax.annotate(rf"$S_f^*={sf}$", (fd.num(peak, "S"), fd.num(peak, "q")), fontsize=7,
                         xytext=(2, 2), textcoords="offset points")
 

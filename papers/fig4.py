@@ -28,7 +28,7 @@ import numpy as np
 
 from . import figdata as fd
 
-COLUMNS = ("panel", "S_f", "stage", "curve", "t", "y_over_he", "u_over_ue")
+COLUMNS = ("panel", "sf", "stage", "curve", "t", "y_over_he", "u_over_ue")
 #: times τ = t* - t_e* of the bypass profiles of panel (b) (S_f* = 1.4).
 TAU_B = (0, 0.25, 0.5, 0.75, 1, 1.5, 2, 3, 4)
 
@@ -36,10 +36,10 @@ TAU_B = (0, 0.25, 0.5, 0.75, 1, 1.5, 2, 3, 4)
 def _profile_rows(panel, sf, stage, curve, t, etas):
     """u*(η, t*)/u_e* against y*/h_e* = η h*(t*)/h_e*."""
     av = fd.avalanche(sf)
-    he, ue = fd.value(av.he), fd.value(av.state_at(av.te.value).u_surface)
+    he, ue = fd.value(av.he), fd.value(av.state_at(av.te.value).u_s)
     h = fd.value(av.state_at(t).h) if stage != "bypass" else he
     u = av.profile(etas, t).u
-    return [{"panel": panel, "S_f": sf, "stage": stage, "curve": curve, "t": float(t),
+    return [{"panel": panel, "sf": sf, "stage": stage, "curve": curve, "t": float(t),
              "y_over_he": float(eta * h / he), "u_over_ue": float(v / ue)}
             for eta, v in zip(etas, u, strict=True)]
 

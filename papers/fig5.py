@@ -17,14 +17,14 @@ fig5.csv columns:
   S_f        failure slope S_f*
   stage      entrainment | bypass | detrainment | rest | frozen (the frozen-slope response)
   t          t*
-  h          h*;  gamma  basal shear rate γ*;  u_surface  ũ* = u*(y* = 0);  S  S*
+  h          h*;  gamma_b  basal shear rate γ_b*;  u_s  ũ* = u*(y* = 0);  S  S*
 """
 
 import numpy as np
 
 from . import figdata as fd
 
-COLUMNS = ("S_f", "stage", "t", "h", "gamma", "u_surface", "S")
+COLUMNS = ("sf", "stage", "t", "h", "gamma_b", "u_s", "S")
 SF = ("1.4", "3.0")
 T_END = 4
 
@@ -35,8 +35,8 @@ def rows_for(sf, n):
     if av.td is not None:
         ts += [fd.value(av.ta), T_END]
     s = av.sample(ts)
-    rows = [{"S_f": sf, "stage": st, "t": t, "h": h, "gamma": g, "u_surface": u, "S": S}
-            for st, t, h, g, u, S in zip(s.stage, s.t, s.h, s.gamma, s.u_surface, s.S,
+    rows = [{"sf": sf, "stage": st, "t": t, "h": h, "gamma_b": g, "u_s": u, "S": S}
+            for st, t, h, g, u, S in zip(s.stage, s.t, s.h, s.gamma_b, s.u_s, s.S,
                                          strict=True)]
     # each stage's curve ends where the next one starts: t_e*, t_d* and the arrest t_a*
     te, td, ta = fd.value(av.te), fd.value(av.td), fd.value(av.ta)
@@ -47,8 +47,8 @@ def rows_for(sf, n):
     sfm = float(sf)
     for t in np.linspace(0, 1.5 * te, n + 1):
         h = (3 * (sfm - 1) * t / 2) ** (2 / 3)
-        rows.append({"S_f": sf, "stage": "frozen", "t": t, "h": h, "gamma": np.sqrt(h),
-                     "u_surface": (sfm - 1) * t, "S": sfm})
+        rows.append({"sf": sf, "stage": "frozen", "t": t, "h": h, "gamma_b": np.sqrt(h),
+                     "u_s": (sfm - 1) * t, "S": sfm})
     return sorted(rows, key=lambda r: (r["stage"], r["t"]))
 
 
@@ -62,11 +62,11 @@ def plot(out):
     rows = fd.read_csv(out / "fig5.csv")
     plt = fd.pyplot()
     fig, ax = plt.subplots(2, 2, figsize=(10, 7.4))
-    keys = ("h", "gamma", "u_surface", "S")
+    keys = ("h", "gamma_b", "u_s", "S")
     for a, key in zip(ax.flat, keys, strict=True):
         for sf, style in zip(SF, ((0, (8, 4)), "-"), strict=True):
             for stage in ("entrainment", "bypass", "detrainment", "rest", "frozen"):
-                sel = fd.select(rows, S_f=sf, stage=stage)
+                sel = fd.select(rows, sf=sf, stage=stage)
                 if not sel or (stage == "frozen" and key == "S"):
                     continue
                 colour = fd.COLOURS["entrainment" if stage == "frozen" else stage]

@@ -14,8 +14,8 @@ Command: ``python -m slump.papers.fig9 --out DIR [--quick]``.
 Runtime: --quick about 5 s (the three case values of S_f*); full about 20 s (31 values of
 S_f* in [2, 5]).
 
-fig9.csv columns: S_f, rate_group ((5.7) corrected), Theta_a, t_e, t_a.
-fig9_data.csv columns: case, source, colour, S_f, rate_group, Theta_a, t_e, t_a.
+fig9.csv columns: sf, rate_group ((5.7) corrected), Theta_a, te, ta.
+fig9_data.csv columns: case, source, colour, sf, rate_group, Theta_a, te, ta.
 """
 
 from fractions import Fraction
@@ -30,9 +30,9 @@ from .table3 import rate_group
 
 def _model_row(sf):
     av = fd.avalanche(sf)
-    return {"S_f": float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
-            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), "t_e": fd.value(av.te),
-            "t_a": fd.value(av.ta)}
+    return {"sf": float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
+            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), "te": fd.value(av.te),
+            "ta": fd.value(av.ta)}
 
 
 def time_scale(row):
@@ -45,10 +45,10 @@ def _data_row(case):
     T = time_scale(row)
     dtheta = float(row["theta_f"]) - float(row["theta_c"])
     return {"case": case, "source": row["source"], "colour": row["colour"],
-            "S_f": 1 / float(row["Theta_e"]),
+            "sf": 1 / float(row["Theta_e"]),
             "rate_group": float(row["rate_e"]) * float(row["te_tf"]) / dtheta,
-            "Theta_a": float(row["Theta_a"]), "t_e": float(row["te_tf"]) / T,
-            "t_a": float(row["ta_tf"]) / T}
+            "Theta_a": float(row["Theta_a"]), "te": float(row["te_tf"]) / T,
+            "ta": float(row["ta_tf"]) / T}
 
 
 def _case_slope(case):
@@ -60,7 +60,7 @@ def compute(out, quick):
     data = [_data_row(c) for c in TABLE3]
     grid = ([_case_slope(c) for c in TABLE3] if quick
             else [f"{2 + k / 10:.1f}" for k in range(31)])
-    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r["S_f"])
+    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r["sf"])
     return (fd.write_csv(out / "fig9.csv", model), fd.write_csv(out / "fig9_data.csv", data))
 
 
@@ -73,17 +73,17 @@ def plot(out):
                r"$(d\bar\theta/dt)_e\,(t_e-t_f)\,/\,(\bar\theta_f-\theta_c)$"),
               (ax[1], "Theta_a", r"$\Theta_a$"))
     for a, key, label in panels:
-        a.plot(col(model, "S_f"), col(model, key), "k-", lw=1.2, label="model")
+        a.plot(col(model, "sf"), col(model, key), "k-", lw=1.2, label="model")
         for d in data:
-            a.plot(float(d["S_f"]), float(d[key]), "o", color=d["colour"], label=d["source"])
-        a.set_xlabel(fd.LABELS["S_f"])
+            a.plot(float(d["sf"]), float(d[key]), "o", color=d["colour"], label=d["source"])
+        a.set_xlabel(fd.LABELS["sf"])
         a.set_ylabel(label)
-    ax[2].plot(col(model, "S_f"), col(model, "t_e"), "k--", lw=1.2, label=r"model $t_e^*$")
-    ax[2].plot(col(model, "S_f"), col(model, "t_a"), "k-", lw=1.2, label=r"model $t_a^*$")
+    ax[2].plot(col(model, "sf"), col(model, "te"), "k--", lw=1.2, label=r"model $t_e^*$")
+    ax[2].plot(col(model, "sf"), col(model, "ta"), "k-", lw=1.2, label=r"model $t_a^*$")
     for d in data:
-        ax[2].plot(float(d["S_f"]), float(d["t_e"]), "o", color=d["colour"], mfc="none")
-        ax[2].plot(float(d["S_f"]), float(d["t_a"]), "+", color=d["colour"], ms=9, mew=1.5)
-    ax[2].set_xlabel(fd.LABELS["S_f"])
+        ax[2].plot(float(d["sf"]), float(d["te"]), "o", color=d["colour"], mfc="none")
+        ax[2].plot(float(d["sf"]), float(d["ta"]), "+", color=d["colour"], ms=9, mew=1.5)
+    ax[2].set_xlabel(fd.LABELS["sf"])
     ax[2].set_ylabel(r"$t^*$:  $(t_e-t_f)/T$ (circles),  $(t_a-t_f)/T$ (plus)")
     ax[0].legend(fontsize=7, loc="upper right")
     ax[2].legend(fontsize=7)

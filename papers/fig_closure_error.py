@@ -61,9 +61,9 @@ def closure_row(sf):
     return {
         "sf": sf, "td_direct": td, "td_direct_err": m.td.error,
         "dtd": -a["td"].difference, "dtd_err": a["td"].combined_error,
-        "ta_direct": ta, "ta_direct_err": m.ta.error, "ta_semi": a["ta"].semi,
+        "ta_direct": ta, "ta_direct_err": m.ta.error, "ta_semi": a["ta"].semi_analytic,
         "dta": -a["ta"].difference, "dta_err": a["ta"].combined_error,
-        "Sa_direct": m.Sa.value, "Sa_direct_err": m.Sa.error, "Sa_semi": a["Sa"].semi,
+        "Sa_direct": m.Sa.value, "Sa_direct_err": m.Sa.error, "Sa_semi": a["Sa"].semi_analytic,
         "dSa": -a["Sa"].difference, "dSa_err": a["Sa"].combined_error,
         "max_dq": dq[0], "max_dq_err": dq[1], "max_dh": dh[0], "max_dh_err": dh[1],
     }

@@ -34,8 +34,8 @@ VARIANT_NOTE = {
 COLOURS = {"entrainment": "tab:blue", "bypass": "tab:green", "detrainment": "m",
            "rest": "m"}
 #: mathtext names of the sampled quantities.
-LABELS = {"t": r"$t^*$", "S": r"$S^*$", "q": r"$q^*$", "h": r"$h^*$", "gamma": r"$\gamma^*$",
-          "u_surface": r"$\tilde u^*$ (surface velocity)", "S_f": r"$S_f^*$"}
+LABELS = {"t": r"$t^*$", "S": r"$S^*$", "q": r"$q^*$", "h": r"$h^*$", "gamma_b": r"$\gamma^*$",
+          "u_s": r"$\tilde u^*$ (surface velocity)", "sf": r"$S_f^*$"}
 
 
 @lru_cache(maxsize=128)

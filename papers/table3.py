@@ -5,7 +5,7 @@ from the inputs of the same table (L, D, θ_c, Θ_e, mean θ_f; χ = 1, g = 9.81
 the (5.7) group (dθ/dt)_e (t_e - t_f)/(θ_f - θ_c) for the printed data against the
 corrected right-hand side -t̂_e (S_f* - 1)/S_f* and the one printed in (5.7).
 
-Source: ``slump.scene(papers/scenes/CASE.toml)`` for the model; the printed values are
+Source: ``slump.scene(CASE)`` (the shipped scenes) for the model; the printed values are
 papers.printed.TABLE3.
 
 Command: ``python -m slump.papers.table3 --out DIR`` (writes table3.csv and table3.md).
@@ -22,7 +22,6 @@ import slump
 from . import drums
 from .printed import TABLE3
 
-SCENES = Path(__file__).with_name("scenes")
 #: output name of a scene -> key of the printed row.
 COLUMNS = {"entrainment_duration": "te_tf", "peak_rate": "rate_e",
            "arrest_correlation": "Theta_a", "avalanche_duration": "ta_tf"}
@@ -66,7 +65,7 @@ def rate_group_rows(case):
 def compute():
     rows = []
     for case, row in TABLE3.items():
-        result = slump.scene(SCENES / f"{case}.toml")
+        result = slump.scene(case)
         rows += rows_for(case, result, {k: row[v] for k, v in COLUMNS.items()})
         rows += rate_group_rows(case)
     return rows

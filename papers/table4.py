@@ -4,28 +4,26 @@ Reproduces q_e (mm²/s) from the printed θ_f, θ_c, S_f* = 2.70 and χ = 0.95 b
 scaled with U·H (2.29), (2.31); the paper matched θ_f to the simulated q_e, so agreement
 tests the scales and the inversion of (2.37) (papers.table5 inverts it).
 
-Source: ``slump.scene(papers/scenes/CASE.toml)`` (case 3a: its variant "table4"); the
+Source: ``slump.scene(CASE)`` (the shipped scenes) (case 3a: its variant "table4"); the
 printed values are papers.printed.TABLE4.
 
 Command: ``python -m slump.papers.table4 --out DIR`` (writes table4.csv and table4.md).
 Runtime: under a second (closed forms only: no root finding, no integration).
 """
 
-from pathlib import Path
 
 import slump
 
 from .printed import TABLE4
 from .table3 import ratio_summary, rows_for, table_main
 
-SCENES = Path(__file__).with_name("scenes")
 VARIANTS = {"case3a": "table4"}
 
 
 def compute():
     rows = []
     for case, row in TABLE4.items():
-        result = slump.scene(SCENES / f"{case}.toml", VARIANTS.get(case))
+        result = slump.scene(case, VARIANTS.get(case))
         rows += rows_for(case, result, {"peak_discharge": row["qe"]})
     return rows
 

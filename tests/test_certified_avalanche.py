@@ -21,7 +21,8 @@ from flint import acb, arb
 from slump.eigen.arb import workprec
 from slump.eigen.enclose import to_fraction
 from slump.eigen.errors import CheckFailed, InputError
-from slump.series.proof.avalanche import QUANTITIES, certify_avalanche
+from slump.series.proof.avalanche import certify_avalanche
+from slump.series.quantities.names import MILESTONES as QUANTITIES
 from slump.series.proof.onset import first_zero
 from slump.series.proof.sums import BallSeries
 
@@ -37,7 +38,7 @@ def _check_against(av, reference):
     assert av.roots.complete and av.roots.count.proven
     assert av.roots.count.count == len(av.roots.modes)
     for name in av.quantities:
-        est, ref = getattr(av, name), getattr(reference, name).value
+        est, ref = av.quantities[name], getattr(reference, name).value
         assert _holds(est, ref, av.dps), (name, est, ref)
         assert est.error <= mpmath.mpf(10) ** -av.dps * abs(est.value), name
         # the ball's own digits (well below the printed error) also hold the reference
@@ -49,7 +50,7 @@ def _check_against(av, reference):
 def test_printed_balls_hold_the_double_precision_solution(sf):
     """dps 20 certified against slump.avalanche at dps 40, failure to t_d*."""
     av = certify_avalanche(sf, dps=DPS, arrest=False)
-    assert av.ta is None and set(av.quantities) == set(QUANTITIES[:8])
+    assert "ta" not in av.quantities and set(av.quantities) == set(QUANTITIES[:8])
     _check_against(av, slump.avalanche(sf, dps=2 * DPS))
 
 
@@ -100,7 +101,7 @@ def test_just_above_critical_damping_is_certified():
     sc = slump.critical(dps=40).sf_crit.value
     sf = mpmath.nstr(sc + mpmath.mpf("1e-4"), 40)
     av = certify_avalanche(sf, dps=DPS, arrest=False)
-    tau = av.td.value - av.te.value
+    tau = av.quantities["td"].value - av.quantities["te"].value
     assert abs(tau - (math.pi / (3.9554674 * 1e-2) - 0.5709208)) < 0.01
     _check_against(av, slump.avalanche(sf, dps=2 * DPS))
 

@@ -66,7 +66,7 @@ def test_certified_roots_hold_the_60_digit_roots(sf, n):
     assert got.count_proven and got.count >= n and len(got) == n
     assert _holds(got.he, ref.he.value)
     for m, r in zip(got, ref, strict=True):
-        assert m.proven and m.lam.error == m.radius and m.ball is not None
+        assert m.certified and m.lam.error == m.radius and m.ball is not None
         assert _distance_bound(m.lam.value, r.lam.value) <= to_fraction(m.radius) * 2
         assert abs(m.lam.value - r.lam.value) <= m.radius
         for name in ("C", "Cprime"):
@@ -80,20 +80,21 @@ def test_certified_roots_hold_the_60_digit_roots(sf, n):
 def test_uncertified_roots_are_unchanged():
     """certify=False keeps the estimated path: no radii, count not proven."""
     r = slump.roots("2.45", 3, dps=DPS)
-    assert not r.count_proven and all(m.radius is None and not m.proven for m in r)
+    assert not r.count_proven and all(m.radius is None and not m.certified for m in r)
+    assert type(r) is type(slump.roots("2.45", 3, dps=DPS, certify=True))
 
 
 def test_certified_critical_box_holds_the_80_digit_double_root():
     """S_c, λ_c and h_e*(S_c) certified at 30 digits hold find_critical(80)."""
     got = slump.critical(dps=30, certify=True)
     ref = find_critical(80)
-    assert got.proven and got.sf_crit.error == got.radius_sf
+    assert got.certified and got.sf_crit.error == got.radius_sf
     for est, value in ((got.sf_crit, ref.sf_crit), (got.lambda_crit, ref.lambda_crit),
                        (got.he_crit, ref.he_crit)):
         assert abs(to_fraction(est.value) - to_fraction(value)) <= to_fraction(est.error)
         assert _printed_encloses(est, est.error, 30)
         assert est.error < 1e-30
-    assert not slump.critical(dps=30).proven
+    assert not slump.critical(dps=30).certified
 
 
 def test_sc_bracket_holds_the_certified_box():
@@ -106,12 +107,12 @@ def test_sc_bracket_holds_the_certified_box():
 
 def test_certified_table_rows_hold_the_40_digit_roots(tmp_path):
     """slump.table(certify=True): every row proven, λ, C, C' within their printed errors
-    of slump.roots at 40 digits (exact rationals), the radius column equal to λ's error."""
+    (proven radii, one error per number) of slump.roots at 40 digits (exact rationals)."""
     rows = slump.table("2.3", "2.5", 2, 3, dps=15, certify=True, out=tmp_path / "t.csv")
-    assert len(rows) == 6
+    assert len(rows) == 6 and rows.certified and "radius" not in rows[0]
     refs = {sf: slump.roots(sf, 3, dps=40) for sf in ("2.3", "2.5")}
     for row in rows:
-        assert row["proven"] == "1" and row["radius"] == row["lambda_error"]
+        assert row["proven"] == "1"
         ref = refs[row["sf"]][int(row["n"]) - 1]
         for name, value in (("lambda", ref.lam.value), ("C", ref.C.value),
                             ("Cprime", ref.Cprime.value)):
@@ -121,7 +122,8 @@ def test_certified_table_rows_hold_the_40_digit_roots(tmp_path):
 
 
 def test_certified_avalanche_from_the_facade(monkeypatch):
-    """slump.avalanche(certify=True) is certify_avalanche (arguments passed through)."""
+    """slump.avalanche(certify=True) is an Avalanche holding certify_avalanche's proof
+    (arguments passed through)."""
     seen = {}
 
     def fake(value, dps):
@@ -129,7 +131,9 @@ def test_certified_avalanche_from_the_facade(monkeypatch):
         return "certificate"
 
     monkeypatch.setattr(certified, "certify_avalanche", fake)
-    assert slump.avalanche("3.7", dps=25, certify=True) == "certificate"
+    av = slump.avalanche("3.7", dps=25, certify=True)
+    assert av.certificate == "certificate" and av.certified
+    assert type(av) is type(slump.avalanche("3.7", dps=25))
     assert seen == {"value": "3.7", "dps": 25}
 
 
@@ -168,7 +172,7 @@ def test_cli_solve_certify_json_holds_the_uncertified_solution(capsys):
     assert set(cert["basis"]) == set(result["quantities"])
     ref = slump.avalanche("3.7", dps=30)
     for name, rec in result["quantities"].items():
-        assert rec["radius"] == rec["error"], name
+        assert rec["proven"] is True and "radius" not in rec, name
         value = to_fraction(getattr(ref, name).value)
         assert abs(value - Fraction(rec["value"])) <= Fraction(rec["error"]), name
 

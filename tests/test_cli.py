@@ -115,7 +115,7 @@ def solve_out():
 
 def test_solve_json_schema(solve_out):
     """`solve --sf 3 --dps 15 --json --at 0.3,1.0,1.3,5`: result keys, "states" entries
-    {"t","stage","S","q","h","gamma","u_surface"} and every quantity {"value","error"} of
+    {"t","stage","S","q","h","gamma_b","u_s"} and every quantity {"value","error"} of
     decimal strings."""
     out = solve_out["result"]
     assert {"sf", "variant", "regime", "quantities", "states"} <= set(out)
@@ -126,9 +126,9 @@ def test_solve_json_schema(solve_out):
         assert is_decimal(out["quantities"][k]["error"]), k
     assert len(out["states"]) == 4
     for row in out["states"]:
-        assert set(row) == {"t", "stage", "S", "q", "h", "gamma", "u_surface"}
+        assert set(row) == {"t", "stage", "S", "q", "h", "gamma_b", "u_s"}
         assert row["stage"] in STAGES and is_decimal(row["t"])
-        for f in ("S", "q", "h", "gamma", "u_surface"):
+        for f in ("S", "q", "h", "gamma_b", "u_s"):
             assert is_decimal(row[f]["value"]) and is_decimal(row[f]["error"]), f
 
 
@@ -229,7 +229,7 @@ def test_a_5000_digit_slope_is_read_back():
 
 def test_text_output_of_every_command(tmp_path):
     """Without --json each command prints readable text (no JSON) and exits 0."""
-    scenes = Path(__file__).resolve().parents[1] / "papers" / "scenes"
+    scenes = Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
     runs = [("critical", "--dps", "10"), ("roots", "--sf", "2.7", "--certify"),
             ("scene", str(scenes / "case3c.toml")),
             ("table", "--sf-from", "1.6", "--sf-to", "1.8", "--points", "2", "--n", "2",

@@ -60,7 +60,7 @@ def _series_agreement(run22, times):
     for k, t in enumerate(times):
         state = av.state_at(mpmath.mpf(t))
         for field, semi in (("S", state.S), ("h", state.h), ("q", state.q),
-                            ("gamma", state.gamma), ("u_surface", state.u_surface)):
+                            ("gamma", state.gamma_b), ("u_surface", state.u_s)):
             value, err = getattr(ref.values, field)[k], getattr(ref.errors, field)[k]
             # bar: direct pointwise Richardson error + semi-analytic error + 4 ulp
             bar = err + float(semi.error) + 4 * np.finfo(float).eps * abs(value)

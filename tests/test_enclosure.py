@@ -1,5 +1,5 @@
 """The enclosure rule for everything the commands print: the truth lies within the printed
-error (and within the printed radius, where certified) of the printed value.
+error (a proven radius, where certified) of the printed value.
 
 Checked at S_f* the paper does not print — 1.3, 1.52, 1.9, 2.7, 5.3, 7.7, 25 — and at the
 critical point (S_c as ``slump critical --dps 30`` prints it), for every quantity of
@@ -64,16 +64,10 @@ class Checks:
             return
         v, e = CTX.mpf(record["value"]), CTX.mpf(record["error"])
         self._tally(label, abs(CTX.mpf(truth) - v) <= e, truth, record)
-        if "radius" in record:
-            self._tally(label + " radius", abs(CTX.mpf(truth) - v) <= CTX.mpf(record["radius"]),
-                        truth, record)
 
     def complex(self, label, truth, record):
         v = CTX.mpc(CTX.mpf(record["re"]), CTX.mpf(record["im"]))
         self._tally(label, abs(CTX.mpc(truth) - v) <= CTX.mpf(record["error"]), truth, record)
-        if "radius" in record:
-            self._tally(label + " radius", abs(CTX.mpc(truth) - v) <= CTX.mpf(record["radius"]),
-                        truth, record)
 
     def _tally(self, label, ok, truth, record):
         self.count += 1
@@ -167,8 +161,8 @@ def _truths(sf, out, s_c):
 
 def test_roots_print_enclosures(slopes, s_c):
     """``roots --n 6`` at --dps 15 (mpmath) and --rtol 1e-9 (float64 seeds checked in
-    mpmath), and --certify at 2.7 and 25: 8 slopes × (1 + 6·3) × 2 + 2 × 19 certified
-    (each radius too) = 380 printed numbers."""
+    mpmath), and --certify at 2.7 and 25 (the errors proven radii): 8 slopes × 19 at --dps
+    15, 7 × 19 at --rtol (not at S_c) and 2 × 19 certified = 323 printed numbers."""
     checks = Checks()
     for sf in slopes:
         runs = [cli("roots", "--sf", sf, "--n", str(MODES), "--dps", "15")]
@@ -194,7 +188,7 @@ def test_roots_rtol_at_the_critical_point(s_c):
 # --- solve -------------------------------------------------------------------------------
 QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 TIMES = ("0.2", "0.9", "1.4")
-FIELDS = ("S", "q", "h", "gamma", "u_surface")
+FIELDS = ("S", "q", "h", "gamma_b", "u_s")
 
 
 def _quantity_truths(sf, ref):
@@ -272,8 +266,8 @@ def _critical_truth():
 
 
 def test_critical_prints_enclosures():
-    """``critical`` at --dps 10, 20 (certified: each radius too), 30 and --rtol 1e-12:
-    6 quantities each plus 2 radii = 26 numbers."""
+    """``critical`` at --dps 10, 20 (certified: the errors are proven radii), 30 and --rtol
+    1e-12: 6 quantities each = 24 numbers."""
     truth = _critical_truth()
     checks = Checks()
     for flags in (("--dps", "10"), ("--dps", "20", "--certify"), ("--dps", "30"),
@@ -284,13 +278,14 @@ def test_critical_prints_enclosures():
         for k in "abc":
             checks.real(f"critical {flags} puiseux {k}", truth["puiseux"][k],
                         res["puiseux"][k])
-    checks.verify(minimum=26)
+    checks.verify(minimum=24)
 
 
 # --- table -------------------------------------------------------------------------------
 def test_table_prints_enclosures(tmp_path):
     """``table --sf-from 1.3 --sf-to 2.7 --points 5 --n 3 --dps 15 --certify``: 15 rows of
-    λ (with its radius), C, C' = 60 numbers, against the independent references."""
+    λ, C, C' (each error a proven radius) = 45 numbers, against the independent
+    references."""
     out = tmp_path / "t.json"
     cli("table", "--sf-from", "1.3", "--sf-to", "2.7", "--points", "5", "--n", "3", "--dps",
         "15", "--certify", "--format", "json", "--out", str(out))
@@ -302,7 +297,7 @@ def test_table_prints_enclosures(tmp_path):
         lam, C, Cp = mode_truth(row["sf"], start)
         for key, truth in (("lambda", lam), ("C", C), ("Cprime", Cp)):
             checks.complex(f"table {row['sf']} {key}_{row['n']}", truth, row[key])
-    checks.verify(minimum=60)
+    checks.verify(minimum=45)
 
 
 # --- verify ------------------------------------------------------------------------------

@@ -63,7 +63,7 @@ def test_profile_surface_matches_state():
     for t in (0.3, 1.0):
         p = av.profile([0.0, 0.5, 1.0], t)
         state = av.state_at(t)
-        assert p.u[0] == pytest.approx(float(state.u_surface.value), rel=1e-12)
+        assert p.u[0] == pytest.approx(float(state.u_s.value), rel=1e-12)
         assert p.u[-1] == pytest.approx(0.0, abs=1e-12)  # no slip at the base η = 1
 
 

@@ -26,11 +26,11 @@ FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig9": fig9,
            "fig10": fig10, "fig11": fig11}
 #: the columns each module's docstring documents (figs 3-6 name them in COLUMNS).
 DOCUMENTED = {
-    "fig3": ("S_f", "stage", "valid", "t", "S", "q"),
-    "fig4": ("panel", "S_f", "stage", "curve", "t", "y_over_he", "u_over_ue"),
-    "fig5": ("S_f", "stage", "t", "h", "gamma", "u_surface", "S"),
-    "fig6": ("S_f", "t_e", "t_d", "t_a", "S_c"),
-    "fig9": ("S_f", "rate_group", "Theta_a", "t_e", "t_a"),
+    "fig3": ("sf", "stage", "valid", "t", "S", "q"),
+    "fig4": ("panel", "sf", "stage", "curve", "t", "y_over_he", "u_over_ue"),
+    "fig5": ("sf", "stage", "t", "h", "gamma_b", "u_s", "S"),
+    "fig6": ("sf", "te", "td", "ta", "sf_crit"),
+    "fig9": ("sf", "rate_group", "Theta_a", "te", "ta"),
     "fig10": ("curve", "colour", "t", "theta", "rate", "t_norm", "Phi", "rate_norm"),
     "fig11": ("case", "D_mm", "colour", "eta", "y_mm", "u_mm_s", "y_over_H", "u_over_U"),
 }
@@ -101,13 +101,13 @@ def qe_paper(sf):
 def test_fig3_peak_discharge_is_qe(outputs):
     _, rows = rows_of(outputs[0]["fig3"], "fig3")
     for sf in ("1.4", "2.2", "3.0", "3.8", "4.6"):
-        curve = [r for r in rows if r["S_f"] == sf and r["valid"] == "1"
+        curve = [r for r in rows if r["sf"] == sf and r["valid"] == "1"
                  and r["stage"] in ("entrainment", "bypass", "detrainment")]
         peak = max(curve, key=lambda r: float(r["q"]))
         assert float(peak["q"]) == pytest.approx(qe_paper(float(sf)), rel=1e-12)
         assert float(peak["S"]) == pytest.approx(1, abs=1e-12)  # at S_e* = 1
     # the bypass orbits start at the peak and the overdamped one never detrains
-    assert not [r for r in rows if r["S_f"] == "1.4" and r["stage"] == "detrainment"]
+    assert not [r for r in rows if r["sf"] == "1.4" and r["stage"] == "detrainment"]
 
 
 def test_fig3_continuations_join_the_api(outputs):
@@ -117,14 +117,14 @@ def test_fig3_continuations_join_the_api(outputs):
     _, rows = rows_of(outputs[0]["fig3"], "fig3")
     for sf in ("1.4", "3.0"):
         av = slump.avalanche(sf, dps=15)
-        entr = [r for r in rows if r["S_f"] == sf and r["stage"] == "entrainment"
+        entr = [r for r in rows if r["sf"] == sf and r["stage"] == "entrainment"
                 and r["valid"] == "1"]
         s = av.sample([float(r["t"]) for r in entr])
         assert np.allclose(s.q, [float(r["q"]) for r in entr], rtol=0, atol=1e-12)
         assert np.allclose(s.S, [float(r["S"]) for r in entr], rtol=0, atol=1e-12)
     for sf in ("2.2", "4.6"):
         av = slump.avalanche(sf, dps=15)
-        dashed = [r for r in rows if r["S_f"] == sf and r["stage"] == "bypass"
+        dashed = [r for r in rows if r["sf"] == sf and r["stage"] == "bypass"
                   and r["valid"] == "0"]
         assert float(dashed[0]["t"]) == pytest.approx(float(av.td.value), abs=1e-14)
         assert float(dashed[0]["S"]) == pytest.approx(float(av.Sd.value), abs=1e-11)
@@ -141,7 +141,7 @@ def test_fig4_bypass_profile_integrates_to_discharge(outputs):
     """∫ u* dη = q*/h_e* (3.26): the profile sum (3.23) against the discharge weights."""
     _, rows = rows_of(outputs[0]["fig4"], "fig4")
     av = figdata.avalanche("1.4")
-    he, ue = float(av.he.value), float(av.state_at(av.te.value).u_surface.value)
+    he, ue = float(av.he.value), float(av.state_at(av.te.value).u_s.value)
     bypass = [r for r in rows if r["panel"] == "b"]
     for curve in ("1", "3"):
         sel = [r for r in bypass if r["curve"] == curve]
@@ -155,7 +155,7 @@ def test_fig4_bypass_profile_integrates_to_discharge(outputs):
     # entrainment: the surface reaches u_e* = (2/3)(5/8)^{3/8}(S_f* - 1)^{3/4} at t_e*
     top = max(float(r["u_over_ue"]) for r in rows if r["panel"] == "a")
     ue3 = float(figdata.avalanche("3.0").state_at(figdata.avalanche("3.0").te.value)
-                .u_surface.value)
+                .u_s.value)
     assert top * ue3 == pytest.approx(2 / 3 * (5 / 8) ** (3 / 8) * 2 ** 0.75, rel=1e-12)
 
 
@@ -165,34 +165,34 @@ def test_fig5_entrainment_lockstep(outputs):
     entr = [r for r in rows if r["stage"] == "entrainment"]
     assert len(entr) > 4
     for r in entr:
-        assert float(r["gamma"]) == pytest.approx(math.sqrt(float(r["h"])), rel=1e-12,
+        assert float(r["gamma_b"]) == pytest.approx(math.sqrt(float(r["h"])), rel=1e-12,
                                                   abs=1e-15)
     for sf in ("1.4", "3.0"):
         he = (5 / 8) ** 0.25 * (float(sf) - 1) ** 0.5
         for r in rows:
-            if r["S_f"] == sf and r["stage"] == "bypass":
+            if r["sf"] == sf and r["stage"] == "bypass":
                 assert float(r["h"]) == pytest.approx(he, rel=1e-12)
     # the underdamped avalanche comes to rest at S_a* = -1.228 (Table 2)
-    rest = [r for r in rows if r["S_f"] == "3.0" and r["stage"] == "rest"]
+    rest = [r for r in rows if r["sf"] == "3.0" and r["stage"] == "rest"]
     assert float(rest[0]["S"]) == pytest.approx(-1.228, abs=5e-4)
 
 
 def test_fig6_te_closed_form(outputs):
     _, rows = rows_of(outputs[0]["fig6"], "fig6")
-    at3 = next(r for r in rows if float(r["S_f"]) == 3)
+    at3 = next(r for r in rows if float(r["sf"]) == 3)
     te = 0.5 * (5 / 8) ** (3 / 8) * T_HAT_E * 2 ** -0.25  # (3.16)
     assert te == pytest.approx(0.67959904171, rel=1e-10)
-    assert float(at3["t_e"]) == pytest.approx(te, rel=1e-12)
-    sc = float(rows[0]["S_c"])
+    assert float(at3["te"]) == pytest.approx(te, rel=1e-12)
+    sc = float(rows[0]["sf_crit"])
     assert sc == pytest.approx(1.4976, abs=1e-4)
     for r in rows:
-        sf = float(r["S_f"])
+        sf = float(r["sf"])
         assert 1 < sf <= 5
         if sf < sc:
-            assert r["t_d"] == "" and math.isinf(float(r["t_a"]))
+            assert r["td"] == "" and math.isinf(float(r["ta"]))
         else:
             assert abs(sf - sc) > 1e-3  # quick mode keeps away from critical damping
-            assert float(r["t_e"]) < float(r["t_d"]) < float(r["t_a"])
+            assert float(r["te"]) < float(r["td"]) < float(r["ta"])
 
 
 def test_fig6_refinement_bounds_the_chord_error(monkeypatch):
@@ -224,9 +224,9 @@ def test_fig9_data_and_model(outputs):
     _, data = rows_of(folder, "fig9_data")
     case1 = next(d for d in data if d["case"] == "case1")
     assert float(case1["rate_group"]) == pytest.approx(-1.8 * 0.83 / 1.4, rel=1e-12)
-    assert float(case1["S_f"]) == pytest.approx(1 / 0.45, rel=1e-15)
+    assert float(case1["sf"]) == pytest.approx(1 / 0.45, rel=1e-15)
     for r in model:
-        sf = float(r["S_f"])
+        sf = float(r["sf"])
         assert float(r["rate_group"]) == pytest.approx(-T_HAT_E * (sf - 1) / sf, rel=1e-12)
     assert len({d["colour"] for d in data}) == len(data) == len(TABLE3)
 

@@ -367,7 +367,7 @@ def test_weak_scaled_states_across_precision(k):
         with mpmath.workdps(60):
             for st in (a, b):
                 assert all(mpmath.isfinite(getattr(st, f).value)
-                           for f in ("S", "q", "h", "gamma", "u_surface"))
+                           for f in ("S", "q", "h", "gamma_b", "u_s"))
             scaled = [((st.S.value - 1) / (av.sf - 1), st.q.value / av.qe.value,
                        st.h.value / av.he.value) for av, st in ((lo, a), (hi, b))]
             for x, y in zip(*scaled):

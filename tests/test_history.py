@@ -22,7 +22,7 @@ from slump.series.app.cli import main
 from slump.series.app.output.scenes import write as write_scene
 from slump.series.physical import history, scenes
 
-SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
+SCENES = Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
 TRUE_THETA_C, TRUE_THETA_E = 26.2, 0.37
 
 

@@ -17,7 +17,7 @@ import pytest
 from slump.series.app.cli import main
 from slump.series.app.output import schema
 
-SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
+SCENES = Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
 LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
 
 
@@ -144,7 +144,7 @@ def test_bench_output_validates(tmp_path, capsys, validator, monkeypatch):
 def test_schema_refuses_what_the_contract_forbids(validator):
     """Floats instead of decimal strings, a missing error, NaN spelt as a string and an
     unknown command do not validate (the schema is not vacuous)."""
-    good = {"format": "slump-output", "format_version": 1, "slump": "0", "command": "critical",
+    good = {"format": "slump-output", "format_version": 2, "slump": "0", "command": "critical",
             "inputs": {}, "accuracy": {"dps": 20, "rtol": None, "backend": "mpmath",
                                        "certified": False},
             "result": {k: {"value": "1.5", "error": "1e-20"}
@@ -152,7 +152,9 @@ def test_schema_refuses_what_the_contract_forbids(validator):
     good["result"]["puiseux"] = {k: {"value": "1", "error": "0"} for k in "abc"}
     validator.validate(good)
     for bad in ({"value": 1.5, "error": "1e-20"}, {"value": "1.5"},
-                {"value": "nan", "error": "0"}, {"value": "1.5", "error": "-1e-3"}):
+                {"value": "nan", "error": "0"}, {"value": "1.5", "error": "-1e-3"},
+                {"value": "1.5", "error": "1e-20", "radius": "1e-20"},
+                {"value": "1.5", "error": "1e-20", "proven": False}):
         broken = json.loads(json.dumps(good))
         broken["result"]["sf_crit"] = bad
         assert not validator.is_valid(broken), bad

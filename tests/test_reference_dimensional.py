@@ -15,7 +15,8 @@ from slump.series.physical import dimensional as dim
 from slump.series.physical import scenes
 from slump.series.physical.reference_units import PROFILE_HEADER, SERIES_HEADER
 
-CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
+CASE1 = (Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
+         / "case1.toml")
 CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet", "--samples", "41"]
 #: pointwise relative round-trip tolerance (exact zeros, e.g. h at t = 0, must stay exact)
 RTOL = 1e-12
@@ -86,8 +87,8 @@ def test_series_round_trip(written, case1_scales):
     for col, key, scale in (("h", "h_mm", sc.H), ("q", "q_mm2_s", sc.Q),
                             ("gamma_b", "gamma_b_per_s", shear), ("u_s", "u_s_mm_s", sc.U)):
         _close(_back(d[key], scale), s[col])
-        err_key = key.replace(col, col + "_err", 1)
-        _close(_back(d[err_key], scale), s[col + "_err"], ROUNDING * np.abs(s[col]))
+        err_key = key.replace(col, col + "_error", 1)
+        _close(_back(d[err_key], scale), s[col + "_error"], ROUNDING * np.abs(s[col]))
 
 
 def test_profiles_round_trip(written, case1_scales):
@@ -96,7 +97,7 @@ def test_profiles_round_trip(written, case1_scales):
     assert len(d["t_s"]) == len(p["t"]) > 0
     for key, col, scale in (("t_s", "t", sc.T), ("y_mm", "y", sc.H), ("u_mm_s", "u", sc.U)):
         _close(_back(d[key], scale), p[col])
-    _close(_back(d["u_err_mm_s"], sc.U), p["u_err"], ROUNDING * np.abs(p["u"]))
+    _close(_back(d["u_error_mm_s"], sc.U), p["u_error"], ROUNDING * np.abs(p["u"]))
 
 
 def test_sidecar_lists_units(written, case1_scales):

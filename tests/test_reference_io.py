@@ -35,7 +35,7 @@ def _perturb(src, dst, column, row, factor):
     with open(src, newline="") as fh:
         rows = list(csv.reader(fh))
     header = rows[0]
-    j, e = header.index(column), header.index(column + "_err")
+    j, e = header.index(column), header.index(column + "_error")
     err = float(rows[row][e])
     rows[row][j] = repr(float(rows[row][j]) + factor * max(err, 1e-9))
     with open(dst, "w", newline="") as fh:
@@ -63,7 +63,7 @@ def test_sidecar_describes_files(written):
     assert meta["milestones"]["te"]["value"] == ref.milestones.te.value
     assert len(meta["method"]["resolutions"]) == 3
     with open(profiles, newline="") as fh:
-        assert next(csv.reader(fh)) == ["t", "y", "u", "u_err"]
+        assert next(csv.reader(fh)) == ["t", "y", "u", "u_error"]
 
 
 def test_profiles_vanish_below_the_base(written):
@@ -104,3 +104,41 @@ def test_cli_reference_compare_and_verify(tmp_path, capsys):
 def test_cli_bad_sf_exits_2(capsys):
     assert main(["verify", "--sf", "0.5", "--quiet"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_netcdf_reference_opens_in_xarray_and_compares(tmp_path, capsys):
+    """``slump reference --format both``: the netCDF series holds the CSV's numbers bit for
+    bit (CF attributes: units, long_name, the error as ancillary variable), opens with
+    ``xarray.open_dataset``, its sidecar checksum is verified, and ``slump compare`` of the
+    .nc file against the same ladder finds exactly zero differences (exit 0)."""
+    xr = pytest.importorskip("xarray")
+    out = tmp_path / "ref"
+    assert main(["reference", "--sf", "2.2", "--out", str(out), "--samples", "21",
+                 "--format", "both", *CLI_LADDER]) == 0
+    nc, csv_path = out / "sf2.2_series.nc", out / "sf2.2_series.csv"
+    with xr.open_dataset(nc) as ds:
+        assert ds.attrs["Conventions"].startswith("CF-")
+        assert ds["S"].attrs["ancillary_variables"] == "S_error"
+        assert ds["gamma_b"].attrs["units"] == "1" and "basal shear" in ds["gamma_b"].long_name
+        table = read_series(csv_path)
+        assert np.array_equal(ds["t"].values, table.t)
+        for name, values in zip(table.columns, table.values, strict=True):
+            assert np.array_equal(ds[name].values, values), name
+    with xr.open_dataset(out / "sf2.2_profiles.nc") as prof:
+        assert prof["u"].dims == ("t", "y") and prof["u_error"].attrs["units"] == "1"
+    capsys.readouterr()
+    assert main(["compare", str(nc), "--sf", "2.2", "--json", *CLI_LADDER]) == 0
+    result = json.loads(capsys.readouterr().out)["result"]
+    assert result["sidecar"] == "verified" and result["count"] == 21
+    assert all(float(c["max_abs"]) == 0.0 for c in result["columns"])
+
+
+def test_earlier_names_are_read(written, tmp_path):
+    """A series file of the previous format (``S_err`` …: only the names changed) reads
+    back as today's."""
+    _, (series, _, _) = written
+    old = tmp_path / "old.csv"
+    old.write_text(series.read_text().replace("_error", "_err"))
+    a, b = read_series(series), read_series(old)
+    assert a.columns == b.columns and all(np.array_equal(x, y) for x, y in zip(a.errors,
+                                                                              b.errors))

@@ -21,7 +21,7 @@ from slump.eigen.estimate import Estimate
 from slump.series.app.cli import main
 from slump.series.physical import scenes
 
-SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
+SCENES = Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
 BAD = Path(__file__).resolve().parent / "data" / "bad_scenes"
 
 

@@ -52,7 +52,7 @@ def av30_25():
     return Avalanche("3.0", dps=25)
 
 
-FIELDS = ("S", "q", "h", "gamma", "u_surface")
+FIELDS = ("S", "q", "h", "gamma_b", "u_s")
 
 
 def _values(state):
@@ -86,7 +86,7 @@ def test_overdamped_sf_14(av14):
     assert av14.td is None and av14.Sd is None and av14.phi is None
     assert av14.ta.value == mpmath.inf and av14.Sa.value == 0
     st = av14.state_at(6)
-    assert st.stage == "bypass" and st.q.value > 0 and st.gamma.value > 0
+    assert st.stage == "bypass" and st.q.value > 0 and st.gamma_b.value > 0
 
 
 def test_underdamped_regimes(av22, av30):
@@ -229,8 +229,8 @@ def test_continuity_at_te(av30):
     h = av30.he.value
     assert abs(at[0]["S"] - 1) < 1e-14
     assert abs(at[0]["h"] - h) < 1e-14
-    assert abs(at[0]["gamma"] - mpmath.sqrt(h)) < 1e-14
-    assert abs(at[0]["u_surface"] - 2 * h ** 1.5 / 3) < 1e-14
+    assert abs(at[0]["gamma_b"] - mpmath.sqrt(h)) < 1e-14
+    assert abs(at[0]["u_s"] - 2 * h ** 1.5 / 3) < 1e-14
     for k in FIELDS:
         left = (at[0][k] - at[-1][k]) / DELTA
         right = (at[2][k] - at[1][k]) / DELTA
@@ -252,7 +252,7 @@ def test_continuity_at_td(av30):
     assert av30.state_at(td - DELTA).stage == "bypass"
     assert av30.state_at(td + DELTA).stage == "detrainment"
     on = av30.state_at(td)
-    assert abs(on.gamma.value) <= on.gamma.error + 1e-14
+    assert abs(on.gamma_b.value) <= on.gamma_b.error + 1e-14
     assert abs(on.S.value - av30.Sd.value) <= 1e-13
     assert abs(on.q.value - av30.qd.value) <= 1e-13
     for k in FIELDS:

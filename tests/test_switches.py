@@ -28,7 +28,7 @@ from slump.symbolic import generated as gen
 getcontext().prec = 80
 
 SC = "1.4976005746149367145070329363497298679185933249754"
-FIELDS = ("S", "q", "h", "gamma", "u_surface")
+FIELDS = ("S", "q", "h", "gamma_b", "u_s")
 
 
 @functools.cache

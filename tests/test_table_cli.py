@@ -37,28 +37,39 @@ def one_piece():
     return rows
 
 
+def _in_grid_order(path):
+    """The data rows of a table file, as written, are in grid order (sf, then n)."""
+    grid = SPEC.grid()
+    keys = [(grid.index(r["sf"]), int(r["n"])) for r in read_rows(path)]
+    return keys == sorted(keys) and len(keys) == SPEC.points * SPEC.n
+
+
 def test_chunked_process_pool_equals_one_piece(tmp_path, one_piece):
-    """Chunks of 2 points on a 2-process pool give the same digits as one run."""
+    """Chunks of 2 points on a 2-process pool give the same digits as one run, and the
+    file, written in the order the chunks finished, ends in grid order."""
     with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
-        rows, _ = build_table(SPEC, tmp_path / "t.csv", executor=pool, chunk_size=2,
-                              progress=None)
-    assert _values(rows) == _values(one_piece)
-    assert len(rows) == SPEC.points * SPEC.n
+        result = build_table(SPEC, tmp_path / "t.csv", executor=pool, chunk_size=2,
+                             progress=None)
+    assert _values(result.rows) == _values(one_piece)
+    assert len(result.rows) == SPEC.points * SPEC.n
+    assert _in_grid_order(tmp_path / "t.csv")
 
 
 def test_resume_computes_only_missing_points(tmp_path, one_piece):
-    """A file holding the first two points is completed, not recomputed."""
+    """A file holding two points (the last and the first: an interrupted run whose chunks
+    finished out of order) is completed, not recomputed, and ends in grid order."""
     out = tmp_path / "t.csv"
     with out.open("w", encoding="utf-8") as f:
         f.write(SETTINGS_MARK + json.dumps(SPEC.settings()) + "\n")
         f.write(",".join(COLUMNS) + "\n")
-        for row in one_piece[:4]:
+        for row in one_piece[-2:] + one_piece[:2]:
             f.write(",".join(row[c] for c in COLUMNS) + "\n")
     with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
-        rows, evaluations = build_table(SPEC, out, executor=pool, chunk_size=5, progress=None)
-    assert _values(rows) == _values(one_piece)
+        result = build_table(SPEC, out, executor=pool, chunk_size=5, progress=None)
+    rows, evaluations = result.rows, result.evaluations
+    assert _values(rows) == _values(one_piece) and _in_grid_order(out)
     assert len(read_rows(out)) == len(one_piece)
-    _, full = compute_chunk(SPEC.grid()[2:], SPEC.n, SPEC.dps)
+    _, full = compute_chunk(SPEC.grid()[1:-1], SPEC.n, SPEC.dps)
     assert evaluations == full
 
 
@@ -77,7 +88,8 @@ def test_cli_table_json_with_certify(tmp_path, capsys):
     data = json.loads(out.read_text(encoding="utf-8"))["result"]
     assert sorted((r["sf"], r["n"]) for r in data["rows"]) == [
         ("1.6", 1), ("1.6", 2), ("1.7", 1), ("1.7", 2)]
-    assert all(float(r["lambda"]["radius"]) < 1e-14 for r in data["rows"])
+    assert all(r["lambda"]["proven"] and float(r["lambda"]["error"]) < 1e-14
+               for r in data["rows"])
     assert not (tmp_path / "t.json.partial.csv").exists()
 
 
@@ -88,13 +100,14 @@ def test_cli_critical_json(capsys):
     assert out["accuracy"]["dps"] == 20 and out["accuracy"]["certified"] is True
     assert set(data) == {"sf_crit", "lambda_crit", "he_crit", "puiseux"}
     assert data["sf_crit"]["value"] == "1.4976005746149367145"
-    assert len(data["puiseux"]) == 3 and float(data["sf_crit"]["radius"]) < 1e-20
+    assert len(data["puiseux"]) == 3 and float(data["sf_crit"]["error"]) < 1e-20
+    assert data["sf_crit"]["proven"] and "proven" not in data["puiseux"]["a"]
 
 
 def test_cli_critical_without_certify_has_no_radius(capsys):
     assert main(["critical", "--dps", "10", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)["result"]
-    assert "radius" not in data["sf_crit"] and "radius" not in data["lambda_crit"]
+    assert "proven" not in data["sf_crit"] and "proven" not in data["lambda_crit"]
 
 
 def test_critical_and_table_run_on_their_defaults(tmp_path, capsys):

@@ -18,16 +18,20 @@ The table file (:class:`TableFile`) is written so that it cannot be corrupted:
 * resuming computes only the grid points whose N rows are not in the file yet; the
   file is read line by line, never whole.
 
-Rows are appended in the order chunks finish (sort by ``sf`` and ``n`` if needed).
-Every number is printed by the enclosure rule (:func:`eigen.enclose.enclose`): the
-truth lies within ``*_error`` of the printed λ, C, C' (and within ``radius`` of the
-printed λ when certified).  With ``certify`` each point's roots are proven
-(:func:`eigen.certify.certify_first` at the exact grid value): λ, C, C' are the
-midpoints of their balls, every ``*_error`` is a proven radius, ``radius`` is the
-radius of λ's Krawczyk disc, and ``proven`` is ``1`` (the first n roots are proven to
-be all the roots of a circle whose count is proven); uncertified rows have an empty
-``radius`` and ``proven`` ``0``.  Ctrl-C cancels the queued chunks, stops the local
-workers and keeps every row written; the local workers also exit if the parent dies.
+Rows are appended in the order chunks finish; when the last point is in, the file is
+rewritten in grid order (sorted by ``sf`` then ``n``, atomically: a reader sees the file
+before or after), so a finished table, after a parallel run or a resumed one, is in grid
+order.  The columns are named by :mod:`slump.series.quantities.names`.  Every number is
+printed by the enclosure rule (:func:`eigen.enclose.enclose`): the truth lies within
+``*_error`` of the printed λ, C, C'.  With ``certify`` each point's roots are proven
+(:func:`eigen.certify.certify_first` at the exact grid value): λ, C, C' are the midpoints
+of their balls, every ``*_error`` is a proven radius (for λ, that of its Krawczyk disc),
+and ``proven`` is ``1`` (the first n roots are proven to be all the roots of a circle
+whose count is proven); uncertified rows have ``proven`` ``0``.  Ctrl-C cancels the queued
+chunks, stops the local workers and keeps every row written; the local workers also exit
+if the parent dies.  :class:`TableResult` is what :func:`slump.table` returns and
+:func:`read_table` reads back (also from a file of an earlier format whose only change
+is names).
 """
 
 import concurrent.futures
@@ -50,14 +54,18 @@ from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
 from slump.eigen.inputs import read_real
 from slump.eigen.validate import check_count
-from slump.series.app.files import Appender, locked
+from slump.series.app.files import Appender, atomic_text, locked
+from slump.series.quantities import frames, names
 from slump.series.quantities.records import version
 
-COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
-           "Cprime_re", "Cprime_im", "Cprime_error", "radius", "proven", "iterations")
+COLUMNS = (names.SF, names.N,
+           *(c for q in names.MODE for c in (*names.parts_of(q), names.error_of(q))),
+           names.PROVEN, names.ITERATIONS)
 #: first characters of the settings line of a table file.
 SETTINGS_MARK = "# slump table "
-FORMAT_VERSION = 3
+#: 4: one vocabulary of names; one error per number (the ``radius`` column, equal to
+#: ``lambda_error`` in a certified row, is gone).
+FORMAT_VERSION = 4
 #: digits of the grid values beyond the table's dps.
 GRID_GUARD = 10
 #: largest number of grid points.
@@ -131,13 +139,11 @@ def _cells(value, error, digits):
     return p["re"], p["im"], p["error"]
 
 
-def _row(sf_text, n, lam, C, Cprime, radius, steps, digits):
-    """One row of Estimates λ, C, C' (``radius`` the proven disc radius of λ, or None)."""
-    proven = radius is not None
+def _row(sf_text, n, lam, C, Cprime, proven, steps, digits):
+    """One row of Estimates λ, C, C' (their errors proven radii when ``proven``)."""
     cells = (sf_text, str(n), *_cells(lam.value, lam.error, digits),
              *_cells(C.value, C.error, digits), *_cells(Cprime.value, Cprime.error, digits),
-             _cells(lam.value, radius, digits)[2] if proven else "", str(int(proven)),
-             str(steps))
+             str(int(proven)), str(steps))
     return dict(zip(COLUMNS, cells, strict=True))
 
 
@@ -147,7 +153,7 @@ def _estimated_rows(point, sf_text, digits):
     modes = project(point)
     return [_row(sf_text, root.n, Estimate(root.value, root.error),
                  Estimate(modes.C[k], modes.C_error[k]),
-                 Estimate(modes.Cprime[k], modes.Cprime_error[k]), None, root.newton_steps,
+                 Estimate(modes.Cprime[k], modes.Cprime_error[k]), False, root.newton_steps,
                  digits)
             for k, root in enumerate(point.roots)]
 
@@ -160,7 +166,7 @@ def _certified_rows(point, sf_text, n, dps, digits):
     cert = certify_first(read_real(sf_text, "S_f*"), [r.value for r in point.roots], n, dps)
     ctx = mpmath.MPContext()
     ctx.dps = dps + GRID_GUARD + 10
-    return [_row(sf_text, m.n, *mode_estimates(m, ctx), m.radius, root.newton_steps, digits)
+    return [_row(sf_text, m.n, *mode_estimates(m, ctx), True, root.newton_steps, digits)
             for m, root in zip(cert.modes[:n], point.roots)]
 
 
@@ -281,6 +287,17 @@ class TableFile:
                              f"{', '.join(differ)}; resume with the same settings or choose "
                              "another file")
 
+    def finish(self):
+        """Rewrite the file in grid order (atomically) once every point is in it; a file
+        already in grid order is left as it is."""
+        rows = read_rows(self.path)
+        ordered = _sorted_rows(rows, self.grid, self.spec.n)
+        if len(ordered) != len(self.grid) * self.spec.n or ordered == rows:
+            return
+        with atomic_text(self.path) as fh:
+            fh.write(_settings_line(self.spec.settings()) + _csv_line(COLUMNS))
+            fh.writelines(_csv_line([r[c] for c in COLUMNS]) for r in ordered)
+
     def append(self, rows):
         """Append ``rows`` (dicts of strings) whole, synced to disk (an OSError names the
         file; the file is left ending in a whole row)."""
@@ -379,6 +396,7 @@ def sweep(spec, table, *, executor=None, workers=None, chunk_size=None, progress
     chunks = pending_chunks(table.grid, table.done, chunk_size
                             or default_chunk_size(len(table.grid), workers))
     if not chunks:
+        table.finish()
         return 0
     own = executor is None
     pool = WorkerPool(min(workers or os.cpu_count() or 1, len(chunks))) if own else executor
@@ -405,20 +423,25 @@ def sweep(spec, table, *, executor=None, workers=None, chunk_size=None, progress
         raise
     if own:
         pool.shutdown()
+    table.finish()
     return evaluations
 
 
-def build_table(spec, out, *, executor=None, chunk_size=None, progress=None, collect=True):
-    """Compute (or finish) the table ``spec`` into the file ``out``.
+def build_table(spec, out, *, executor=None, chunk_size=None, progress=None, collect=True,
+                what="--out", digits=None):
+    """Compute (or finish) the table ``spec`` into the file ``out`` (``what`` names it in
+    messages: ``"out"`` from Python, ``"--out"`` on the command line), its numbers printed
+    to ``digits`` significant digits (default ``spec.dps``).
 
-    Returns (rows of the grid in grid order, E evaluations spent in this call); with
-    ``collect=False`` the rows are not read back (an empty list is returned).
+    Returns the :class:`TableResult` (its rows in grid order; with ``collect=False`` the
+    rows are not read back and the result has none).
     """
-    with TableFile(spec, out) as table:
+    with TableFile(spec, out, what) as table:
         evaluations = sweep(spec, table, executor=executor, chunk_size=chunk_size,
-                            progress=progress)
+                            progress=progress, digits=digits)
         rows = _sorted_rows(read_rows(out), table.grid, spec.n) if collect else []
-    return rows, evaluations
+    return TableResult(path=Path(out), settings=spec.settings(), rows=tuple(rows),
+                       evaluations=evaluations)
 
 
 def _sorted_rows(rows, grid, n):
@@ -428,6 +451,116 @@ def _sorted_rows(rows, grid, n):
         if row["sf"] in order:
             keep[(row["sf"], int(row["n"]))] = row
     return [keep[sf, k] for sf in grid for k in range(1, n + 1) if (sf, k) in keep]
+
+
+# --- the result --------------------------------------------------------------------------
+#: how each column of a table is typed in a DataFrame (the rest are floats).
+_INTEGERS = (names.N, names.ITERATIONS)
+
+
+@dataclass(frozen=True, repr=False)
+class TableResult:
+    """A root table: ``rows`` in grid order (dicts of the printed decimal strings, keys
+    :data:`COLUMNS`), the ``settings`` it was computed with, and the file ``path`` (None
+    when it was written to a temporary file)."""
+
+    path: Path | None
+    settings: dict
+    rows: tuple
+    evaluations: int = 0
+
+    @property
+    def certified(self):
+        return bool(self.settings.get("certify"))
+
+    def __len__(self):
+        return len(self.rows)
+
+    def __getitem__(self, k):
+        return self.rows[k]
+
+    def __iter__(self):
+        return iter(self.rows)
+
+    def __repr__(self):
+        from slump.series.model.text_table import table_text
+
+        points = len(dict.fromkeys(r[names.SF] for r in self.rows))
+        head = (f"TableResult({points} points x {self.settings.get('n')} roots, "
+                f"dps={self.settings.get('dps')}{', certified' if self.certified else ''}"
+                f"{', ' + str(self.path) if self.path else ''})")
+        shown = [[r[names.SF], r[names.N], _complex_text(r, names.LAMBDA)]
+                 for r in self.rows[:6]]
+        more = f"\n... {len(self.rows) - 6} more rows" if len(self.rows) > 6 else ""
+        return head + "\n" + table_text(shown, [names.SF, names.N, names.LAMBDA]) + more
+
+    def to_pandas(self, decimal=False):
+        """The rows as a DataFrame: numeric columns (floats; ``n``, ``iterations`` ints,
+        ``proven`` bools), or with ``decimal`` the printed decimal strings with all their
+        digits (needs pandas)."""
+        frame = frames.data_frame({c: [r[c] for r in self.rows] for c in COLUMNS})
+        if decimal:
+            return frame
+        for c in COLUMNS:
+            if c in _INTEGERS:
+                frame[c] = frame[c].astype(int)
+            elif c == names.PROVEN:
+                frame[c] = frame[c] == "1"
+            else:
+                frame[c] = frame[c].astype(float)
+        return frame
+
+    def to_xarray(self):
+        """A CF-style Dataset on the coordinates (sf, n) (needs xarray)."""
+        import numpy as np
+
+        frame = self.to_pandas()
+        sf = list(dict.fromkeys(frame[names.SF]))
+        n = sorted(set(frame[names.N]))
+        shape = (len(sf), len(n))
+        variables = {}
+        for c in COLUMNS[2:]:
+            values = np.asarray(frame[c], dtype=float if c != names.PROVEN else "i1")
+            if values.size != shape[0] * shape[1]:
+                raise ValueError("the table is not complete: every point needs every root")
+            variables[c] = ((names.SF, names.N), values.reshape(shape))
+        return frames.dataset({names.SF: ((names.SF,), np.array(sf)),
+                               names.N: ((names.N,), np.array(n))}, variables,
+                              certified=int(self.certified))
+
+
+def _complex_text(row, name):
+    re_name, im_name = names.parts_of(name)
+    im = row[im_name]
+    shown = row[re_name] if im == "0" else f"({row[re_name]}{'' if im[0] == '-' else '+'}{im}j)"
+    return f"{shown} ± {row[names.error_of(name)]}"
+
+
+def read_table(path):
+    """The :class:`TableResult` of a table file (its rows as written; an earlier format's
+    names are read as today's, and its ``radius`` column, equal to ``lambda_error`` in a
+    proven row, is dropped)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such table file")
+    with path.open(newline="", encoding="utf-8") as f:
+        first = f.readline()
+        settings = {}
+        if first.startswith(SETTINGS_MARK):
+            try:
+                settings = json.loads(first[len(SETTINGS_MARK):])
+            except json.JSONDecodeError:
+                raise InputError(f"{path}: the settings line is damaged") from None
+        else:
+            f.seek(0)
+        reader = csv.reader(f)
+        header = [names.current(c) for c in next(reader, [])]
+        missing = [c for c in COLUMNS if c not in header]
+        if missing:
+            raise InputError(f"{path}: not a slump table (no column {', '.join(missing)})")
+        rows = [{c: row[header.index(c)] for c in COLUMNS} for row in reader
+                if len(row) == len(header)]
+    return TableResult(path=path, settings=settings, rows=tuple(rows))
 
 
 def iter_rows(path):

@@ -72,18 +72,19 @@ def compare_table(table, path, sf, trajs, rel_tol=0.0):
 class Agreement:
     """direct - semi-analytic for one milestone, with the combined error bar.
 
-    ``consistent`` means |difference| ≤ ``factor`` × combined error (only expected where the
-    semi-analytic value is exact: entrainment and bypass; for t_a, S_a the difference is the
-    error of the closure (3.31))."""
+    ``within_error`` means |difference| ≤ ``factor`` × combined error (only expected where
+    the semi-analytic value is exact: entrainment and bypass; for t_a, S_a the difference is
+    the error of the closure (3.31)).  Field names: those of
+    :data:`slump.series.quantities.names.AGREEMENT`."""
 
     name: str
     direct: float
     direct_error: float
-    semi: float
-    semi_error: float
+    semi_analytic: float
+    semi_analytic_error: float
     difference: float
     combined_error: float
-    consistent: bool
+    within_error: bool
 
     def as_dict(self):
         return {k: getattr(self, k) for k in self.__dataclass_fields__}

@@ -4,8 +4,11 @@
 times on every level, the slope S, thickness h, discharge q = ∫_0^h u dy ((2.33)), basal shear
 rate γ = -∂_y u(h) ((2.36)) and surface velocity u(0), plus profiles u(y) at chosen times.  Each
 value carries the pointwise Richardson error of the finest level (design order 2).
-``write_reference`` stores two CSV files and a JSON sidecar (format in the README) that records
-each file's row count and SHA-256, which :func:`sidecar_check` verifies when a file is read back.
+``write_reference`` stores two CSV files (or, with ``formats``, the same data as two netCDF files
+in the CF conventions, or both) and a JSON sidecar (format in the README) that records each file's
+row count and SHA-256, which :func:`sidecar_check` verifies when a file is read back.  Columns and
+variables are named by :mod:`slump.series.quantities.names` (``S``, ``S_error``, …); files of the
+previous format, whose only change is names (``S_err``), are read as well.
 """
 
 import csv
@@ -20,16 +23,20 @@ from pathlib import Path
 import numpy as np
 from slump.eigen.errors import CheckFailed, InputError
 from slump.series.app.files import file_digest, write_csv, write_json
+from slump.series.quantities import frames, names
 
 from .observables import Observables, profile, sample
 from .richardson import richardson_array
 from .solver import DEFAULT_CONTROLS
 from .summary import DEFAULT_BASE, Milestones, ladder, milestones, solve_levels
 
-SERIES_COLUMNS = ("S", "h", "q", "gamma_b", "u_s")
+SERIES_COLUMNS = names.STATE
 FIELD_OF = dict(zip(SERIES_COLUMNS, Observables.FIELDS, strict=True))
-FORMAT_VERSION = 1
+#: 2: one vocabulary of names (``S_error`` for ``S_err``, ``u_error``), netCDF files.
+FORMAT_VERSION = 2
 REFERENCE_LEVELS = 4
+#: the formats a reference set is written in, and the file suffix of each.
+FORMATS = {"csv": ".csv", "netcdf": ".nc"}
 
 
 @dataclass(frozen=True)
@@ -41,6 +48,25 @@ class SeriesEstimate:
     values: Observables
     errors: Observables
 
+    def columns(self):
+        """{name: array}: t, stage, then each observable and its error (names.STATE)."""
+        out = {names.T: np.asarray(self.t, float), names.STAGE: np.array(self.stage)}
+        for col in SERIES_COLUMNS:
+            out[col] = np.asarray(getattr(self.values, FIELD_OF[col]), float)
+            out[names.error_of(col)] = np.asarray(getattr(self.errors, FIELD_OF[col]), float)
+        return out
+
+    def to_pandas(self):
+        """One row per time (needs pandas)."""
+        return frames.data_frame(self.columns())
+
+    def to_xarray(self, **attrs):
+        """A CF-style Dataset along ``t`` (needs xarray)."""
+        columns = self.columns()
+        t = columns.pop(names.T)
+        return frames.dataset({names.T: ((names.T,), t)},
+                              {k: ((names.T,), v) for k, v in columns.items()}, **attrs)
+
 
 @dataclass(frozen=True)
 class ProfileEstimate:
@@ -49,7 +75,23 @@ class ProfileEstimate:
     t: np.ndarray
     y: np.ndarray
     u: np.ndarray
-    u_err: np.ndarray
+    u_error: np.ndarray
+
+    def to_pandas(self):
+        """One row per (t, y) (needs pandas)."""
+        t, y = np.meshgrid(self.t, self.y, indexing="ij")
+        return frames.data_frame({names.T: t.ravel(), names.Y: y.ravel(),
+                                  names.U: np.asarray(self.u).ravel(),
+                                  names.error_of(names.U): np.asarray(self.u_error).ravel()})
+
+    def to_xarray(self, **attrs):
+        """A CF-style Dataset of u and its error on the coordinates (t, y) (needs xarray)."""
+        dims = (names.T, names.Y)
+        return frames.dataset({names.T: ((names.T,), np.asarray(self.t, float)),
+                               names.Y: ((names.Y,), np.asarray(self.y, float))},
+                              {names.U: (dims, np.asarray(self.u, float)),
+                               names.error_of(names.U): (dims, np.asarray(self.u_error, float))},
+                              **attrs)
 
 
 @dataclass(frozen=True)
@@ -149,10 +191,7 @@ def metadata_record(ref, files, written=None):
         "files": files,
         "rows": {k: v[0] for k, v in written.items()},
         "sha256": {k: v[1] for k, v in written.items()},
-        "columns": {
-            "series": ["t", "stage"] + [c + s for c in SERIES_COLUMNS for s in ("", "_err")],
-            "profiles": ["t", "y", "u", "u_err"],
-        },
+        "columns": {"series": list(SERIES_HEADER), "profiles": list(PROFILE_HEADER)},
         "units": "dimensionless (2.32); t from failure, y depth below the free surface",
     }
 
@@ -170,26 +209,73 @@ def reference_stem(sf):
     return f"sf{sf:g}"
 
 
-def write_reference(ref, out_dir, extra=None):
-    """Write ``sf<X>_series.csv``, ``sf<X>_profiles.csv`` and ``sf<X>.json`` into the
-    existing directory ``out_dir``; return the paths.  Each file is written whole or not
-    at all; the sidecar records each CSV's row count and SHA-256.
+def write_reference(ref, out_dir, extra=None, formats=("csv",)):
+    """Write ``sf<X>_series`` and ``sf<X>_profiles`` in each of ``formats`` (``.csv``, and
+    ``.nc``: netCDF in the CF conventions, :func:`write_netcdf`) and the sidecar
+    ``sf<X>.json`` into the existing directory ``out_dir``; return the paths (the sidecar
+    last).  Each file is written whole or not at all; the sidecar records each file's row
+    count and SHA-256.
 
     ``extra`` maps further sidecar keys to their blocks (e.g. "dimensional")."""
     out = Path(out_dir)
     stem = reference_stem(ref.sf)
-    series_path, profile_path = out / f"{stem}_series.csv", out / f"{stem}_profiles.csv"
-    written = {"series": write_csv(series_path, SERIES_HEADER, _series_rows(ref.series)),
-               "profiles": write_csv(profile_path, PROFILE_HEADER, _profile_rows(ref.profiles))}
-    meta = metadata_record(ref, {"series": series_path.name, "profiles": profile_path.name},
-                           written)
+    files, written, paths = {}, {}, []
+    for fmt in formats:
+        suffix = FORMATS[fmt]
+        kinds = ("series", "profiles") if fmt == "csv" else ("series_netcdf", "profiles_netcdf")
+        series_path, profile_path = (out / f"{stem}_series{suffix}",
+                                     out / f"{stem}_profiles{suffix}")
+        if fmt == "csv":
+            written[kinds[0]] = write_csv(series_path, SERIES_HEADER, _series_rows(ref.series))
+            written[kinds[1]] = write_csv(profile_path, PROFILE_HEADER,
+                                          _profile_rows(ref.profiles))
+        else:
+            written[kinds[0]] = write_netcdf(series_path, ref.series.to_xarray(**_cf(ref)))
+            written[kinds[1]] = write_netcdf(profile_path, ref.profiles.to_xarray(**_cf(ref)))
+        files.update({kinds[0]: series_path.name, kinds[1]: profile_path.name})
+        paths += [series_path, profile_path]
+    meta = metadata_record(ref, files, written)
     meta.update(extra or {})
-    json_path = write_json(out / f"{stem}.json", meta)
-    return series_path, profile_path, json_path
+    return (*paths, write_json(out / f"{stem}.json", meta))
 
 
-SERIES_HEADER = ("t", "stage") + tuple(c + s for c in SERIES_COLUMNS for s in ("", "_err"))
-PROFILE_HEADER = ("t", "y", "u", "u_err")
+def _cf(ref):
+    """Global attributes of a reference netCDF file."""
+    return {"title": f"slump direct reference, S_f* = {ref.sf!r}",
+            "references": "Liang & Capart 2024, J. Fluid Mech., (2.33)-(2.37)",
+            "comment": "dimensionless (2.32); pointwise Richardson errors in *_error"}
+
+
+def netcdf_engine():
+    """The xarray engine that writes netCDF: netCDF4 (the reference library, netCDF-4
+    files) where installed, else SciPy's netCDF-3 writer; ImportError naming the extra
+    without xarray."""
+    frames.xarray()
+    try:
+        import netCDF4  # noqa: F401
+    except ImportError:
+        return "scipy"
+    return "netcdf4"
+
+
+def write_netcdf(path, ds):
+    """Write the Dataset ``ds`` to ``path`` atomically (a temporary sibling renamed into
+    place); returns (records along the first dimension, SHA-256)."""
+    import os
+
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        ds.to_netcdf(tmp, engine=netcdf_engine())
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return int(ds.sizes[names.T]), file_digest(path)[1]
+
+
+SERIES_HEADER = (names.T, names.STAGE) + tuple(c + s for c in SERIES_COLUMNS
+                                                for s in ("", names.ERROR_SUFFIX))
+PROFILE_HEADER = (names.T, names.Y, names.U, names.error_of(names.U))
 
 
 def _series_rows(series):
@@ -204,7 +290,7 @@ def _series_rows(series):
 def _profile_rows(prof):
     for i, t in enumerate(prof.t):
         for j, y in enumerate(prof.y):
-            yield [_fmt(t), _fmt(y), _fmt(prof.u[i, j]), _fmt(prof.u_err[i, j])]
+            yield [_fmt(t), _fmt(y), _fmt(prof.u[i, j]), _fmt(prof.u_error[i, j])]
 
 
 @dataclass(frozen=True)
@@ -237,20 +323,46 @@ def read_cell(path, line, name, text):
 
 
 def read_series(path):
-    """Read a series CSV in the reference format (``t`` and any of the value columns, each
-    optionally with ``<column>_err``), line by line and strictly: every row as long as the
-    header, every cell a finite plain decimal, 0 ≤ t ≤ 1e4.  InputError names the line."""
+    """Read a series file in the reference format: a CSV (``t`` and any of the value
+    columns, each optionally with ``<column>_error``; the earlier ``<column>_err`` is read
+    too), line by line and strictly: every row as long as the header, every cell a finite
+    plain decimal; or a netCDF file (``.nc``, as :func:`write_reference` writes) with the
+    same variables along ``t``.  0 ≤ t ≤ 1e4.  InputError names the line or variable."""
+    if str(path).endswith(FORMATS["netcdf"]):
+        t, data = _read_netcdf(path)
+    else:
+        t, data = _read_csv(path)
+    present = tuple(c for c in SERIES_COLUMNS if c in data)
+    if t.size == 0:
+        raise InputError(f"{path}: no data rows")
+    if np.any(t < 0) or np.any(t > T_FILE_MAX):
+        raise InputError(f"{path}: column t must lie in [0, {T_FILE_MAX:g}] (time from "
+                         "failure)")
+    values = tuple(data[c] for c in present)
+    errors = tuple(data.get(names.error_of(c)) for c in present)
+    for c, e in zip(present, errors, strict=True):
+        if e is not None and np.any(e < 0):
+            raise InputError(f"{path}: column {names.error_of(c)} must be >= 0 (an error bar)")
+    return SeriesTable(t, present, values, errors)
+
+
+def _check_header(path, header):
+    if header is None or names.T not in header:
+        raise InputError(f"{path}: no 't' column (the header must name t and any of "
+                         f"{', '.join(SERIES_COLUMNS)})")
+    present = [c for c in SERIES_COLUMNS if c in header]
+    if not present:
+        raise InputError(f"{path}: none of the columns {', '.join(SERIES_COLUMNS)}")
+    return [names.T] + present + [names.error_of(c) for c in present
+                                  if names.error_of(c) in header]
+
+
+def _read_csv(path):
     with open(path, newline="", encoding="utf-8") as fh:
         reader = csv.reader(fh)
-        header = next(reader, None)
-        if header is None or "t" not in header:
-            raise InputError(f"{path}: no 't' column (the header must name t and any of "
-                             f"{', '.join(SERIES_COLUMNS)})")
-        present = tuple(c for c in SERIES_COLUMNS if c in header)
-        if not present:
-            raise InputError(f"{path}: none of the columns {', '.join(SERIES_COLUMNS)}")
-        wanted = ["t"] + [c for c in present] + [c + "_err" for c in present
-                                                 if c + "_err" in header]
+        first = next(reader, None)
+        header = None if first is None else [names.current(c) for c in first]
+        wanted = _check_header(path, header)
         index = {c: header.index(c) for c in wanted}
         data = {c: [] for c in wanted}
         for line, row in enumerate(reader, start=2):
@@ -259,18 +371,24 @@ def read_series(path):
                                  f"{len(header)}")
             for c in wanted:
                 data[c].append(read_cell(path, line, c, row[index[c]]))
-    if not data["t"]:
-        raise InputError(f"{path}: no data rows")
-    t = np.array(data["t"])
-    if np.any(t < 0) or np.any(t > T_FILE_MAX):
-        raise InputError(f"{path}: column t must lie in [0, {T_FILE_MAX:g}] (time from "
-                         "failure)")
-    values = tuple(np.array(data[c]) for c in present)
-    errors = tuple(np.array(data[c + "_err"]) if c + "_err" in data else None for c in present)
-    for c, e in zip(present, errors, strict=True):
-        if e is not None and np.any(e < 0):
-            raise InputError(f"{path}: column {c}_err must be >= 0 (an error bar)")
-    return SeriesTable(t, present, values, errors)
+    arrays = {c: np.array(v, dtype=float) for c, v in data.items()}
+    return arrays.pop(names.T), arrays
+
+
+def _read_netcdf(path):
+    """(t, {name: array}) of a netCDF series file; every value finite."""
+    xr = frames.xarray()
+    try:
+        with xr.open_dataset(path, engine=netcdf_engine()) as ds:
+            header = [names.current(str(v)) for v in (*ds.coords, *ds.data_vars)]
+            wanted = _check_header(path, header)
+            data = {c: np.asarray(ds[c].values, dtype=float) for c in wanted}
+    except (OSError, ValueError, TypeError) as exc:
+        raise InputError(f"{path}: not a readable netCDF series file ({exc})") from None
+    for c, v in data.items():
+        if v.ndim != 1 or not np.all(np.isfinite(v)):
+            raise InputError(f"{path}: variable {c} must be a 1-D array of finite numbers")
+    return data.pop(names.T), data
 
 
 def sidecar_check(path):
@@ -297,6 +415,8 @@ def sidecar_check(path):
             if fname == name and kind in block.get("sha256", {}):
                 lines, digest = file_digest(path)
                 rows, want = block["rows"][kind], block["sha256"][kind]
+                if name.endswith(FORMATS["netcdf"]):
+                    lines = rows + 1  # a binary file: its checksum covers its records
                 if lines - 1 != rows or digest != want:
                     raise InputError(
                         f"{path}: does not match its sidecar {sidecar.name} ({lines - 1} rows, "

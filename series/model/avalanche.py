@@ -37,10 +37,16 @@ from slump.series.model.regime import Regime
 from slump.series.model.samples import ProfileSample, Samples
 from slump.series.model.state import State
 from slump.series.model.text_table import table_text
+from slump.series.quantities import frames, names
 from slump.symbolic import generated as gen
 
 VARIANTS = ("exact", "paper")
-QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
+QUANTITIES = names.MILESTONES
+#: largest time t* accepted (time since failure; the command line's limit too).
+TIME_MAX = 10**7
+#: what the samples and profiles of a certified avalanche are.
+CERTIFIED_SAMPLES = ("estimates: states at given times are not certified (the milestones "
+                     "are)")
 
 
 #: largest S_f* the float64 backend is trusted with: on brittle slopes its estimates of
@@ -62,29 +68,80 @@ def choose_accuracy(exact, dps=None, rtol=None):
     return accuracy
 
 
+def read_time(t, name="t"):
+    """A time t* as an ExactReal (numbers of any accepted type, :func:`read_real`) in
+    [0, :data:`TIME_MAX`], or InputError."""
+    exact = read_real(t, name)
+    if exact.sign < 0 or exact.compare(TIME_MAX) > 0:
+        raise InputError(f"{name} must lie in [0, {TIME_MAX:.0e}] (time since failure t*), "
+                         f"got {exact}")
+    return exact
+
+
+def read_times(times, name="times"):
+    """A scalar or 1-D array-like of times as (ExactReals, whether a scalar was given)."""
+    if times is None:
+        raise InputError(f"{name} must be a number or a 1-D array of numbers, got None")
+    try:
+        array = np.asarray(times, dtype=object)
+    except ValueError as exc:  # a ragged list
+        raise InputError(f"{name} must be a number or a 1-D array of numbers ({exc})") from None
+    if array.ndim > 1:
+        raise InputError(f"{name} must be a number or a 1-D array of numbers, got an array "
+                         f"of shape {array.shape}")
+    if array.size == 0:
+        raise InputError(f"{name} must hold at least one time, got an empty array")
+    return [read_time(t, name) for t in np.atleast_1d(array)], array.ndim == 0
+
+
+def read_depths(eta):
+    """Relative depths η = y*/h* as a 1-D float array in [0, 1], or InputError."""
+    try:
+        etas = np.atleast_1d(np.asarray(eta, dtype=float))
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"eta must be a number or a 1-D array of numbers in [0, 1] "
+                         f"({exc})") from None
+    if np.iscomplexobj(np.asarray(eta)) or etas.ndim != 1 or etas.size == 0:
+        raise InputError("eta must be a real number or a non-empty 1-D array of numbers in "
+                         "[0, 1]")
+    if not np.all((etas >= 0) & (etas <= 1)):  # NaN fails both
+        raise InputError("eta (η = y*/h*) must lie in [0, 1]")
+    return etas
+
+
 class Avalanche:
     """The semi-analytic solution of paper §3 for one failure slope S_f*.
 
     Parameters
     ----------
-    sf : str, int, Fraction, Decimal, mpf or float
+    sf : str, int, Fraction, Decimal, mpf, float or NumPy number
         S_f*, read exactly (:func:`slump.eigen.inputs.read_real`).
     dps, rtol : optional
         Digits or relative tolerance (not both; default 20 digits).
     variant : {"exact", "paper"}
         The variant (see the module docstring).
+    certificate : optional
+        A proof of the milestones (:func:`slump.series.proof.avalanche.certify_avalanche`):
+        they are then its balls (``certified`` is True, every error a proven radius, and
+        ``basis`` says what each rests on); states, samples and profiles stay estimates.
+    asked : Accuracy, optional
+        The accuracy the user asked for, whose :attr:`~slump.eigen.accuracy.Accuracy.digits`
+        the quantities print (default: the one computed with).
     """
 
-    def __init__(self, sf, dps=None, variant="exact", rtol=None):
+    def __init__(self, sf, dps=None, variant="exact", rtol=None, *, certificate=None,
+                 asked=None):
         if variant not in VARIANTS:
             raise InputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
-        self.exact = read_real(sf, "S_f*")
+        self.exact = read_real(sf, "sf")
         self.accuracy = choose_accuracy(self.exact, dps, rtol)
+        self.asked = asked or self.accuracy
         self.ctx = self.accuracy.context()
         #: S_f* with all the digits given on top of the working precision (an mpf).
         self.sf = self.exact.at(self.accuracy.working_dps)
         self.variant = variant
-        self.ran = []
+        self.certificate = certificate
+        self.ran = ["certificate"] if certificate is not None else []
         self._regime = Regime(self.exact, self.accuracy, self.ran)
         self.entrainment = self.bypass = self.detrainment = None
         if self.exact.compare(1) > 0:
@@ -99,11 +156,21 @@ class Avalanche:
                        doc='"float64" or "mpmath": what computes the numbers.')
     dps = property(lambda self: self.accuracy.dps, doc="digits asked for")
     rtol = property(lambda self: self.accuracy.rtol, doc="relative tolerance asked for")
+    digits = property(lambda self: self.asked.digits, doc="significant digits printed")
+    certified = property(lambda self: self.certificate is not None,
+                         doc="whether the milestones are proven (their errors proven radii)")
+
+    @property
+    def basis(self):
+        """{quantity: what its proof rests on} (empty when not certified)."""
+        return {} if self.certificate is None else dict(self.certificate.basis)
 
     @property
     def regime(self):
         """"none" (S_f* ≤ 1), "overdamped" (S_f* ≤ S_c) or "underdamped" (S_f* > S_c),
         decided on the exact S_f* (:mod:`series.model.regime`)."""
+        if self.certificate is not None:
+            return self.certificate.regime
         return self._regime.name
 
     @property
@@ -111,13 +178,20 @@ class Avalanche:
         """Whether λ_1, λ_2 are summed in confluent form (|S_f* - S_c| ≤ 1e-3)."""
         return self.regime != "none" and self._regime.confluent
 
+    def _quantity(self, name, compute):
+        """The milestone ``name``: the certificate's ball, or ``compute()``; printing the
+        digits asked for."""
+        est = self.certificate.quantities.get(name) if self.certificate else compute()
+        return None if est is None else est.asked(self.digits)
+
     # --- §3.1 entrainment -------------------------------------------------------------
     def _entrained(self, name):
-        return None if self.entrainment is None else getattr(self.entrainment, name)
+        return self._quantity(name, lambda: None if self.entrainment is None
+                              else getattr(self.entrainment, name))
 
-    he = property(lambda self: self._entrained("he"), doc="h_e* (3.7)")
-    te = property(lambda self: self._entrained("te"), doc="t_e* (3.16)")
-    qe = property(lambda self: self._entrained("qe"), doc="q_e* (3.9)")
+    he = property(lambda self: self._entrained(names.HE), doc="h_e* (3.7)")
+    te = property(lambda self: self._entrained(names.TE), doc="t_e* (3.16)")
+    qe = property(lambda self: self._entrained(names.QE), doc="q_e* (3.9)")
 
     # --- §3.2 bypass ------------------------------------------------------------------
     @property
@@ -128,33 +202,42 @@ class Avalanche:
     @property
     def detrains(self):
         """Whether the avalanche reaches detrainment (γ* has a first zero)."""
+        if self.certificate is not None:
+            return True
         return self.bypass is not None and self.bypass.detrains
 
-    def _at_onset(self, name):
-        return getattr(self.bypass, name) if self.detrains else None
+    def _at_onset(self, name, pick=None):
+        def compute():
+            if not self.detrains:
+                return None
+            return pick(self.bypass.shape) if pick else getattr(self.bypass, name)
 
-    td = property(lambda self: self._at_onset("td"), doc="t_d* = t_e* + τ_d (3.29)")
-    Sd = property(lambda self: self._at_onset("Sd"), doc="S_d* = S*(t_d*)")
-    qd = property(lambda self: self._at_onset("qd"), doc="q_d* = q*(t_d*)")
-    phi = property(lambda self: self.bypass.shape[0] if self.detrains else None,
+        return self._quantity(name, compute)
+
+    td = property(lambda self: self._at_onset(names.TD), doc="t_d* = t_e* + τ_d (3.29)")
+    Sd = property(lambda self: self._at_onset(names.SD), doc="S_d* = S*(t_d*)")
+    qd = property(lambda self: self._at_onset(names.QD), doc="q_d* = q*(t_d*)")
+    phi = property(lambda self: self._at_onset(names.PHI, lambda shape: shape[0]),
                    doc="φ (3.35a) of u_d*")
-    psi = property(lambda self: self.bypass.shape[1] if self.detrains else None,
+    psi = property(lambda self: self._at_onset(names.PSI, lambda shape: shape[1]),
                    doc="ψ (3.35b) of u_d*")
 
     # --- §3.3 detrainment -------------------------------------------------------------
-    @property
-    def ta(self):
-        """t_a*: finite when underdamped, ∞ when overdamped, None with no avalanche."""
-        if self.bypass is None:
-            return None
-        return self.detrainment.ta if self.detrains else Estimate(self.ctx.inf, 0)
+    def _arrest(self, name, overdamped):
+        def compute():
+            if self.bypass is None:
+                return None
+            if not self.detrains:
+                return Estimate(overdamped, 0)
+            return getattr(self.detrainment, name)
 
-    @property
-    def Sa(self):
-        """S_a*: the arrest slope (0 in the overdamped limit t → ∞)."""
-        if self.bypass is None:
-            return None
-        return self.detrainment.Sa if self.detrains else Estimate(self.ctx.mpf(0), 0)
+        return self._quantity(name, compute)
+
+    ta = property(lambda self: self._arrest(names.TA, self.ctx.inf),
+                  doc="t_a*: finite when underdamped, ∞ when overdamped, None with no "
+                      "avalanche")
+    Sa = property(lambda self: self._arrest(names.SA, self.ctx.mpf(0)),
+                  doc="S_a*: the arrest slope (0 in the overdamped limit t → ∞)")
 
     def errors(self):
         """Relative error estimate of every computed scalar (None where not defined).
@@ -175,16 +258,15 @@ class Avalanche:
         return out
 
     # --- states -------------------------------------------------------------------------
-    def _time(self, t):
+    def _time(self, t, name="t"):
+        """A time t* (any accepted number, :func:`read_time`) in this avalanche's context."""
+        exact = read_time(t, name)
+        if self.backend == "float64":
+            return float(exact)
         with self.ctx.workdps(self.accuracy.working_dps):
-            t = self.ctx.mpf(t)
-        if t < 0:
-            raise InputError(f"t* must be ≥ 0 (time since failure), got {self.ctx.nstr(t, 8)}")
-        return t
+            return self.ctx.mpf(exact.at(self.accuracy.working_dps))
 
-    def stage_at(self, t):
-        """Which stage holds at time t* ≥ 0 (compared at the working precision)."""
-        t = self._time(t)
+    def _stage(self, t):
         if self.bypass is None:
             return "rest"
         if t <= self.te.value:
@@ -193,9 +275,17 @@ class Avalanche:
             return "bypass"
         return "detrainment" if t < self.ta.value else "rest"
 
+    def stage_at(self, t):
+        """Which stage holds at time t* ≥ 0 (compared at the working precision)."""
+        return self._stage(self._time(t))
+
     def state_at(self, t):
-        """The :class:`~series.model.state.State` at time t* ≥ 0."""
-        stage, t = self.stage_at(t), self._time(t)
+        """The :class:`~series.model.state.State` at time t* ≥ 0 (an estimate, also for a
+        certified avalanche)."""
+        return self._state(self._time(t)).asked(self.digits)
+
+    def _state(self, t):
+        stage = self._stage(t)
         if stage == "entrainment":
             return self.entrainment.state_at(t)
         if stage == "bypass":
@@ -204,32 +294,57 @@ class Avalanche:
             return self.detrainment.state_at(t)
         zero = Estimate(self.ctx.mpf(0), self.ctx.mpf(0))
         S = self.Sa if self.detrains else Estimate(self.sf, 0)
-        return State(t=t, stage="rest", S=S, q=zero, h=zero, gamma=zero, u_surface=zero)
+        return State(t=t, stage="rest", S=S, q=zero, h=zero, gamma_b=zero, u_s=zero)
+
+    def _note(self):
+        return CERTIFIED_SAMPLES if self.certified else ""
 
     def sample(self, times):
         """The states at an array of times t* (arrays in, arrays out).
 
+        Parameters
+        ----------
+        times : number or 1-D array-like
+            Times since failure, each in [0, 1e7] (numbers of any accepted type).
+
         Returns
         -------
         Samples
-            ``t``, ``stage`` and, each with an ``*_error`` array, ``S``, ``q``, ``h``,
-            ``gamma`` (basal shear rate γ*) and ``u_surface`` as float64 arrays;
-            ``states`` keeps the full-precision :class:`~slump.series.model.state.State` objects.
+            ``t``, ``stage`` and, each with a ``<name>_error`` array, ``S``, ``h``, ``q``,
+            ``gamma_b`` (basal shear rate γ_b*) and ``u_s`` (surface velocity) as float64
+            arrays; ``states`` keeps the full-precision States; ``to_pandas()``,
+            ``to_xarray()``.
         """
-        return Samples.of([self.state_at(t) for t in np.atleast_1d(np.asarray(times))])
+        exact, _ = read_times(times)
+        states = [self._state(self._time(t)).asked(self.digits) for t in exact]
+        return Samples.of(states, note=self._note())
 
     def profile(self, eta, t):
-        """The velocity profile u*(η, t*) at depths η = y*/h* ∈ [0, 1] (an array).
+        """The velocity profile u*(η, t*) at depths η = y*/h* ∈ [0, 1] (an array) and a
+        time t* (or an array of times: one profile per time).
 
         Entrainment: the Bagnold profile (3.2); bypass: the modal series (3.23) (or its
         Laplace-domain inversion); detrainment: the self-similar profile (3.31)
         u*(η, t*) = u_d*(η) ū*/ū_d*; at rest 0.  Returns a :class:`ProfileSample`.
         """
-        etas = [float(e) for e in np.atleast_1d(np.asarray(eta, dtype=float))]
-        if any(not 0 <= e <= 1 for e in etas):
-            raise InputError("η must lie in [0, 1]")
-        state, ctx = self.state_at(t), self.ctx
-        err = [state.u_surface.error for _ in etas]
+        etas = read_depths(eta)
+        exact, scalar = read_times(t, "t")
+        rows = [self._profile(etas, self._time(x)) for x in exact]
+        stage = np.array([r[0] for r in rows])
+        u = np.array([r[1] for r in rows])
+        err = np.array([r[2] for r in rows])
+        times = np.array([float(x) for x in exact])
+        if scalar:
+            return ProfileSample(t=float(times[0]), stage=str(stage[0]), eta=etas, u=u[0],
+                                 u_error=err[0], note=self._note())
+        return ProfileSample(t=times, stage=stage, eta=etas, u=u, u_error=err,
+                             note=self._note())
+
+    def _profile(self, etas, t):
+        """(stage, u, u_error) as float lists at the time ``t`` (a number of the context)."""
+        state, ctx = self._state(t), self.ctx
+        etas = [float(e) for e in etas]
+        err = [state.u_s.error for _ in etas]
         if state.stage == "entrainment":
             with ctx.workdps(self.accuracy.working_dps):
                 h = state.h.value
@@ -238,38 +353,68 @@ class Avalanche:
         elif state.stage == "bypass":
             u = self.bypass.profile(etas, t)
         elif state.stage == "detrainment":
-            u = self.detrainment.profile(etas, state.u_surface.value)
+            u = self.detrainment.profile(etas, state.u_s.value)
         else:
             u = [0 for _ in etas]
-        return ProfileSample(t=float(t), stage=state.stage, eta=np.array(etas),
-                             u=np.array([float(v) for v in u]),
-                             u_error=np.array([float(e) for e in err]))
+        return state.stage, [float(v) for v in u], [float(e) for e in err]
+
+    # --- as a table ---------------------------------------------------------------------
+    def _rows(self):
+        """(name, Estimate or None) of every milestone computed so far."""
+        return [(k, getattr(self, k)) for k in QUANTITIES if self._computed(k)]
+
+    def to_pandas(self):
+        """The milestones as a DataFrame indexed by name: value, error (floats; ∞ for an
+        overdamped t_a*), the long name and whether the error is proven (needs pandas)."""
+        pd = frames.pandas()
+        rows = [(k, e) for k in QUANTITIES if (e := getattr(self, k)) is not None]
+        frame = pd.DataFrame({
+            "value": [float(e.value) for _, e in rows],
+            "error": [float(e.error) for _, e in rows],
+            "long_name": [names.QUANTITIES[k].long_name for k, _ in rows],
+            names.PROVEN: [self.certified for _ in rows]}, index=[k for k, _ in rows])
+        frame.index.name = names.NAME
+        return frame
+
+    def to_xarray(self):
+        """The milestones as a CF-style Dataset of scalars, each with ``<name>_error``
+        (needs xarray)."""
+        variables = {}
+        for k in QUANTITIES:
+            est = getattr(self, k)
+            if est is not None:
+                variables[k] = ((), float(est.value))
+                variables[names.error_of(k)] = ((), float(est.error))
+        return frames.dataset({}, variables, sf=self.exact.text, regime=self.regime,
+                              variant=self.variant, certified=int(self.certified))
 
     def __repr__(self):
         """The quantities computed so far (asking for the others would run their stages)."""
-        rows = [[k, _shown(getattr(self, k)) if self._computed(k) else "(not computed)"]
-                for k in QUANTITIES]
-        head = (f"Avalanche(S_f*={self.exact}, {self.backend}, dps={self.dps}, "
-                f"variant={self.variant!r}, regime={self.regime!r})")
-        return head + "\n" + table_text(rows, ["quantity", "value ± error"])
+        rows = []
+        for k in QUANTITIES:
+            shown = (_shown(getattr(self, k)) if self._computed(k) else "(not computed)")
+            rows.append([k, shown] + ([self.basis.get(k, "")] if self.certified else []))
+        header = ["quantity", "value ± error"] + (["proven by"] if self.certified else [])
+        head = (f"Avalanche(sf={self.exact}, {self.backend}, dps={self.dps}, "
+                f"variant={self.variant!r}, regime={self.regime!r}"
+                f"{', certified: every ± is a proven radius' if self.certified else ''})")
+        return head + "\n" + table_text(rows, header)
 
     def _computed(self, name):
         """Whether ``name`` is available without running a stage that has not run."""
-        if self.bypass is None or name in ("he", "te", "qe"):
+        if self.certified or self.bypass is None or name in (names.HE, names.TE, names.QE):
             return True
-        if "onset" not in self.bypass.__dict__:
+        if not self.bypass.computed("onset"):
             return False
         if not self.detrains:
             return True
-        if name in ("ta", "Sa"):
-            return "arrest" in self.detrainment.__dict__
-        return {"phi": "shape", "psi": "shape"}.get(name, name) in self.bypass.__dict__
+        if name in (names.TA, names.SA):
+            return self.detrainment.computed()
+        return self.bypass.computed({names.PHI: "shape", names.PSI: "shape"}.get(name, name))
 
 
 def _shown(est):
-    if est is None:
-        return "-"
-    return "inf" if est.value == float("inf") else str(est)
+    return "-" if est is None else str(est)
 
 
 def solve(sf, rtol, variant="exact"):
@@ -283,9 +428,9 @@ def solve(sf, rtol, variant="exact"):
     rtol = check_rtol(rtol)
     digits = math.ceil(-math.log10(rtol))
     attempts = [dict(rtol=rtol)] + [dict(dps=max(DPS_MIN, digits + extra)) for extra in (3, 8, 14)]
-    failures = []
+    failures, asked = [], Accuracy.of(rtol=rtol)
     for kwargs in attempts:
-        av = Avalanche(sf, variant=variant, **kwargs)
+        av = Avalanche(sf, variant=variant, asked=asked, **kwargs)
         try:
             achieved = [e for e in av.errors().values() if e is not None]
         except CheckFailed as exc:  # e.g. the float64 backend inside the confluent window

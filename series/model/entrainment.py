@@ -107,4 +107,4 @@ class Entrainment:
             return State(
                 t=ctx.mpf(t), stage="entrainment",
                 S=Estimate(S, dS + abs(S) * rel), q=Estimate(q, dq), h=Estimate(h, dh),
-                gamma=Estimate(ctx.sqrt(h), dh), u_surface=Estimate(us, 3 * dh))
+                gamma_b=Estimate(ctx.sqrt(h), dh), u_s=Estimate(us, 3 * dh))

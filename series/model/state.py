@@ -1,11 +1,12 @@
 """The state of the flowing layer at one instant."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 
 @dataclass(frozen=True)
 class State:
-    """S*, q*, h*, basal shear rate γ* and surface velocity at time ``t``.
+    """S*, h*, q*, the basal shear rate γ_b* and the surface velocity u_s* at time ``t``
+    (names of :mod:`slump.series.quantities.names`).
 
     ``stage`` is "entrainment", "bypass", "detrainment" or "rest"; every field
     but ``t`` and ``stage`` is an :class:`~slump.eigen.estimate.Estimate`.
@@ -16,5 +17,10 @@ class State:
     S: object
     q: object
     h: object
-    gamma: object
-    u_surface: object
+    gamma_b: object
+    u_s: object
+
+    def asked(self, digits):
+        """The same state, its Estimates printing ``digits`` significant digits."""
+        return replace(self, **{f.name: getattr(self, f.name).asked(digits)
+                                for f in fields(self) if f.name not in ("t", "stage")})

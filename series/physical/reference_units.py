@@ -19,25 +19,28 @@ from slump.series.app.files import write_csv
 from slump.series.direct.reference import FIELD_OF, _fmt, reference_stem
 from slump.series.physical import dimensional as dim
 from slump.series.physical import scenes
+from slump.series.quantities import names
 
 #: (dimensionless column, dimensional name, unit, unit suffix of the CSV header).
 SERIES_UNITS = (
-    ("S", "theta", "deg", "deg"),
-    ("h", "h", "mm", "mm"),
-    ("q", "q", "mm^2/s", "mm2_s"),
-    ("gamma_b", "gamma_b", "1/s", "per_s"),
-    ("u_s", "u_s", "mm/s", "mm_s"),
+    (names.S, names.THETA, "deg", "deg"),
+    (names.H, names.H, "mm", "mm"),
+    (names.Q, names.Q, "mm^2/s", "mm2_s"),
+    (names.GAMMA_B, names.GAMMA_B, "1/s", "per_s"),
+    (names.U_S, names.U_S, "mm/s", "mm_s"),
 )
-SERIES_HEADER = ("t_s", "stage") + tuple(
-    f"{name}{err}_{suffix}" for _, name, _, suffix in SERIES_UNITS for err in ("", "_err"))
-PROFILE_HEADER = ("t_s", "y_mm", "u_mm_s", "u_err_mm_s")
+_ERRORS = ("", names.ERROR_SUFFIX)
+T_S, Y_MM = f"{names.T}_s", f"{names.Y}_mm"
+SERIES_HEADER = (T_S, names.STAGE) + tuple(
+    f"{name}{err}_{suffix}" for _, name, _, suffix in SERIES_UNITS for err in _ERRORS)
+PROFILE_HEADER = (T_S, Y_MM, f"{names.U}_mm_s", f"{names.error_of(names.U)}_mm_s")
 #: the unit of a dimensionless number in the sidecar (SI: "1").
 DIMENSIONLESS = "1"
 COLUMN_UNITS = {
-    "series": {"t_s": "s", "stage": "", **{f"{name}{err}_{suffix}": unit
-                                           for _, name, unit, suffix in SERIES_UNITS
-                                           for err in ("", "_err")}},
-    "profiles": {"t_s": "s", "y_mm": "mm", "u_mm_s": "mm/s", "u_err_mm_s": "mm/s"},
+    "series": {T_S: "s", names.STAGE: "", **{f"{name}{err}_{suffix}": unit
+                                             for _, name, unit, suffix in SERIES_UNITS
+                                             for err in _ERRORS}},
+    "profiles": dict(zip(PROFILE_HEADER, ("s", "mm", "mm/s", "mm/s"), strict=True)),
 }
 
 
@@ -54,8 +57,8 @@ class SceneScales:
     shear: Estimate
 
     #: dimensionless column -> kind of conversion of :meth:`Scales.arrays`.
-    KINDS = {"S": "angle", "h": "depth", "q": "discharge", "u_s": "velocity",
-             "gamma_b": "shear_rate"}
+    KINDS = {names.S: "angle", names.H: "depth", names.Q: "discharge", names.U_S: "velocity",
+             names.GAMMA_B: "shear_rate"}
 
 
 def scene_scales(scene, variant=None):
@@ -82,7 +85,7 @@ class DimensionalProfiles:
     t: np.ndarray
     y: np.ndarray
     u: np.ndarray
-    u_err: np.ndarray
+    u_error: np.ndarray
 
 
 def dimensional_series(series, ss):
@@ -97,7 +100,7 @@ def dimensional_series(series, ss):
 def dimensional_profiles(prof, ss):
     """The reference velocity profiles in physical units."""
     sc = ss.scales
-    u, u_err = sc.arrays("velocity", prof.u, prof.u_err)
+    u, u_err = sc.arrays("velocity", prof.u, prof.u_error)
     return DimensionalProfiles(sc.arrays("time", prof.t, np.zeros_like(prof.t))[0],
                                sc.arrays("depth", prof.y, np.zeros_like(prof.y))[0], u, u_err)
 
@@ -113,7 +116,7 @@ def _series_rows(ds):
 def _profile_rows(dp):
     for i, t in enumerate(dp.t):
         for j, y in enumerate(dp.y):
-            yield [_fmt(t), _fmt(y), _fmt(dp.u[i, j]), _fmt(dp.u_err[i, j])]
+            yield [_fmt(t), _fmt(y), _fmt(dp.u[i, j]), _fmt(dp.u_error[i, j])]
 
 
 def _given(value, unit):

@@ -24,7 +24,10 @@ t_d* ~ π/(a(S_f* − S_c)^{1/2}) is too long, the certificate is refused with
 
 Each quantity is an :class:`~slump.eigen.estimate.Estimate` whose ``error`` is a proven
 radius about ``value`` (the ball's exact midpoint), so ``printed()`` follows the
-enclosure rule: the printed interval contains the ball, hence the true value.
+enclosure rule: the printed interval contains the ball, hence the true value.  The
+:class:`AvalancheCertificate` is the proof; ``slump.avalanche(..., certify=True)`` returns
+the same :class:`~slump.series.model.avalanche.Avalanche` as an uncertified call, its
+milestones taken from the certificate.
 """
 
 import math
@@ -32,22 +35,21 @@ import time
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-import mpmath
 import numpy as np
-from slump.eigen.accuracy import Accuracy
+from slump.eigen.accuracy import Accuracy, private_context
 from slump.eigen.arb import ARB, exact_ball, workprec
-from slump.eigen.certify import as_estimate, certify_first, place_circle
-from slump.eigen.count import count_zeros
+from slump.eigen.certify import START_DPS, as_estimate, certified_roots
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.inputs import read_real
 from slump.series.model.text_table import table_text
 from slump.series.proof.arrest import arrest as arrest_proof
 from slump.series.proof.onset import first_zero
 from slump.series.proof.sums import BallSeries
+from slump.series.quantities import names
 from slump.symbolic import generated as gen
 
-__all__ = ["CertifiedAvalanche", "SC_LOWER", "SC_UPPER", "certify_avalanche",
-           "certified_roots", "check_underdamped", "prove_count"]
+__all__ = ["AvalancheCertificate", "SC_LOWER", "SC_UPPER", "certify_avalanche",
+           "check_underdamped"]
 
 #: S_c lies strictly between these decimals (the certified box of the double root,
 #: :func:`slump.eigen.certify.certify_critical`, at 40 digits has radius 2.5e-52 about
@@ -59,15 +61,14 @@ SC_UPPER = "1.49760057461493671450703293635"
 TAIL_DIGITS = 8
 #: roots asked of the mpmath solver (the circle's further real roots are extrapolated).
 FIRST_ROOTS = 6
-#: digits of the mpmath starting points (Newton's method in Arb refines them).
-START_DPS = 15
 #: points of the float64 search for the first sign change of γ* (starting point only).
 GUESS_POINTS = 4000
 #: circles tried: the second from the proven τ_d when the first guess was too late.
 ATTEMPTS = 2
-QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
+#: digits beyond dps of the private context holding the balls' midpoints.
+BALL_GUARD = 20
 #: what each quantity's ball rests on (the README table).
-PROVEN = {
+BASIS = {
     "he": "closed form (3.7) on balls",
     "te": "closed form (3.16) on balls",
     "qe": "closed form (3.9) on balls",
@@ -81,77 +82,12 @@ PROVEN = {
 }
 
 
-def _context(dps):
-    ctx = mpmath.MPContext()
-    ctx.dps = dps
-    return ctx
-
-
 # --- the root set ------------------------------------------------------------------
 def _mpmath_roots(value, n, dps):
     """The first ``n`` roots at ``dps`` digits by :func:`slump.eigen.roots.find_roots`."""
     from slump.eigen.roots import find_roots
 
     return find_roots(value.text, n, dps=dps)
-
-
-def _starting_values(value, n, start):
-    """Starting points of at least the first n + 2 roots: ``start`` (a
-    :class:`~slump.eigen.roots.RootSet`) or new roots at START_DPS digits."""
-    result = start if start is not None else _mpmath_roots(value, max(n + 2, FIRST_ROOTS),
-                                                           START_DPS)
-    return [r.value for r in result.roots]
-
-
-def certified_roots(sf, n, dps=None, start=None, radius_needed=0):
-    """The first ``n`` roots of (3.25) (and the next ones up to a circle) certified.
-
-    Parameters
-    ----------
-    sf : str, int, Fraction, Decimal, mpf or float
-        Failure slope S_f* > 1 (read exactly).
-    n : int
-        Roots that must lie in the certified disc.
-    dps : int, optional
-        Digits (default 20).
-    start : RootSet, optional
-        The mpmath roots of :func:`slump.eigen.roots.find_roots` (computed if not given).
-    radius_needed : number, optional
-        Smallest radius of the circle.
-
-    Returns
-    -------
-    CertifiedRoots
-        Balls of λ_k, C_k, C'_k for every root in |λ| < R (at least ``n``), disjoint,
-        with the proven count of the circle (``.count``: ``count_proven`` and the contour).
-    """
-    value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
-    return certify_first(value, _starting_values(value, n, start), n, dps, radius_needed)
-
-
-def prove_count(sf, n, dps=None, start=None):
-    """A proven count of the roots of (3.25) in a circle holding at least the first ``n``.
-
-    Parameters
-    ----------
-    sf : str, int, Fraction, Decimal, mpf or float
-        Failure slope S_f* > 1 (read exactly).
-    n : int
-        Roots the circle must hold (it is placed between two real roots beyond them).
-    dps : int, optional
-        Digits of the starting roots' request (default 20).
-    start : RootSet, optional
-        The mpmath roots of :func:`slump.eigen.roots.find_roots` (computed if not given).
-
-    Returns
-    -------
-    Count
-        ``count`` roots in |λ − centre| < radius, ``proven=True`` (winding number of the
-        entire form E in ball arithmetic, :mod:`slump.eigen.count`).
-    """
-    value, dps = read_real(sf, "S_f*"), Accuracy.of(dps=dps).dps
-    _, _, R = place_circle(value, _starting_values(value, n, start), n)
-    return count_zeros(lambda: gen.he(ARB, exact_ball(value)), R, _context(dps + 20))
 
 
 # --- the avalanche ----------------------------------------------------------------------
@@ -216,14 +152,15 @@ def _wide(balls, dps):
 
 
 @dataclass(frozen=True, repr=False)
-class CertifiedAvalanche:
-    """Proven enclosures of one avalanche from failure to the onset of detrainment.
+class AvalancheCertificate:
+    """The proof of one avalanche from failure to arrest (internal: the face returns an
+    :class:`~slump.series.model.avalanche.Avalanche` whose milestones are these).
 
-    ``he, te, qe, td, Sd, qd, phi, psi`` and (unless left out) ``ta, Sa`` are Estimates
-    whose error is a proven radius (None for t_a*, S_a* when not computed); ``balls``
-    holds the same as Arb balls; ``roots`` is the certified root set (with its proven
-    count), ``onset`` the proof of t_d*, ``arrest`` that of t_a*, S_a* (or None);
-    ``proven`` says what each ball rests on.
+    ``quantities`` maps ``he, te, qe, td, Sd, qd, phi, psi`` and (unless left out) ``ta,
+    Sa`` to Estimates whose error is a proven radius; ``balls`` holds the same as Arb
+    balls; ``roots`` is the certified root set (with its proven count), ``onset`` the
+    proof of t_d*, ``arrest`` that of t_a*, S_a* (or None); ``basis`` says what each ball
+    rests on.
     """
 
     sf: object
@@ -236,24 +173,19 @@ class CertifiedAvalanche:
     arrest: object = field(default=None, compare=False)
     seconds: float = field(default=0.0, compare=False)
 
-    def __getattr__(self, name):
-        if name in QUANTITIES:
-            return self.quantities.get(name)
-        raise AttributeError(name)
-
     #: the certificate is of the full-series solution (``variant="exact"``).
     variant = "exact"
 
     @property
-    def proven(self):
-        return {k: PROVEN[k] for k in self.quantities}
+    def basis(self):
+        """{quantity: what its ball rests on}."""
+        return {k: BASIS[k] for k in self.quantities}
 
     def __repr__(self):
-        rows = [[k, self.quantities[k].printed(self.dps)["value"] + " ± "
-                 + self.quantities[k].printed(self.dps)["error"], PROVEN[k]]
-                for k in QUANTITIES if k in self.quantities]
+        rows = [[k, str(self.quantities[k].asked(self.dps)), BASIS[k]]
+                for k in names.MILESTONES if k in self.quantities]
         c = self.roots.count
-        head = (f"CertifiedAvalanche(S_f*={self.sf}, dps={self.dps}, regime={self.regime!r}, "
+        head = (f"AvalancheCertificate(sf={self.sf}, dps={self.dps}, regime={self.regime!r}, "
                 f"{len(self.roots.modes)} certified roots, count {c.count} proven in "
                 f"|λ| < {float(c.radius):.6g}, {self.onset.steps} positivity steps)")
         return head + "\n" + table_text(rows, ["quantity", "value ± radius", "proven by"])
@@ -276,7 +208,7 @@ def certify_avalanche(sf, dps=None, arrest=True):
 
     Returns
     -------
-    CertifiedAvalanche
+    AvalancheCertificate
 
     Raises
     ------
@@ -288,10 +220,10 @@ def certify_avalanche(sf, dps=None, arrest=True):
 
     Examples
     --------
-    >>> av = certify_avalanche("2.6", dps=20, arrest=False)
-    >>> av.td.printed(12)
+    >>> proof = certify_avalanche("2.6", dps=20, arrest=False)
+    >>> proof.quantities["td"].printed(12)
     {'value': '1.33045292439', 'error': '1.7e-12'}
-    >>> av.roots.count.proven, av.roots.count.count == len(av.roots.modes)
+    >>> proof.roots.count.proven, proof.roots.count.count == len(proof.roots.modes)
     (True, True)
     """
     started = time.perf_counter()
@@ -312,7 +244,7 @@ def certify_avalanche(sf, dps=None, arrest=True):
         if not wide or proven >= 0.99 * guess:  # a better guess would not move the circle
             break
         guess = proven  # the first guess (few modes) was too late: a larger circle
-    ctx = _context(dps + 20)
+    ctx = private_context(dps + BALL_GUARD)
     with workprec(roots.bits):
         proof = None
         if arrest and not wide:
@@ -324,7 +256,7 @@ def certify_avalanche(sf, dps=None, arrest=True):
             raise CheckFailed(f"the ball of {wide} is wider than 10^-{dps} relative "
                               f"({balls[wide]}); raise dps")
         quantities = {k: as_estimate(b, ctx) for k, b in balls.items()}
-    return CertifiedAvalanche(sf=value, dps=dps, regime="underdamped", quantities=quantities,
+    return AvalancheCertificate(sf=value, dps=dps, regime="underdamped", quantities=quantities,
                               balls=balls, roots=roots, onset=onset, arrest=proof,
                               seconds=time.perf_counter() - started)
 

@@ -35,7 +35,7 @@ from slump.series.quantities.records import version
 #: command name -> module, in the order ``slump --help`` lists them.
 COMMANDS = {name: f"{__name__}.{name}" for name in (
     "roots", "solve", "critical", "table", "reference", "compare", "verify", "scene",
-    "analyse")}
+    "analyse", "schema")}
 
 
 class _Parser(argparse.ArgumentParser):

@@ -29,12 +29,10 @@ from pathlib import Path
 from slump.eigen.accuracy import DEFAULT_DPS, DPS_MAX, DPS_MIN, RTOL_MAX, Accuracy
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import parse_decimal
-from slump.eigen.validate import N_MAX
+from slump.eigen.validate import N_MAX, SF_MAX
 from slump.series.model.text_table import table_text
 from slump.series.quantities import records
 
-#: largest S_f* any command accepts (the float64 seeding of the root finder fails at 1e5).
-SF_MAX = 10_000
 #: largest number of roots (--n).
 ROOTS_MAX = N_MAX
 #: largest time t* and number of times accepted in a list of times (--at).
@@ -206,8 +204,8 @@ def accuracy(args):
 
 def add_json(parser, what="the result"):
     parser.add_argument("--json", action="store_true",
-                        help=f"print {what} as one JSON object (schema: "
-                             "slump/series/output/schema.json)")
+                        help=f"print {what} as one JSON object (its JSON Schema: slump "
+                             "schema)")
 
 
 def add_quiet(parser):
@@ -359,7 +357,7 @@ def inputs_of(parser, args, argv):
         if action is None:
             positional.append(token)
             continue
-        key = flag.lstrip("-")
+        key = flag.lstrip("-").replace("-", "_")  # one spelling: --sf-from is sf_from
         if action.nargs == 0:
             given[key] = True
         elif eq:
@@ -444,15 +442,3 @@ def emit(args, command, accuracy_block, result):
 def table(rows, header):
     """Print a plain aligned text table."""
     print(table_text(rows, header))
-
-
-def shown_proven(record):
-    """``v ± r`` of a certified record whose error is its proven radius (the radius is
-    not repeated)."""
-    if record is None:
-        return "-"
-    return records.shown({k: v for k, v in record.items() if k != "radius"})
-
-
-#: the line the text output of a certified result ends with.
-PROVEN_NOTE = "certified: every ± is a proven radius (Arb ball arithmetic)"

@@ -1,10 +1,15 @@
-"""``slump compare FILE --sf X``: error norms of a series CSV against the direct reference.
+"""``slump compare FILE --sf X``: error norms of a series file against the direct reference.
 
-FILE is checked before anything is solved: UTF-8, a ``t`` column and any of S, h, q,
-gamma_b, u_s (each optionally with ``<column>_err``), every cell a finite plain number;
-a file written by ``slump reference`` must still match the row count and SHA-256 of its
-sidecar.  Exit status 1 when any column differs beyond its tolerance.
+FILE (a CSV, or a netCDF file ``.nc`` as ``slump reference --format netcdf`` writes it) is
+checked before anything is solved: a ``t`` column and any of S, h, q, gamma_b, u_s (each
+optionally with ``<column>_error``; the earlier ``<column>_err`` is read too), every value a
+finite plain number (CSV: UTF-8); a file written by ``slump reference`` must still match the
+row count and SHA-256 of its sidecar.  Exit status 1 when any column differs beyond its
+tolerance.
 """
+
+import argparse
+from pathlib import Path
 
 from slump.series.app.cli import common
 from slump.series.app.cli.direct_options import (
@@ -19,9 +24,22 @@ NAME = "compare"
 HELP = "compare another solver's time series (reference CSV format) with the direct solution"
 
 
+def series_file(text):
+    """A series CSV checked by :func:`~slump.series.app.cli.common.input_file`, or a netCDF
+    file (``.nc``: a regular file of at most FILE_MAX bytes, read by xarray)."""
+    if not text.endswith(".nc"):
+        return common.input_file("series FILE")(text)
+    path = Path(text)
+    if not path.is_file() or path.stat().st_size > common.FILE_MAX:
+        raise argparse.ArgumentTypeError(f"series FILE {text!r}: not a regular file of at "
+                                         f"most {common.FILE_MAX} bytes")
+    return path
+
+
 def add_arguments(parser):
-    parser.add_argument("file", type=common.input_file("series FILE"), metavar="FILE",
-                        help="series CSV with columns t and any of S, h, q, gamma_b, u_s")
+    parser.add_argument("file", type=series_file, metavar="FILE",
+                        help="series CSV (or netCDF .nc) with t and any of S, h, q, gamma_b, "
+                             "u_s")
     add_solver_arguments(parser)
     parser.add_argument("--rel-tol", type=common.real("--rel-tol", 0, 1), default=0.0,
                         metavar="R", help="extra tolerance relative to each column's maximum, "

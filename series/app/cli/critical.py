@@ -5,18 +5,15 @@ box (Krawczyk, Arb) holding exactly one double root: S_c, λ_c and h_e*(S_c) the
 proven radii (the Puiseux coefficients stay estimates); not with ``--rtol``."""
 
 from slump.series.app import api
-from slump.series.app.cli import common
 from slump.series.app.cli.common import (
     RTOL_DIGITS_ONLY,
-    accuracy,
     add_json,
     add_precision,
     add_quiet,
     emit,
     progress,
-    table,
 )
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "critical"
 HELP = "critical damping: the double root (λ_c, S_f,crit*) and its Puiseux expansion"
@@ -31,37 +28,29 @@ def add_arguments(parser):
     add_quiet(parser)
 
 
-def result_record(cp, digits):
-    """The JSON result of a :class:`~slump.series.app.api.CriticalResult`; certified, S_c,
-    λ_c and h_e*(S_c) carry their proven ``radius`` (equal to the error); the Puiseux
-    coefficients are estimates."""
-    def proven(est):
-        return est.error if cp.proven else None
-
-    return {"sf_crit": records.estimate(cp.sf_crit, digits, radius=proven(cp.sf_crit)),
-            "lambda_crit": records.estimate(cp.lambda_crit, digits,
-                                            radius=proven(cp.lambda_crit)),
-            "he_crit": records.estimate(cp.he_crit, digits, radius=proven(cp.he_crit)),
-            "puiseux": {k: records.estimate(c, digits) for k, c in zip("abc", cp.puiseux)}}
+def result_record(cp):
+    """The JSON result of a :class:`~slump.series.app.results.CriticalResult`, each number
+    to the digits the result prints; certified, the errors of S_c, λ_c and h_e*(S_c) are
+    proven radii (``"proven"``); the Puiseux coefficients are estimates."""
+    quantities = dict(zip(names.CRITICAL, (cp.sf_crit, cp.lambda_crit, cp.he_crit)))
+    out = {k: records.estimate(est, proven=cp.certified) for k, est in quantities.items()}
+    out[names.PUISEUX] = {k: records.estimate(c)
+                          for k, c in zip(names.PUISEUX_COEFFICIENTS, cp.puiseux)}
+    return out
 
 
 def run(args):
-    acc = accuracy(args)
+    from slump.eigen.certify import check_certify
+
+    if args.certify:
+        check_certify(args.rtol, flags=True)
     with progress(args, total=1, desc="slump critical") as bar:
         cp = api.critical(dps=args.dps, rtol=args.rtol, certify=args.certify)
         bar.update()
-    result = result_record(cp, records.asked_digits(acc))
     if args.json:
         # the critical point is always computed in mpmath, whatever backend an rtol suggests
         block = records.accuracy_block(cp.accuracy, certified=args.certify, backend="mpmath")
-        emit(args, NAME, block, result)
+        emit(args, NAME, block, result_record(cp))
         return 0
-    rows = [["S_c", result["sf_crit"]], ["lambda_c", result["lambda_crit"]],
-            ["h_e*(S_c)", result["he_crit"]]]
-    show = common.shown_proven if cp.proven else records.shown
-    table([[k, show(v)] for k, v in rows]
-          + [[f"puiseux {k}", records.shown(v)] for k, v in result["puiseux"].items()],
-          ["quantity", "value ± error"])
-    if cp.proven:
-        print(common.PROVEN_NOTE + "; the Puiseux coefficients are estimates")
+    print(repr(cp))  # the lines the Python repr prints, digit for digit
     return 0

@@ -1,5 +1,6 @@
-"""``slump reference (--sf X | --scene FILE [--variant NAME]) --out DIR``: direct-solver
-reference data (CSV + JSON sidecar).
+"""``slump reference (--sf X | --scene FILE [--scene-variant NAME]) --out DIR``: direct-solver
+reference data (CSV, or ``--format netcdf``: the same data as netCDF files in the CF
+conventions, or ``both``; and a JSON sidecar).
 
 With ``--scene`` S_f* comes from the scene's brittleness (an ``--sf`` that disagrees is an
 error) and the series and profiles are also written in physical units
@@ -31,10 +32,13 @@ PROFILES_MAX = 100
 
 def add_arguments(parser):
     add_solver_arguments(parser, sf_required=False)
-    parser.add_argument("--scene", type=common.input_file("--scene FILE"), metavar="FILE",
-                        default=None, help="scene (TOML) giving S_f* and the physical "
-                                           "parameters: also write the data in physical units")
-    parser.add_argument("--variant", metavar="NAME", default=None,
+    from slump.series.app.cli.scene import scene_file
+
+    parser.add_argument("--scene", type=scene_file, metavar="NAME|FILE",
+                        default=None, help="scene (a shipped one by name, or a TOML file) "
+                                           "giving S_f* and the physical parameters: also "
+                                           "write the data in physical units")
+    parser.add_argument("--scene-variant", metavar="NAME", default=None,
                         help="use [variants.NAME] of the scene file")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output DIRECTORY (created, or replaced if it holds a previous "
@@ -46,21 +50,25 @@ def add_arguments(parser):
                         metavar="T,T,...",
                         help=f"times t* of the velocity profiles (at most {PROFILES_MAX}; "
                              "default: t_e/2, t_e, mid-bypass, t_d, mid-detrainment)")
+    parser.add_argument("--format", choices=("csv", "netcdf", "both"), default="csv",
+                        help="csv (default), netcdf (the same data as <stem>_series.nc and "
+                             "<stem>_profiles.nc, CF conventions; needs the 'netcdf' extra) "
+                             "or both")
     common.add_json(parser, "a summary")
 
 
 def scene_of(args):
     """The :class:`SceneScales` of ``--scene`` (None without one) and the S_f* to solve for."""
     if args.scene is None:
-        if args.variant is not None:
-            raise InputError("--variant needs --scene")
+        if args.scene_variant is not None:
+            raise InputError("--scene-variant needs --scene")
         if args.sf is None:
             raise InputError("give --sf X or --scene FILE")
         return None, check_sf(args.sf)
     from slump.series.physical import scenes
     from slump.series.physical.reference_units import scene_scales
 
-    ss = scene_scales(scenes.load(args.scene, args.variant), args.variant)
+    ss = scene_scales(scenes.load(args.scene, args.scene_variant), args.scene_variant)
     sf = float(ss.sf)
     if args.sf is not None and not math.isclose(float(args.sf), sf, rel_tol=SF_AGREEMENT):
         raise InputError(f"--sf {args.sf.text} differs from S_f* = {sf!r} of scene "
@@ -92,6 +100,9 @@ def run(args):
     from slump.series.physical.reference_units import write_dimensional
 
     ss, sf = scene_of(args)
+    formats = ("csv", "netcdf") if args.format == "both" else (args.format,)
+    if "netcdf" in formats:
+        _check_netcdf()
     out = _check_target(args.out)
     if args.at is not None and len(args.at) > PROFILES_MAX:
         raise InputError(f"--at: at most {PROFILES_MAX} profile times, got {len(args.at)}")
@@ -106,12 +117,13 @@ def run(args):
                 if ss is not None:
                     extra_paths, block = write_dimensional(ref, ss, tmp)
                     extra = {"dimensional": block}
-                paths = (*write_reference(ref, tmp, extra), *extra_paths)
+                paths = (*write_reference(ref, tmp, extra, formats), *extra_paths)
         except KeyboardInterrupt:
             raise common.Interrupted(f"reference: nothing written, {out} is as it was") \
                 from None
     if args.json:
-        meta = json.loads((out / paths[2].name).read_text(encoding="utf-8"))
+        sidecar = next(p for p in paths if p.suffix == ".json")
+        meta = json.loads((out / sidecar.name).read_text(encoding="utf-8"))
         result = {"out": str(out), "sf": repr(sf),
                   "scene": None if ss is None else str(args.scene),
                   "files": _files(meta), "milestones": _milestones(m)}
@@ -122,8 +134,19 @@ def run(args):
     return 0
 
 
+def _check_netcdf():
+    """InputError (before any work) when xarray, which writes the netCDF files, is missing."""
+    from slump.series.direct.reference import netcdf_engine
+
+    try:
+        netcdf_engine()
+    except ImportError:
+        raise InputError("--format netcdf needs xarray (and netCDF4): pip install "
+                         "'slump[netcdf]'") from None
+
+
 def _files(meta):
-    """[{name, rows, sha256}] of every CSV a sidecar records."""
+    """[{name, rows, sha256}] of every file a sidecar records."""
     blocks = [meta] + ([meta["dimensional"]] if "dimensional" in meta else [])
     return [{"name": name, "rows": block["rows"][kind], "sha256": block["sha256"][kind]}
             for block in blocks for kind, name in block["files"].items()]

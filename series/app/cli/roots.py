@@ -2,13 +2,12 @@
 roots λ_n of (3.25) with the coefficients C_n (3.22) and C'_n (3.28), each with its
 absolute error; ``--certify`` proves them (:func:`slump.eigen.certify.certify_first`):
 Krawczyk discs, balls of C_n, C'_n, h_e*, and a proven count of a circle holding them,
-each error then a proven radius (``"radius"``); not with ``--rtol``, at most 200 roots."""
+each error then a proven radius (``"proven": true``); not with ``--rtol``, at most 200
+roots.  The text output is the Python repr of the result, digit for digit."""
 
 from slump.series.app import api
-from slump.series.app.cli import common
 from slump.series.app.cli.common import (
     ROOTS_MAX,
-    accuracy,
     add_json,
     add_precision,
     add_quiet,
@@ -17,7 +16,7 @@ from slump.series.app.cli.common import (
     emit,
     progress,
 )
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "roots"
 HELP = "first N roots of K(λ) = 0 (3.25) with the coefficients C_n, C'_n (3.28)"
@@ -36,42 +35,34 @@ def add_arguments(parser):
     add_quiet(parser)
 
 
-def result_record(rs, digits):
-    """The JSON result of a :class:`~slump.series.app.api.RootsResult`; certified, every
-    quantity carries its proven ``radius`` (for λ the Krawczyk disc's, for C, C' and
-    h_e* that of their balls, equal to the error)."""
-    def proven(est):
-        return est.error if rs.count_proven else None
-
-    modes = []
-    for m in rs.modes:
-        modes.append({"n": m.n,
-                      "lambda": records.estimate(m.lam, digits, radius=m.radius, complex_=True),
-                      "C": records.estimate(m.C, digits, radius=proven(m.C), complex_=True),
-                      "Cprime": records.estimate(m.Cprime, digits, radius=proven(m.Cprime),
-                                                 complex_=True)})
-    return {"sf": rs.sf.text, "he": records.estimate(rs.he, digits, radius=proven(rs.he)),
-            "count": rs.count, "count_proven": bool(rs.count_proven),
-            "contour": {"centre": records.number(rs.centre),
-                        "radius": records.number(rs.contour_radius)},
-            "modes": modes}
+def result_record(rs):
+    """The JSON result of a :class:`~slump.series.app.results.RootsResult`, each number to
+    the digits the result prints; certified, every error is a proven radius (``"proven"``:
+    for λ the Krawczyk disc's, for C, C' and h_e* that of their balls)."""
+    proven = rs.certified
+    modes = [{names.N: m.n,
+              names.LAMBDA: records.estimate(m.lam, proven=proven, complex_=True),
+              names.C: records.estimate(m.C, proven=proven, complex_=True),
+              names.CPRIME: records.estimate(m.Cprime, proven=proven, complex_=True)}
+             for m in rs.modes]
+    return {names.SF: rs.sf.text, names.HE: records.estimate(rs.he, proven=proven),
+            names.COUNT: rs.count, names.COUNT_PROVEN: bool(rs.count_proven),
+            names.CONTOUR: {names.CENTRE: records.number(rs.centre),
+                            names.RADIUS: records.number(rs.contour_radius)},
+            names.MODES: modes}
 
 
 def run(args):
-    acc = accuracy(args)
+    from slump.eigen.certify import check_certify
+
+    if args.certify:
+        check_certify(args.rtol, args.n, flags=True)
     with progress(args, total=1, desc="slump roots") as bar:
         rs = api.roots(args.sf, args.n, dps=args.dps, rtol=args.rtol, certify=args.certify)
         bar.update()
-    result = result_record(rs, records.asked_digits(acc))
     if args.json:
-        emit(args, NAME, records.accuracy_block(rs.accuracy, certified=args.certify), result)
+        emit(args, NAME, records.accuracy_block(rs.accuracy, certified=args.certify),
+             result_record(rs))
         return 0
-    show = common.shown_proven if rs.count_proven else records.shown
-    print(f"S_f* = {rs.sf.text}   h_e* = {show(result['he'])}   ({rs.count} roots "
-          f"counted inside |λ - {float(rs.centre):.4g}| < {float(rs.contour_radius):.4g}, "
-          f"{'proven' if rs.count_proven else 'numerical evidence'})")
-    common.table([[m["n"], show(m["lambda"]), show(m["C"]), show(m["Cprime"])]
-                  for m in result["modes"]], ["n", "lambda", "C", "C'"])
-    if rs.count_proven:
-        print(common.PROVEN_NOTE)
+    print(repr(rs))  # the lines the Python repr prints, digit for digit
     return 0

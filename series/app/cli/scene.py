@@ -1,8 +1,11 @@
-"""``slump scene FILE [--variant NAME] [--json] [--out DIR]``: compute a scene's outputs.
+"""``slump scene (NAME | FILE) [--scene-variant NAME] [--json] [--out DIR]``, ``slump scene
+--list``: compute a scene's outputs.
 
-Only the stages the requested outputs need are run (see :mod:`slump.series.physical.scenes`).
-``--json`` prints the result (schema ``scene``); ``--out DIR`` writes ``<stem>.json`` and
-one CSV per sampled output into DIR (created if missing; nothing is written on error).
+NAME is a scene shipped with slump (``--list`` lists them: the paper's test cases), FILE a
+scene file of one's own.  Only the stages the requested outputs need are run (see
+:mod:`slump.series.physical.scenes`).  ``--json`` prints the result (schema ``scene``);
+``--out DIR`` writes ``<stem>.json`` and one CSV per sampled output into DIR (created if
+missing; nothing is written on error).
 """
 
 from slump.series.app.cli import common
@@ -12,10 +15,21 @@ NAME = "scene"
 HELP = "compute the outputs of a TOML scene (drum, grains, angles) in physical units"
 
 
+def scene_file(text):
+    """A shipped scene's file by its name, or a scene file checked by
+    :func:`~slump.series.app.cli.common.input_file`."""
+    from slump.series.physical.scenes import find, shipped
+
+    return find(text) if text in shipped() else common.input_file("scene FILE")(text)
+
+
 def add_arguments(parser):
-    parser.add_argument("file", type=common.input_file("scene FILE"), metavar="FILE",
-                        help="scene file (TOML, UTF-8)")
-    parser.add_argument("--variant", metavar="NAME", help="use [variants.NAME] of the file")
+    parser.add_argument("file", type=scene_file, metavar="NAME|FILE", nargs="?",
+                        help="a shipped scene by name (see --list) or a scene file (TOML, "
+                             "UTF-8)")
+    parser.add_argument("--list", action="store_true", help="list the shipped scenes")
+    parser.add_argument("--scene-variant", metavar="NAME",
+                        help="use [variants.NAME] of the scene")
     parser.add_argument("--out", metavar="DIR",
                         help="output DIRECTORY for <stem>.json and the CSV tables")
     common.add_json(parser)
@@ -44,11 +58,17 @@ def run(args):
     from slump.series.app.output.scenes import write as write_scene
     from slump.series.physical import scenes
 
-    scene = scenes.load(args.file, args.variant)
+    if args.list:
+        for name in scenes.shipped():
+            print(name)
+        return 0
+    if args.file is None:
+        raise common.UsageError("give a scene NAME or FILE (or --list for the shipped ones)")
+    scene = scenes.load(args.file, args.scene_variant)
     out = common.check_out_dir(args.out) if args.out else None
     with common.progress(args, total=len(scene.outputs), desc="slump scene",
                          unit="output") as bar:
-        result = scenes.run(scene, args.variant)
+        result = scenes.run(scene, args.scene_variant)
         bar.update(len(scene.outputs))
     record = result.as_json()
     block = records.accuracy_block(common.Accuracy.of(dps=scene.dps))

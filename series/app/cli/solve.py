@@ -11,25 +11,23 @@ given times are not certified); these are refused before any work (exit 2)."""
 from slump.eigen.errors import InputError
 from slump.series.app import api
 from slump.series.app.cli.common import (
-    accuracy,
     add_json,
     add_precision,
     add_quiet,
     add_sf,
     emit,
     progress,
-    shown_proven,
     table,
     times,
 )
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "solve"
 HELP = "one avalanche from failure to arrest: t_e, t_d, t_a, S_a and states at given times"
 
 #: the avalanche's scalar quantities, in the order of the paper (Table 2).
-QUANTITIES = ("he", "te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
-STATE_FIELDS = ("S", "q", "h", "gamma", "u_surface")
+QUANTITIES = names.MILESTONES
+STATE_FIELDS = names.STATE
 
 
 def add_arguments(parser):
@@ -48,24 +46,21 @@ def add_arguments(parser):
     add_quiet(parser)
 
 
-def result_record(av, sf, times_given, digits, bar, radii=None):
-    """The JSON result of an avalanche: quantities, then the states at ``times_given``.
-
-    ``radii`` maps quantity names to proven radii about the computed values (a certified
-    avalanche's); each is printed by the same enclosure rule beside the error."""
-    radii = radii or {}
+def result_record(av, times_given, bar):
+    """The JSON result of an avalanche: quantities (each to the digits the avalanche
+    prints; certified, ``"proven"``), then the states at ``times_given``."""
     quantities = {}
     for name in QUANTITIES:
         bar.describe(name)
-        quantities[name] = records.estimate(getattr(av, name), digits, radius=radii.get(name))
+        quantities[name] = records.estimate(getattr(av, name), proven=av.certified)
         bar.update()
     states = []
     for t in times_given:
-        s = av.state_at(t.text)
-        states.append({"t": t.text, "stage": s.stage,
-                       **{f: records.estimate(getattr(s, f), digits) for f in STATE_FIELDS}})
+        s = av.state_at(t)
+        states.append({names.T: t.text, names.STAGE: s.stage,
+                       **{f: records.estimate(getattr(s, f)) for f in STATE_FIELDS}})
         bar.update()
-    return {"sf": sf.text, "regime": av.regime, "variant": av.variant,
+    return {names.SF: av.exact.text, names.REGIME: av.regime, names.VARIANT: av.variant,
             "quantities": quantities, "states": states}
 
 
@@ -74,7 +69,7 @@ def _check_certify(args):
     from slump.eigen.certify import check_certify
     from slump.series.proof.avalanche import check_underdamped
 
-    check_certify(args.rtol)
+    check_certify(args.rtol, flags=True)
     if args.variant != "exact":
         raise InputError("--certify proves the full-series solution: --variant paper (the "
                          "two-term shortcuts) cannot be certified")
@@ -87,45 +82,37 @@ def _check_certify(args):
 def certificate_record(av):
     """What a certified avalanche's balls rest on: the proven count of its root set and
     the proof behind each quantity."""
-    c = av.roots.count
-    return {"count": c.count, "count_proven": bool(c.proven),
-            "contour": {"centre": records.number(c.centre), "radius": records.number(c.radius)},
-            "basis": dict(av.proven)}
+    c = av.certificate.roots.count
+    return {names.COUNT: c.count, names.COUNT_PROVEN: bool(c.proven),
+            names.CONTOUR: {names.CENTRE: records.number(c.centre),
+                            names.RADIUS: records.number(c.radius)},
+            "basis": av.basis}
 
 
 def run(args):
     if args.certify:
         _check_certify(args)
-    acc = accuracy(args)
     total = len(QUANTITIES) + len(args.at)
     with progress(args, total=total, desc="slump solve") as bar:
         av = api.avalanche(args.sf, dps=args.dps, rtol=args.rtol, variant=args.variant,
                            certify=args.certify)
-        radii = {k: q.error for k, q in av.quantities.items()} if args.certify else None
-        result = result_record(av, args.sf, args.at, records.asked_digits(acc), bar, radii)
+        result = result_record(av, args.at, bar)
     if args.certify:
         result["certificate"] = certificate_record(av)
-        block = records.accuracy_block(acc, certified=True, backend="mpmath")
+        block = records.accuracy_block(av.accuracy, certified=True, backend="mpmath")
     else:
         block = records.accuracy_block(av.accuracy)
         block["rtol"] = None if args.rtol is None else repr(args.rtol)
     if args.json:
         emit(args, NAME, block, result)
         return 0
+    print(repr(av))  # the lines the Python repr prints, digit for digit
     if args.certify:
         c = result["certificate"]
-        print(f"S_f* = {args.sf.text}  regime: {av.regime}  certified ({av.dps} digits; "
-              f"{c['count']} roots, count proven in |λ| < {float(c['contour']['radius']):.6g})")
-        table([[k, shown_proven(v), c["basis"].get(k, "-")]
-               for k, v in result["quantities"].items()],
-              ["quantity", "value ± proven radius", "proven by"])
-        return 0
-    print(f"S_f* = {args.sf.text}  regime: {av.regime}  variant: {av.variant}  "
-          f"backend: {av.backend} ({av.accuracy.dps} digits)")
-    table([[k, records.shown(v)] for k, v in result["quantities"].items()],
-          ["quantity", "value ± error"])
+        print(f"{c[names.COUNT]} roots, count proven in |λ| < "
+              f"{float(c[names.CONTOUR][names.RADIUS]):.6g}")
     if result["states"]:
         print()
-        table([[s["t"], s["stage"], *(records.shown(s[f]) for f in STATE_FIELDS)]
-               for s in result["states"]], ["t", "stage", *STATE_FIELDS])
+        table([[s[names.T], s[names.STAGE], *(records.shown(s[f]) for f in STATE_FIELDS)]
+               for s in result["states"]], [names.T, names.STAGE, *STATE_FIELDS])
     return 0

@@ -8,7 +8,7 @@ from slump.eigen.errors import InputError
 from slump.series.app.cli import common
 from slump.series.app.files import atomic_text
 from slump.series.app.table import POINTS_MAX, TableFile, TableSpec, iter_rows, sweep
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "table"
 HELP = "root table λ_n, C_n, C'_n on a grid of S_f* (continuation; resumable, parallel)"
@@ -72,18 +72,18 @@ def _client(address):
 
 
 def json_row(row):
-    """A table row (dict of strings) as the JSON record of the schema."""
-    def part(name, radius=False):
-        """λ's radius is its disc's; C, C' of a proven row: the error, a proven radius."""
-        out = {"re": row[f"{name}_re"], "im": row[f"{name}_im"], "error": row[f"{name}_error"]}
-        if radius and row["radius"]:
-            out["radius"] = row["radius"] if name == "lambda" else row[f"{name}_error"]
-        return out
+    """A table row (dict of strings) as the JSON record of the schema; a proven row's
+    errors are proven radii (``"proven": true``; λ's is its Krawczyk disc's)."""
+    proven = row[names.PROVEN] == "1"
 
-    proven = row["proven"] == "1"
-    return {"sf": row["sf"], "n": int(row["n"]), "lambda": part("lambda", True),
-            "C": part("C", proven), "Cprime": part("Cprime", proven), "proven": proven,
-            "iterations": int(row["iterations"])}
+    def part(name):
+        re_name, im_name = names.parts_of(name)
+        out = {"re": row[re_name], "im": row[im_name], "error": row[names.error_of(name)]}
+        return {**out, "proven": True} if proven else out
+
+    return {names.SF: row[names.SF], names.N: int(row[names.N]),
+            **{q: part(q) for q in names.MODE}, names.PROVEN: proven,
+            names.ITERATIONS: int(row[names.ITERATIONS])}
 
 
 def _write_json(args, block, summary, work):
@@ -98,7 +98,11 @@ def _write_json(args, block, summary, work):
 
 
 def run(args):
+    from slump.eigen.certify import check_certify
+
     acc = common.accuracy(args)
+    if args.certify:
+        check_certify(args.rtol, args.n, flags=True)
     spec = TableSpec(args.sf_from.text, args.sf_to.text, args.points, args.n, acc.dps,
                      args.certify, rtol=acc.rtol)
     spec.grid()  # bad grids fail here, before any file is touched
@@ -126,9 +130,9 @@ def run(args):
                     f"table: the points finished so far are in {work}; run the same command "
                     "again to compute the rest") from None
             summary = {"out": str(out), "format": args.format,
-                       "grid": {"sf_from": args.sf_from.text, "sf_to": args.sf_to.text,
-                                "points": args.points},
-                       "n": args.n, "points_computed": args.points - resumed,
+                       "grid": {names.SF_FROM: args.sf_from.text,
+                                names.SF_TO: args.sf_to.text, names.POINTS: args.points},
+                       names.N: args.n, "points_computed": args.points - resumed,
                        "points_resumed": resumed}
             # continuation runs in mpmath, whatever backend an rtol suggests
             block = records.accuracy_block(acc, certified=args.certify, backend="mpmath")

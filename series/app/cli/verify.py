@@ -2,14 +2,15 @@
 solution, milestone by milestone (t_e, q_e, h_e, t_d, S_d, q_d, t_a, S_a).
 
 The direct values carry their Richardson error estimates; the semi-analytic ones their own
-errors at ``--dps`` digits.  ``within_error`` is expected for the entrainment and bypass
+errors at ``--dps`` digits (field names: :data:`slump.series.quantities.names.AGREEMENT`).
+``within_error`` is expected for the entrainment and bypass
 milestones; for t_a, S_a the difference is the error of the closure (3.31).
 """
 
 from slump.series.app import api
 from slump.series.app.cli import common
 from slump.series.app.cli.direct_options import add_solver_arguments, run_ladder
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "verify"
 HELP = "solve the full moving-boundary problem directly and compare with the semi-analytic one"
@@ -33,17 +34,15 @@ def run(args):
         av = api.avalanche(args.sf, dps=acc.dps)
         agreement = against_semianalytic(m, av)
         bar.update()
-    digits = records.asked_digits(acc)
     rows = []
     for a in agreement:
-        semi = getattr(av, a.name)
-        rows.append({"name": a.name,
-                     "direct": records.quantity(a.direct, a.direct_error, DIRECT_DIGITS),
-                     "semi_analytic": records.quantity(semi.value, semi.error, digits),
-                     "difference": records.number(a.difference),
-                     "within_error": a.consistent})
+        rows.append({names.NAME: a.name,
+                     names.DIRECT: records.quantity(a.direct, a.direct_error, DIRECT_DIGITS),
+                     names.SEMI_ANALYTIC: records.estimate(getattr(av, a.name)),
+                     names.DIFFERENCE: records.number(a.difference),
+                     names.WITHIN_ERROR: a.within_error})
     if args.json:
-        result = {"sf": args.sf.text, "regime": av.regime, "method": METHOD,
+        result = {names.SF: args.sf.text, names.REGIME: av.regime, "method": METHOD,
                   "resolutions": [{"grid": r.n, "dsigma": records.number(r.dsigma)}
                                   for r in m.resolutions],
                   "milestones": rows}
@@ -51,7 +50,8 @@ def run(args):
                     result)
         return 0
     for r in rows:
-        print(f"{r['name']:3s} direct {records.shown(r['direct'])}  semi "
-              f"{records.shown(r['semi_analytic'])}  diff {float(r['difference']):+.2e}  "
-              f"{'ok' if r['within_error'] else 'DIFFERS'}")
+        print(f"{r[names.NAME]:3s} direct {records.shown(r[names.DIRECT])}  semi-analytic "
+              f"{records.shown(r[names.SEMI_ANALYTIC])}  difference "
+              f"{float(r[names.DIFFERENCE]):+.2e}  "
+              f"{'within error' if r[names.WITHIN_ERROR] else 'DIFFERS'}")
     return 0

@@ -51,6 +51,11 @@ class Bypass:
     def _wp(self):
         return self.ctx.workdps(self.accuracy.working_dps)
 
+    def computed(self, name):
+        """Whether the quantity ``name`` ("onset", "td", "Sd", "qd", "shape") has been
+        computed (asking would not run the stage)."""
+        return name in vars(self)  # where functools.cached_property keeps what it computed
+
     def _onset_wp(self, tau):
         """The working digits plus those τ has before the point: the sums at t_d* take
         exponentials of λτ, whose rounding grows with τ (near S_c, τ_d ~ π/β is large:
@@ -208,8 +213,8 @@ class Bypass:
             values = {k: s.estimate(k, tau) for k in ("S", "q", "gamma")}
             us = s.profile(0, tau)
             return State(t=t, stage="bypass", S=values["S"], q=values["q"],
-                         h=self.entrainment.he, gamma=values["gamma"],
-                         u_surface=Estimate(us, values["q"].error * 10 + tol))
+                         h=self.entrainment.he, gamma_b=values["gamma"],
+                         u_s=Estimate(us, values["q"].error * 10 + tol))
 
     def _initial_state(self, t, tau):
         """The state at t_e*: S* = 1, h* = h_e*, γ* = h_e*^{1/2}, Bagnold profile (3.21)."""
@@ -217,7 +222,7 @@ class Bypass:
         drift = tau * (8 * start.q.value + 1)  # |dS*/dt*| = 8 q*, |du*/dt*| ≤ |S*| + ...
         widen = lambda est: est.with_error(drift)  # noqa: E731
         return State(t=t, stage="bypass", S=widen(start.S), q=widen(start.q), h=start.h,
-                     gamma=widen(start.gamma), u_surface=widen(start.u_surface))
+                     gamma_b=widen(start.gamma_b), u_s=widen(start.u_s))
 
     def profile(self, etas, t):
         """u*(η, t*) at the depths ``etas`` for t* in the bypass stage (3.23)."""

@@ -20,6 +20,10 @@ class Detrainment:
     def __init__(self, bypass, accuracy, ctx, ran):
         self.bypass, self.accuracy, self.ctx, self._ran = bypass, accuracy, ctx, ran
 
+    def computed(self):
+        """Whether the arrest has been integrated (asking for t_a*, S_a* would not run it)."""
+        return "arrest" in vars(self)  # where functools.cached_property keeps it
+
     @cached_property
     def start(self):
         """The initial conditions (3.38) with their errors."""
@@ -48,7 +52,7 @@ class Detrainment:
         with ctx.workdps(self.accuracy.working_dps):
             u_top = b.onset_profile([0])[0] / (b.qd.value / b.entrainment.he.value)
             return State(t=ctx.mpf(t), stage="detrainment", S=S, q=h * ub, h=h,
-                         gamma=closed_form(ctx.mpf(0), ctx), u_surface=ub * u_top)
+                         gamma_b=closed_form(ctx.mpf(0), ctx), u_s=ub * u_top)
 
     def profile(self, etas, u_surface):
         """u*(η, t*) = u_d*(η) u*(0, t*)/u_d*(0) (3.31), given the surface velocity."""

@@ -2,7 +2,9 @@
 
 A scene is read and checked completely by :func:`load` (bad input raises
 :class:`~slump.eigen.errors.InputError` naming the file and the key) and computed by
-:func:`run`, which touches only the stages the requested outputs need.  The result
+:func:`run`, which touches only the stages the requested outputs need.  The paper's test
+cases ship with the package (:mod:`.examples`): :func:`shipped` lists them and
+:func:`find` finds one by name.  The result
 lists the stages and effects that ran.  Modules: :mod:`.schema` (sections, units,
 limits), :mod:`.model` (the checked scene), :mod:`.outputs` (the computations),
 :mod:`.io` (tables, result).
@@ -27,6 +29,7 @@ outputs use the mean failure angle of a distribution (as Table 3 does).  Limits:
 :mod:`.schema` (lengths up to 1e9 mm, angles in (0, 90) deg, S_f* <= 1e4, ...).
 """
 
+from slump.series.physical.scenes.catalogue import find, shipped
 from slump.series.physical.scenes.io import SceneResult, Table, tables
 from slump.series.physical.scenes.model import Brittleness, Failure, Scene, load
 from slump.series.physical.scenes.outputs import (
@@ -41,5 +44,5 @@ from slump.series.physical.scenes.outputs import (
 from slump.series.physical.scenes.schema import SECTIONS, UNITS
 
 __all__ = ["ALIASES", "Brittleness", "Failure", "NUMPY_CTX", "OUTPUTS", "SECTIONS", "Scene",
-           "SceneResult", "Table", "UNITS", "brittleness_and_scales", "curve", "load", "run",
-           "run_file", "tables"]
+           "SceneResult", "Table", "UNITS", "brittleness_and_scales", "curve", "find", "load",
+           "run", "run_file", "shipped", "tables"]

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from slump.eigen.estimate import Estimate
-from slump.series.quantities import records
+from slump.series.quantities import frames, names, records
 
 
 @dataclass(frozen=True)
@@ -42,13 +42,47 @@ class Table:
         return out
 
     def header(self):
-        """CSV header cells ``name (unit)`` (``name`` alone when dimensionless)."""
+        """CSV header cells ``name (unit)`` (``name`` alone when dimensionless), each error
+        column ``name_error``."""
         cells = []
         for name, unit, _ in self.columns:
             cells.append(f"{name} ({unit})" if unit else name)
             if name in self.errors:
-                cells.append(f"{name}_err ({unit})" if unit else f"{name}_err")
+                error = name + names.ERROR_SUFFIX
+                cells.append(f"{error} ({unit})" if unit else error)
         return cells
+
+    def arrays(self, prefix=""):
+        """{name: float array} of every column and error column (names ``prefix + name``,
+        ``prefix + name_error``), and {name: unit}."""
+        data, units = {}, {}
+        for name, unit, values in self.columns:
+            data[prefix + name], units[prefix + name] = np.asarray(values, dtype=float), unit
+            if name in self.errors:
+                error = prefix + name + names.ERROR_SUFFIX
+                data[error], units[error] = np.asarray(self.errors[name], dtype=float), unit
+        return data, units
+
+    def to_pandas(self):
+        """The columns as a DataFrame (units in ``frame.attrs["units"]``; needs pandas)."""
+        data, units = self.arrays()
+        frame = frames.data_frame(data)
+        frame.attrs["units"] = units
+        return frame
+
+    def variables(self, prefix=""):
+        """(coords, variables) of a Dataset: the first column is the coordinate."""
+        data, units = self.arrays(prefix)
+        first = prefix + self.columns[0][0]
+        coords = {first: ((first,), data.pop(first))}
+        variables = {k: ((first,), v) for k, v in data.items()}
+        return coords, variables, units
+
+    def to_xarray(self):
+        """A Dataset along the first column, each variable with its ``units`` (needs
+        xarray)."""
+        coords, variables, units = self.variables()
+        return _with_units(frames.dataset(coords, variables), units)
 
     def rows(self):
         """The CSV rows (lists of strings), one per sample."""
@@ -81,6 +115,53 @@ class SceneResult:
         return {"scene": self.scene, "file": str(self.path), "variant": self.variant,
                 "ran": list(self.ran),
                 "outputs": {n: _jsonable(v, self.dps) for n, v in self.outputs}}
+
+
+    def _scalars(self):
+        """(name, Estimate) of every scalar output (a dict output's as ``name_key``)."""
+        out = []
+        for name, value in self.outputs:
+            if isinstance(value, Estimate):
+                out.append((name, value))
+            elif isinstance(value, dict):
+                out += [(f"{name}_{k}", v) for k, v in value.items() if isinstance(v, Estimate)]
+        return out
+
+    def to_pandas(self):
+        """The scalar outputs as a DataFrame indexed by name: value, error (floats) and
+        unit; the sampled outputs are ``Table`` objects with their own ``to_pandas()``
+        (``result["history"].to_pandas()``; needs pandas)."""
+        rows = self._scalars()
+        frame = frames.data_frame({names.NAME: [k for k, _ in rows],
+                                   "value": [float(e.value) for _, e in rows],
+                                   "error": [float(e.error) for _, e in rows],
+                                   "unit": [e.unit for _, e in rows]})
+        return frame.set_index(names.NAME)
+
+    def to_xarray(self):
+        """Every output in one CF-style Dataset: scalars as scalar variables (with
+        ``<name>_error``), each table along its own first column (variables
+        ``<output>_<column>``); every variable with its ``units`` (needs xarray)."""
+        coords, variables, units = {}, {}, {}
+        for name, est in self._scalars():
+            variables[name], units[name] = ((), float(est.value)), est.unit
+            error = name + names.ERROR_SUFFIX
+            variables[error], units[error] = ((), float(est.error)), est.unit
+        for suffix, table in tables(self).items():
+            c, v, u = table.variables(prefix=f"{suffix}_")
+            coords.update(c)
+            variables.update(v)
+            units.update(u)
+        ds = frames.dataset(coords, variables, title=f"slump scene {self.scene}",
+                            variant=self.variant)
+        return _with_units(ds, units)
+
+
+def _with_units(ds, units):
+    """``ds`` with the physical ``units`` attributes (dimensionless: "1", CF)."""
+    for name, unit in units.items():
+        ds[name].attrs["units"] = unit or names.DIMENSIONLESS
+    return ds
 
 
 def _jsonable(v, digits):

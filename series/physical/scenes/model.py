@@ -7,11 +7,11 @@ from dataclasses import dataclass, field
 from slump.eigen.accuracy import DEFAULT_DPS
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
+from slump.eigen.validate import SF_MAX
 from slump.series.physical import dimensional as dim
 from slump.series.physical.scenes.schema import Reader, check_layout, fail
 
 #: largest S_f* a scene may imply (the limit of the method, as for ``--sf``).
-SF_MAX = 10_000
 #: digits of the solution a scene may ask for ([solver] dps).
 SCENE_DPS = (5, 50)
 #: largest number of avalanches of a sawtooth and of samples of one of its curves.

@@ -222,7 +222,7 @@ def _brittleness_output(run):
 
 
 def _surface_velocity(run):
-    return run.scales.velocity(run.av.state_at(run.av.te.value).u_surface)
+    return run.scales.velocity(run.av.state_at(run.av.te.value).u_s)
 
 
 #: output name -> function of the lazy run; each touches only what it needs.

@@ -14,19 +14,14 @@ from fractions import Fraction
 import mpmath
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import parse_decimal
+from slump.eigen.units import KINDS
 
 #: digits at which scene numbers are held (above the largest [solver] dps, 50).
 INPUT_DPS = 80
 
-#: kind -> (internal unit, {unit: factor to the internal unit}); a factor "pi" is 180/π.
-UNITS = {
-    "length": ("mm", {"mm": 1, "cm": 10, "m": 1000}),
-    "angle": ("deg", {"deg": 1, "rad": "pi"}),
-    "rate": ("deg/s", {"deg/s": 1, "rad/s": "pi", "rpm": 6}),
-    "acceleration": ("mm/s^2", {"mm/s^2": 1, "m/s^2": 1000}),
-    "time": ("s", {"s": 1, "ms": Fraction(1, 1000)}),
-    "discharge": ("mm^2/s", {"mm^2/s": 1, "cm^2/s": 100, "m^2/s": 10**6}),
-}
+#: kind -> (internal unit, {unit: factor to the internal unit}); a factor "pi" is 180/π
+#: (the one table of units, :data:`slump.eigen.units.KINDS`).
+UNITS = KINDS
 
 #: kind -> (lowest, highest, lowest included, highest included) in the internal unit.
 LIMITS = {
