@@ -480,8 +480,8 @@ def certified_roots(sf, n, dps, start=None, radius_needed=0):
 
     Parameters
     ----------
-    sf : ExactReal
-        S_f* > 1 as given (:func:`slump.eigen.inputs.read_real`).
+    sf : ExactReal (or any input :func:`slump.eigen.inputs.read_real` reads)
+        S_f* > 1 as given.
     n : int
         Roots that must lie in the certified disc.
     dps : int
@@ -498,8 +498,10 @@ def certified_roots(sf, n, dps, start=None, radius_needed=0):
         Balls of λ_k, C_k, C'_k for every root in |λ| < R (at least ``n``), disjoint,
         with the proven count of the circle.
     """
+    from .inputs import read_real
     from .roots import find_roots
 
+    sf = read_real(sf, "sf")
     if start is None:
         start = find_roots(sf.text, n + 2, dps=START_DPS)
     cert = certify_first(sf, [r.value for r in start.roots], n, dps, radius_needed)

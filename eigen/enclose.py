@@ -21,7 +21,7 @@ text output both print:
 >>> text(record(2 / 3, 1e-17, 5))
 '0.66667 ± 3.4e-6'
 >>> text(record(complex(1.5, -0.25), 1e-3, 3))
-'(1.50-0.250j) ± 5.1e-3'
+'(1.50-0.250j) ± 1.1e-3'
 """
 
 import math

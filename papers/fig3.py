@@ -17,7 +17,7 @@ Command: ``python -m slump.papers.fig3 --out DIR [--quick]``; writes fig3.csv, f
 Runtime: about 40 s (``--quick``: about 10 s) on one core.
 
 fig3.csv columns:
-  S_f    failure slope S_f* of the curve (or of the locus point)
+  sf     failure slope S_f* of the curve (or of the locus point)
   stage  entrainment | bypass | detrainment | locus_e (peak (t_e*, S_e* = 1, q_e*)) |
          locus_d (detrainment onset (t_d*, S_d*, q_d*), where γ* = 0)
   valid  1 inside the stage's domain of validity, 0 on a continuation (dashed)

@@ -16,7 +16,7 @@ Runtime: about 5 s (``--quick``: about 3 s) on one core.
 
 fig4.csv columns:
   panel       a | b | c  (panel d replots the detrainment curves of c)
-  S_f         failure slope S_f*
+  sf          failure slope S_f*
   stage       entrainment | bypass | detrainment
   curve       index of the profile within its panel and stage
   t           t*

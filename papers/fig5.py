@@ -14,7 +14,7 @@ Command: ``python -m slump.papers.fig5 --out DIR [--quick]``; writes fig5.csv, f
 Runtime: about 8 s (``--quick``: about 3 s) on one core.
 
 fig5.csv columns:
-  S_f        failure slope S_f*
+  sf         failure slope S_f*
   stage      entrainment | bypass | detrainment | rest | frozen (the frozen-slope response)
   t          t*
   h          h*;  gamma_b  basal shear rate γ_b*;  u_s  ũ* = u*(y* = 0);  S  S*

@@ -22,9 +22,9 @@ from slump.eigen.arb import workprec
 from slump.eigen.enclose import to_fraction
 from slump.eigen.errors import CheckFailed, InputError
 from slump.series.proof.avalanche import certify_avalanche
-from slump.series.quantities.names import MILESTONES as QUANTITIES
 from slump.series.proof.onset import first_zero
 from slump.series.proof.sums import BallSeries
+from slump.series.quantities.names import MILESTONES as QUANTITIES
 
 DPS = 20
 

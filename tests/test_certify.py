@@ -18,6 +18,7 @@ from slump.eigen.arb import mid_mpf, to_acb, to_arb, upper_mpf, workprec
 from slump.eigen.certify import (
     ARB,
     as_estimate,
+    certified_roots,
     certify_critical,
     certify_modes,
     certify_root,
@@ -29,7 +30,6 @@ from slump.eigen.enclose import to_fraction
 from slump.eigen.errors import CheckFailed
 from slump.eigen.inputs import read_real
 from slump.eigen.roots import find_roots
-from slump.series.proof.avalanche import certified_roots
 from slump.symbolic import generated as gen
 
 

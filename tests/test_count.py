@@ -67,12 +67,12 @@ def test_count_is_the_same_at_another_precision(ctx):
     assert low.count == high.count and low.bits == high.bits
 
 
-def test_prove_count_holds_the_first_n_roots():
-    """prove_count at S_f* = 5.3 (not in the paper): a proven circle holding at least the
-    first 5 roots and exactly as many mpmath roots as it counts."""
-    from slump.series.proof.avalanche import prove_count
+def test_proven_count_holds_the_first_n_roots():
+    """The count of certified_roots at S_f* = 5.3 (not in the paper): a proven circle
+    holding at least the first 5 roots and exactly as many mpmath roots as it counts."""
+    from slump.eigen.certify import certified_roots
 
-    count = prove_count("5.3", 5, dps=20)
+    count = certified_roots("5.3", 5, dps=20).count
     values = [m.lam.value for m in slump.roots("5.3", count.count + 3, dps=20).modes]
     assert count.proven and count.count >= 5
     assert sum(1 for v in values if abs(v) < count.radius) == count.count

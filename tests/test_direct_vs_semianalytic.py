@@ -40,7 +40,7 @@ def test_entrainment_and_bypass_milestones_match(run22):
     _, m, av = run22
     agreement = {a.name: a for a in against_semianalytic(m, av)}
     for name in ("te", "qe", "he", "td", "Sd", "qd"):
-        assert agreement[name].consistent, agreement[name]
+        assert agreement[name].within_error, agreement[name]
 
 
 def test_closure_error_is_resolved(run22):
@@ -51,7 +51,7 @@ def test_closure_error_is_resolved(run22):
     for name in ("ta", "Sa"):
         a = agreement[name]
         assert abs(a.difference) > 10 * a.combined_error, a
-        assert abs(a.difference) < 0.01 * abs(a.semi), a
+        assert abs(a.difference) < 0.01 * abs(a.semi_analytic), a
 
 
 def _series_agreement(run22, times):

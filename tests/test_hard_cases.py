@@ -121,7 +121,7 @@ def test_critical_no_digits_lost(k, sign):
             t = hi.te.value + mpmath.mpf(tau)
         a, b = lo.state_at(t), hi.state_at(t)
         assert a.stage == b.stage == "bypass"
-        for f in ("S", "q", "gamma"):
+        for f in ("S", "q", "gamma_b"):
             x, y = getattr(a, f), getattr(b, f)
             assert rel(x.value, y.value) <= 1e-18, (f, tau)
             assert abs(x.value - y.value) <= x.error + y.error + 1e-29 * abs(y.value), (f, tau)
@@ -138,7 +138,7 @@ def test_critical_continuity_in_sf(t):
     assert [av.regime for av in runs] == ["overdamped", "overdamped", "underdamped"]
     states = [av.state_at(t) for av in runs]
     assert {s.stage for s in states} == {"bypass"}
-    for f in ("S", "q", "gamma"):
+    for f in ("S", "q", "gamma_b"):
         lo, mid, hi = (getattr(s, f).value for s in states)
         with mpmath.workdps(40):
             assert rel(lo, mid) <= 1e-10 and rel(hi, mid) <= 1e-10, f

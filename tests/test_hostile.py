@@ -33,8 +33,9 @@ class Computed(BaseException):
 
 def _forbid(monkeypatch):
     import slump.series.app.cli.compare as compare_cmd
-    import slump.series.app.cli.direct_options as options
     import slump.series.app.cli.table as table_cmd
+    import slump.series.direct.compare as direct_compare
+    import slump.series.direct.summary as summary
     from slump.papers.bench import suite
     from slump.series.app import api
     from slump.series.physical import history, scenes
@@ -43,8 +44,8 @@ def _forbid(monkeypatch):
         raise Computed("a computation started")
 
     for module, name in ((api, "roots"), (api, "critical"), (api, "avalanche"),
-                         (api, "table"), (table_cmd, "sweep"), (options, "solve_levels"),
-                         (compare_cmd, "compare_table"), (compare_cmd, "solve_ladder"),
+                         (api, "table"), (table_cmd, "sweep"), (summary, "solve_levels"),
+                         (direct_compare, "compare_table"), (compare_cmd, "solve_ladder"),
                          (scenes, "run"), (history, "analyse"), (suite, "run"),
                          (table_cmd, "_client")):
         monkeypatch.setattr(module, name, boom)

@@ -89,7 +89,7 @@ def test_critical_value_to_62_digits_is_overdamped():
 def test_state_before_failure_is_refused():
     """t* < 0 is before failure: InputError (it returned the rest state with S_a*)."""
     av = Avalanche("3.0", dps=15)
-    with pytest.raises(InputError, match="t\\* must be"):
+    with pytest.raises(InputError, match="t must lie in"):
         av.state_at(-1)
     with pytest.raises(InputError):
         av.stage_at("-1e-30")

@@ -174,7 +174,7 @@ def test_confluent_window_switch(sign):
     assert {inside.regime} | {av.regime for av in outs} == {regime}
     for t in WINDOW_T:
         states = [av.state_at(t) for av in (inside, *outs)]
-        for f in ("S", "q", "gamma"):
+        for f in ("S", "q", "gamma_b"):
             x, y, z, w, v = (getattr(s, f) for s in states)
             with mpmath.workdps(40):
                 extrapolated = 4 * y.value - 6 * z.value + 4 * w.value - v.value

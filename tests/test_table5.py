@@ -129,12 +129,12 @@ def test_entry_cells():
 
 
 def test_scene_files_match_the_printed_tables():
-    """The scene files (papers/scenes, read here as plain TOML) carry the inputs and
+    """The scene files (the shipped scenes, read here as plain TOML) carry the inputs and
     printed values of papers.printed: one source for the Table 3/4 numbers."""
     import tomllib
     from pathlib import Path
 
-    scenes = Path(__file__).resolve().parents[1] / "papers" / "scenes"
+    scenes = Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
 
     def number(text):
         return float(str(text).split()[0])

@@ -44,8 +44,8 @@ def test_thread_pool_sweep_equals_serial(tmp_path, serial):
     try:
         for trial in range(TRIALS):
             with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-                rows, _ = build_table(SPEC, tmp_path / f"t{trial}.csv", executor=pool,
-                                      chunk_size=1)
+                rows = build_table(SPEC, tmp_path / f"t{trial}.csv", executor=pool,
+                                   chunk_size=1).rows
             assert (mpmath.mp.dps, mpmath.mp.prec) == (15, 53), trial
             assert _values(rows) == _values(compute_rows_by_point()), trial
     finally:
@@ -64,8 +64,8 @@ def cluster():
 def test_dask_executor_equals_serial(tmp_path, cluster, serial):
     """``build_table(executor=client.get_executor())`` on the LocalCluster."""
     _, client = cluster
-    rows, _ = build_table(SPEC, tmp_path / "t.csv", executor=client.get_executor(),
-                          chunk_size=2)
+    rows = build_table(SPEC, tmp_path / "t.csv", executor=client.get_executor(),
+                       chunk_size=2).rows
     assert _values(rows) == serial
 
 

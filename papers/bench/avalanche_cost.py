@@ -50,9 +50,11 @@ def _full(av):
 
 
 def _values(result):
-    """The quantities' values (None where a certified run left them out)."""
-    return {k: (getattr(result, k).value if hasattr(getattr(result, k), "value")
-                else getattr(result, k)) for k in QUANTITIES}
+    """The quantities' values (None where a certified run left them out: a certificate
+    holds its quantities in ``quantities``)."""
+    found = getattr(result, "quantities", None)
+    pick = (lambda k: found.get(k)) if isinstance(found, dict) else (lambda k: getattr(result, k))
+    return {k: (pick(k).value if hasattr(pick(k), "value") else pick(k)) for k in QUANTITIES}
 
 
 def _reference(dps):

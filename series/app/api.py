@@ -22,6 +22,7 @@ from slump.eigen.estimate import Estimate
 from slump.eigen.inputs import read_count, read_flag, read_real
 from slump.eigen.validate import N_MAX, check_slope
 from slump.series.app.results import CriticalResult, Mode, RootsResult, Verification
+from slump.series.quantities import names
 
 if TYPE_CHECKING:
     from slump.series.app.table import TableResult
@@ -89,7 +90,7 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False) -> RootsResult:
     >>> c.certified, c[0].lam.error == c[0].radius, c[0].radius < 1e-19
     (True, True, True)
     """
-    value = check_slope(read_real(sf, "sf"), "sf", above_one=True)
+    value = check_slope(read_real(sf, names.SF), names.SF, above_one=True)
     n = read_count(n, "n", 1, N_MAX)
     accuracy = _accuracy(dps, rtol, certify, n)
     if certify:
@@ -227,7 +228,7 @@ def avalanche(sf, *, dps=None, rtol=None, variant="exact", certify=False) -> Ava
     """
     from slump.series.model.avalanche import VARIANTS, Avalanche, solve
 
-    value = check_slope(read_real(sf, "sf"), "sf")
+    value = check_slope(read_real(sf, names.SF), names.SF)
     accuracy = _accuracy(dps, rtol, certify)
     if variant not in VARIANTS:
         raise InputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
@@ -386,7 +387,7 @@ def verify(sf, *, dps=None) -> Verification:
     )
     from slump.series.model.avalanche import Avalanche
 
-    value = check_slope(read_real(sf, "sf"), "sf", above_one=True)
+    value = check_slope(read_real(sf, names.SF), names.SF, above_one=True)
     if value.fraction() - 1 < Fraction(repr(SF_EXCESS_MIN)):
         raise InputError(f"the direct solver works in IEEE double and needs sf - 1 >= "
                          f"{SF_EXCESS_MIN:g}, got sf = {value}")

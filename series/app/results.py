@@ -107,7 +107,7 @@ class RootsResult:
                 f"({'proven' if self.certified else 'numerical evidence'})")
         rows = [[m.n, str(m.lam), str(m.C), str(m.Cprime)] for m in self.modes]
         note = "\n" + PROVEN_NOTE if self.certified else ""
-        return head + "\n" + table_text(rows, ["n", "lambda", "C", "C'"]) + note
+        return head + "\n" + table_text(rows, [names.N, names.LAMBDA, names.C, "C'"]) + note
 
     def columns(self, decimal=False):
         """{name: column}: sf, n, the parts and errors of λ, C, C', and proven."""

@@ -448,8 +448,8 @@ def _sorted_rows(rows, grid, n):
     order = {sf: i for i, sf in enumerate(grid)}
     keep = {}
     for row in rows:
-        if row["sf"] in order:
-            keep[(row["sf"], int(row["n"]))] = row
+        if row[names.SF] in order:
+            keep[(row[names.SF], int(row[names.N]))] = row
     return [keep[sf, k] for sf in grid for k in range(1, n + 1) if (sf, k) in keep]
 
 

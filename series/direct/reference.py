@@ -172,7 +172,7 @@ def metadata_record(ref, files, written=None):
     return {
         "format": "slump-reference", "format_version": FORMAT_VERSION,
         "model": "dimensionless avalanche model, paper (2.33)-(2.37) with basal rule (2.10)-(2.12)",
-        "parameters": {"sf": ref.sf},
+        "parameters": {names.SF: ref.sf},
         "method": {
             "name": "direct",
             "description": "fixed layer eta=y/h, uniform grid in s=eta^(3/4), u=h^(3/2) w, "
@@ -206,7 +206,7 @@ def _fmt(v):
 
 def reference_stem(sf):
     """The file stem ``sf<X>`` shared by every file of one reference set."""
-    return f"sf{sf:g}"
+    return f"{names.SF}{sf:g}"
 
 
 def write_reference(ref, out_dir, extra=None, formats=("csv",)):

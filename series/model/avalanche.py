@@ -133,7 +133,7 @@ class Avalanche:
                  asked=None):
         if variant not in VARIANTS:
             raise InputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
-        self.exact = read_real(sf, "sf")
+        self.exact = read_real(sf, names.SF)
         self.accuracy = choose_accuracy(self.exact, dps, rtol)
         self.asked = asked or self.accuracy
         self.ctx = self.accuracy.context()

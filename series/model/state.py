@@ -2,6 +2,8 @@
 
 from dataclasses import dataclass, fields, replace
 
+from slump.eigen.estimate import Estimate
+
 
 @dataclass(frozen=True)
 class State:
@@ -23,4 +25,5 @@ class State:
     def asked(self, digits):
         """The same state, its Estimates printing ``digits`` significant digits."""
         return replace(self, **{f.name: getattr(self, f.name).asked(digits)
-                                for f in fields(self) if f.name not in ("t", "stage")})
+                                for f in fields(self)
+                                if isinstance(getattr(self, f.name), Estimate)})

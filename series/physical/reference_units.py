@@ -132,7 +132,7 @@ def parameters_record(ss):
         "theta_f": _given(s.failure.mean, "deg"), "theta_f_std": _given(s.failure.std, "deg"),
         "W": _given(s.width, "mm"), "rotation_rate": _given(s.rotation_rate, "deg/s"),
         "brittleness": {"kind": b.kind, **_given(b.value, "deg" if b.kind == "theta_e" else "")},
-        "sf": _given(ss.sf, ""),
+        names.SF: _given(ss.sf, ""),
     }
 
 

@@ -69,16 +69,16 @@ ATTEMPTS = 2
 BALL_GUARD = 20
 #: what each quantity's ball rests on (the README table).
 BASIS = {
-    "he": "closed form (3.7) on balls",
-    "te": "closed form (3.16) on balls",
-    "qe": "closed form (3.9) on balls",
-    "td": "interval Newton on the full series (3.27) + proof of γ* > 0 before it",
-    "Sd": "full series (3.22) at the t_d* ball",
-    "qd": "full series (3.26) at the t_d* ball",
-    "phi": "full Gram sums (3.35a) at the t_d* ball",
-    "psi": "full Gram sums (3.35b) at the t_d* ball",
-    "ta": "validated Taylor integration of (3.32), (3.36), (3.37) + invariant tail",
-    "Sa": "validated Taylor integration of (3.32), (3.36), (3.37) + invariant tail",
+    names.HE: "closed form (3.7) on balls",
+    names.TE: "closed form (3.16) on balls",
+    names.QE: "closed form (3.9) on balls",
+    names.TD: "interval Newton on the full series (3.27) + proof of γ* > 0 before it",
+    names.SD: "full series (3.22) at the t_d* ball",
+    names.QD: "full series (3.26) at the t_d* ball",
+    names.PHI: "full Gram sums (3.35a) at the t_d* ball",
+    names.PSI: "full Gram sums (3.35b) at the t_d* ball",
+    names.TA: "validated Taylor integration of (3.32), (3.36), (3.37) + invariant tail",
+    names.SA: "validated Taylor integration of (3.32), (3.36), (3.37) + invariant tail",
 }
 
 
@@ -135,11 +135,11 @@ def _guess_onset(result):
 def _onset_balls(value, roots, series, tau):
     """The balls of h_e*, t_e*, q_e* (closed forms) and of t_d*, S_d*, q_d*, φ, ψ at τ_d."""
     sf_ball = exact_ball(value)
-    balls = {"he": roots.h, "te": gen.te(ARB, sf_ball), "qe": gen.qe(ARB, sf_ball)}
-    balls["td"] = balls["te"] + tau
-    balls["Sd"] = series.value("S", tau)
-    balls["qd"] = series.value("q", tau)
-    balls["phi"], balls["psi"] = series.shape(tau)
+    balls = {names.HE: roots.h, names.TE: gen.te(ARB, sf_ball), names.QE: gen.qe(ARB, sf_ball)}
+    balls[names.TD] = balls[names.TE] + tau
+    balls[names.SD] = series.value("S", tau)
+    balls[names.QD] = series.value("q", tau)
+    balls[names.PHI], balls[names.PSI] = series.shape(tau)
     return balls
 
 
@@ -248,9 +248,9 @@ def certify_avalanche(sf, dps=None, arrest=True):
     with workprec(roots.bits):
         proof = None
         if arrest and not wide:
-            proof = arrest_proof(balls["td"], balls["Sd"], balls["he"], balls["qd"],
-                                 balls["phi"], balls["psi"], dps)
-            balls["ta"], balls["Sa"] = proof.ta, proof.Sa
+            proof = arrest_proof(balls[names.TD], balls[names.SD], balls[names.HE], balls[names.QD],
+                                 balls[names.PHI], balls[names.PSI], dps)
+            balls[names.TA], balls[names.SA] = proof.ta, proof.Sa
             wide = _wide(balls, dps)
         if wide:
             raise CheckFailed(f"the ball of {wide} is wider than 10^-{dps} relative "

@@ -58,8 +58,9 @@ class Quantity:
     equation: str = ""
 
     def attrs(self):
-        """CF attributes: ``units`` and ``long_name``."""
-        return {"units": self.units, "long_name": self.long_name}
+        """CF attributes: ``units`` (none for a label such as the stage) and ``long_name``."""
+        return {"units": self.units, "long_name": self.long_name} if self.units else \
+            {"long_name": self.long_name}
 
 
 def _table(*quantities):
@@ -141,7 +142,7 @@ def attrs(name):
     """CF attributes of quantity ``name``, or of the error of one (``S_error``)."""
     if name.endswith(ERROR_SUFFIX) and name[: -len(ERROR_SUFFIX)] in QUANTITIES:
         q = QUANTITIES[name[: -len(ERROR_SUFFIX)]]
-        return {"units": q.units, "long_name": f"absolute error of the {q.long_name}"}
+        return {**q.attrs(), "long_name": f"absolute error of the {q.long_name}"}
     return QUANTITIES[name].attrs()
 
 

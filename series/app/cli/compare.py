@@ -18,7 +18,7 @@ from slump.series.app.cli.direct_options import (
     resolutions_from,
     solve_ladder,
 )
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "compare"
 HELP = "compare another solver's time series (reference CSV format) with the direct solution"
@@ -57,7 +57,7 @@ def run(args):
     table = read_series(args.file)
     report = compare_table(table, args.file, sf, solve_ladder(args, sf), args.rel_tol)
     if args.json:
-        result = {"file": str(args.file), "sf": args.sf.text, "count": report.count,
+        result = {"file": str(args.file), names.SF: args.sf.text, "count": report.count,
                   "sidecar": sidecar, "flagged": report.flagged,
                   "columns": [{"name": c.name, "max_abs": records.number(c.max_abs),
                                "rms": records.number(c.rms), "worst": records.number(c.worst),

@@ -18,7 +18,7 @@ from slump.eigen.errors import InputError
 from slump.series.app.cli import common
 from slump.series.app.cli.direct_options import add_solver_arguments, check_sf, run_ladder
 from slump.series.app.files import atomic_directory, directory_lock
-from slump.series.quantities import records
+from slump.series.quantities import names, records
 
 NAME = "reference"
 HELP = "write reference time series and velocity profiles from the direct solver"
@@ -124,7 +124,7 @@ def run(args):
     if args.json:
         sidecar = next(p for p in paths if p.suffix == ".json")
         meta = json.loads((out / sidecar.name).read_text(encoding="utf-8"))
-        result = {"out": str(out), "sf": repr(sf),
+        result = {"out": str(out), names.SF: repr(sf),
                   "scene": None if ss is None else str(args.scene),
                   "files": _files(meta), "milestones": _milestones(m)}
         common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
@@ -155,7 +155,7 @@ def _files(meta):
 def _milestones(m):
     """The Richardson-estimated milestones as quantity records (the doubles exactly)."""
     out = {}
-    for name in ("he", "te", "qe", "td", "Sd", "qd", "ta", "Sa"):
+    for name in (n for n in names.MILESTONES if n not in (names.PHI, names.PSI)):
         est = getattr(m, name)
         out[name] = None if est is None else records.quantity(est.value, est.error, 17)
     return out

@@ -1,0 +1,90 @@
+"""One vocabulary: every output name is spelled in ``slump.series.quantities.names`` only.
+
+The writers (the modules that name what slump outputs: Python result attributes and
+columns, JSON keys, CSV headers, netCDF variables) are parsed; no string literal in their
+code (docstrings aside) may be a name of the vocabulary (a quantity, its ``_error``, its
+``_re``/``_im`` parts) or a name of an earlier format (``S_err``, ``gamma``, ``S_f``…).  A
+writer that spells ``"S_error"`` instead of ``names.error_of(names.S)`` fails here, and so
+does one that brings back an old spelling.  The attributes of the result types are the
+vocabulary's names (checked on instances).
+"""
+
+import ast
+from pathlib import Path
+
+import numpy as np
+import pytest
+import slump
+from slump.series.quantities import names
+
+ROOT = Path(__file__).resolve().parents[1]
+WRITERS = [
+    "series/app/api.py", "series/app/results.py", "series/app/table.py",
+    "series/app/cli/roots.py", "series/app/cli/solve.py", "series/app/cli/critical.py",
+    "series/app/cli/table.py", "series/app/cli/verify.py", "series/app/cli/scene.py",
+    "series/app/cli/reference.py", "series/app/cli/compare.py",
+    "series/model/samples.py", "series/model/state.py", "series/model/avalanche.py",
+    "series/direct/reference.py", "series/physical/reference_units.py",
+    "series/physical/scenes/io.py", "series/quantities/records.py",
+    "series/quantities/frames.py", "series/proof/avalanche.py",
+]
+
+
+def _vocabulary():
+    spelled = set()
+    for name in names.QUANTITIES:
+        spelled |= {name, names.error_of(name), *names.parts_of(name)}
+    # one-letter names are too common as plain strings ("t" of a format, "n" of a range...)
+    # to scan for; they are covered by the attribute checks below
+    return {s for s in spelled | set(names.OLD_NAMES) if len(s) > 1}
+
+
+def _docstrings(tree):
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value,
+                                                                     ast.Constant):
+                out.add(id(body[0].value))
+    return out
+
+
+@pytest.mark.parametrize("path", WRITERS)
+def test_writers_spell_no_output_name(path):
+    tree = ast.parse((ROOT / path).read_text(encoding="utf-8"))
+    skip, vocabulary = _docstrings(tree), _vocabulary()
+    found = sorted({(node.lineno, node.value) for node in ast.walk(tree)
+                    if isinstance(node, ast.Constant) and isinstance(node.value, str)
+                    and id(node) not in skip and node.value in vocabulary})
+    assert not found, f"{path} spells output names outside the names module: {found}"
+
+
+def test_the_scan_finds_a_spelled_name(tmp_path):
+    """The scan is not vacuous: a writer that spells "S_error" or "gamma" is caught."""
+    vocabulary = _vocabulary()
+    tree = ast.parse('COLUMNS = ("t", "S_error", "gamma")\n')
+    found = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)} & vocabulary
+    assert found == {"S_error", "gamma"}
+
+
+def test_result_attributes_are_the_vocabulary():
+    """Samples columns, State fields and the avalanche's milestones are names of the
+    vocabulary; the old spellings are gone."""
+    av = slump.avalanche("3.0", dps=15)
+    s = av.sample(np.array([0.1, 0.5]))
+    assert set(s.columns()) == {names.T, names.STAGE, *names.STATE,
+                                *(names.error_of(k) for k in names.STATE)}
+    assert list(s.to_pandas().columns) == list(s.columns())
+    state = av.state_at(0.5)
+    for k in names.STATE:
+        assert hasattr(state, k)
+    for old in ("gamma", "u_surface", "S_err"):
+        assert not hasattr(s, old) and not hasattr(state, old)
+    assert set(av.to_pandas().index) == set(names.MILESTONES)
+
+
+def test_every_name_has_units_and_a_long_name():
+    for name, q in names.QUANTITIES.items():
+        assert q.name == name and q.long_name and (q.units or name == names.STAGE)
+        assert names.attrs(names.error_of(name)).get("units", "") == q.units
