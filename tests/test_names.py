@@ -88,3 +88,15 @@ def test_every_name_has_units_and_a_long_name():
     for name, q in names.QUANTITIES.items():
         assert q.name == name and q.long_name and (q.units or name == names.STAGE)
         assert names.attrs(names.error_of(name)).get("units", "") == q.units
+
+
+def test_json_inputs_spell_flags_as_the_names():
+    """The ``inputs`` of a JSON envelope name ``--sf-from`` as ``sf_from``, the spelling of
+    the results (one name per thing)."""
+    from slump.series.app.cli import COMMANDS, build_parser
+    from slump.series.app.cli.common import inputs_of
+
+    _, found = build_parser(COMMANDS, "table")
+    argv = ["--sf-from", "2", "--sf-to", "3", "--points", "2", "--out", "t.csv"]
+    given = inputs_of(found["table"][1], None, argv)
+    assert {names.SF_FROM, names.SF_TO, names.POINTS} <= set(given)

@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import os
 from dataclasses import replace
+from decimal import Decimal
+from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Union
 
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.errors import InputError
@@ -35,6 +37,11 @@ __all__ = ["CriticalResult", "Mode", "RootsResult", "Verification", "avalanche",
 #: digits beyond dps of the private context holding certified midpoints.
 BALL_GUARD = 20
 
+#: what a real input may be (an mpf, a NumPy number or a 0-d array are accepted too).
+Real = Union[str, int, float, Fraction, Decimal, Any]
+#: what a path may be.
+PathLike = Union[str, "os.PathLike[str]"]
+
 
 def _accuracy(dps, rtol, certify=False, n=None):
     """The one Accuracy of ``dps`` or ``rtol`` (both: InputError), certify checked."""
@@ -46,7 +53,8 @@ def _accuracy(dps, rtol, certify=False, n=None):
     return accuracy
 
 
-def roots(sf, n, *, dps=None, rtol=None, certify=False) -> RootsResult:
+def roots(sf: Real, n: int, *, dps: int | None = None, rtol: float | None = None,
+          certify: bool = False) -> RootsResult:
     """The first ``n`` roots λ_n of K(λ) = 0 (paper (3.25)) with C_n and C'_n (3.28).
 
     Parameters
@@ -134,7 +142,8 @@ def _certified_roots(value, accuracy, n):
                        evaluations=cert.evaluations)
 
 
-def critical(*, dps=None, rtol=None, certify=False) -> CriticalResult:
+def critical(*, dps: int | None = None, rtol: float | None = None,
+             certify: bool = False) -> CriticalResult:
     """The double root (λ_c, S_f,crit*) where λ_1 and λ_2 collide (paper §3.2).
 
     Parameters
@@ -183,7 +192,8 @@ def critical(*, dps=None, rtol=None, certify=False) -> CriticalResult:
         he_crit=as_estimate(box.he_crit, ctx).asked(digits), puiseux=puiseux, certified=True)
 
 
-def avalanche(sf, *, dps=None, rtol=None, variant="exact", certify=False) -> Avalanche:
+def avalanche(sf: Real, *, dps: int | None = None, rtol: float | None = None,
+              variant: str = "exact", certify: bool = False) -> Avalanche:
     """One avalanche from failure to arrest (paper §3), computed lazily (or proven).
 
     Parameters
@@ -261,8 +271,9 @@ def _out_path(out):
     return check_out_file(out, "out")
 
 
-def table(sf_from, sf_to, points, n, *, dps=None, rtol=None, certify=False, executor=None,
-          out=None) -> TableResult:
+def table(sf_from: Real, sf_to: Real, points: int, n: int, *, dps: int | None = None,
+          rtol: float | None = None, certify: bool = False, executor: Any = None,
+          out: PathLike | None = None) -> TableResult:
     """Roots λ_n, C_n, C'_n on a grid of S_f* by continuation through critical damping.
 
     Parameters
@@ -314,7 +325,7 @@ def table(sf_from, sf_to, points, n, *, dps=None, rtol=None, certify=False, exec
     return replace(result, path=None)
 
 
-def read_table(path) -> TableResult:
+def read_table(path: PathLike) -> TableResult:
     """A table file written by :func:`table` or ``slump table`` (also of an earlier format
     whose only change is names), as a :class:`~slump.series.app.table.TableResult`."""
     from slump.series.app.table import read_table as read
@@ -331,7 +342,7 @@ def scenes() -> list[str]:
     return shipped()
 
 
-def scene(name, variant=None) -> SceneResult:
+def scene(name: PathLike, variant: str | None = None) -> SceneResult:
     """The outputs a drum scene (TOML, physical units, paper §5) asks for.
 
     Parameters
@@ -356,7 +367,7 @@ def scene(name, variant=None) -> SceneResult:
     return run_file(find(name), variant)
 
 
-def verify(sf, *, dps=None) -> Verification:
+def verify(sf: Real, *, dps: int | None = None) -> Verification:
     """The direct moving-boundary solver against the semi-analytic solution at S_f*.
 
     Parameters

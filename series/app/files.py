@@ -143,7 +143,7 @@ def locked(path, what="--out"):
             os.close(fd)
             if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
                 raise InputError(f"{what} {path}: in use by another slump process "
-                                 "(wait for it to finish or choose another --out)") from None
+                                 f"(wait for it to finish or choose another {what})") from None
             raise
         try:
             same = os.path.samestat(os.fstat(fd), os.stat(path))

@@ -109,7 +109,7 @@ class TableSpec:
             raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
                              "stage otherwise)")
         if self.points > 1 and _exact(a) == _exact(b):
-            raise InputError("--sf-from and --sf-to must differ for more than one point")
+            raise InputError("the two ends of the grid must differ for more than one point")
         ctx = mpmath.MPContext()
         ctx.dps = self.dps + GRID_GUARD + max(a.digits or 0, b.digits or 0)
         lo, hi = a.at(self.dps + GRID_GUARD), b.at(self.dps + GRID_GUARD)
