@@ -90,6 +90,8 @@ def canonical(unit):
 def check_same(a, b):
     """The common unit of two operands of a sum, a difference or a comparison, or
     :class:`UnitError` when they differ."""
+    if a == b:  # the common case (both dimensionless, or spelled alike): nothing to parse
+        return a
     if parse(a) != parse(b):
         raise UnitError(f"cannot add or compare {a or 'a dimensionless number'} and "
                         f"{b or 'a dimensionless number'} (no unit is converted silently)")
@@ -98,6 +100,8 @@ def check_same(a, b):
 
 def multiply(a, b):
     """The unit of a product."""
+    if not a or not b:
+        return canonical(a or b) if (a or b) else DIMENSIONLESS
     powers = parse(a)
     for k, p in parse(b).items():
         powers[k] = powers.get(k, 0) + p
@@ -106,11 +110,15 @@ def multiply(a, b):
 
 def divide(a, b):
     """The unit of a quotient."""
+    if not b:
+        return canonical(a) if a else DIMENSIONLESS
     return multiply(a, spell({k: -p for k, p in parse(b).items()}))
 
 
 def power(unit, p):
     """The unit of ``x**p`` for an exact exponent ``p`` (integer powers of every symbol)."""
+    if not unit:
+        return DIMENSIONLESS
     powers = {k: v * Fraction(p) for k, v in parse(unit).items()}
     if any(v.denominator != 1 for v in powers.values()):
         raise UnitError(f"({unit})**{p} has a fractional power of a unit")

@@ -328,3 +328,22 @@ def test_sample_of_a_python_int_time_works():
     """``sample([1])`` (an int time) is the state at t* = 1."""
     s = AV.sample([1])
     assert s.t.tolist() == [1.0] and s.stage[0] == AV.stage_at("1")
+
+
+def test_a_verification_becomes_a_dataframe_and_a_dataset():
+    """``verify``'s result (here on a small ladder, as ``slump verify --grid 16 --levels 2``
+    computes it): one row per milestone, the fields of names.AGREEMENT."""
+    pytest.importorskip("xarray")
+    from slump.eigen.inputs import read_real
+    from slump.series.app.results import Verification
+    from slump.series.direct.compare import against_semianalytic
+    from slump.series.direct.solver import Resolution
+    from slump.series.direct.summary import ladder, milestones, solve_levels
+
+    trajs = solve_levels(2.2, ladder(Resolution(16, 0.04), 2))
+    result = Verification(read_real("2.2"), against_semianalytic(milestones(trajs),
+                                                                slump.avalanche("2.2")))
+    frame = result.to_pandas()
+    assert list(frame.columns) == list(names.AGREEMENT[1:]) and "te" in frame.index
+    assert bool(frame.loc["te", names.WITHIN_ERROR]) and "te" in repr(result)
+    assert result.to_xarray()[names.DIFFERENCE].dims == (names.NAME,)

@@ -138,3 +138,20 @@ def test_cli_bad_input_exits_2_with_one_line(argv, capsys, tmp_path, monkeypatch
     err = capsys.readouterr().err.strip()
     assert err.startswith("slump: error:") and "\n" not in err
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_a_table_of_the_earlier_format_reads_back(tmp_path, one_piece):
+    """A table file of format 3 (a ``radius`` column, equal to ``lambda_error`` in a
+    proven row: only the names changed) reads back with today's columns."""
+    from slump.series.app.table import read_table
+
+    old = tmp_path / "old.csv"
+    header = [*COLUMNS[:-2], "radius", *COLUMNS[-2:]]
+    with old.open("w", encoding="utf-8") as f:
+        f.write(SETTINGS_MARK + json.dumps({**SPEC.settings(), "format_version": 3}) + "\n")
+        f.write(",".join(header) + "\n")
+        for row in one_piece:
+            f.write(",".join({**row, "radius": ""}[c] for c in header) + "\n")
+    table = read_table(old)
+    assert [dict(r) for r in table.rows] == one_piece
+    assert table.to_pandas().shape == (len(one_piece), len(COLUMNS))
