@@ -15,8 +15,8 @@ package.
 it is used (PEP 562), so that the package and the ``slump`` command start fast.
 """
 
-from importlib import import_module
-from typing import TYPE_CHECKING
+from importlib import import_module as _import_module
+from typing import TYPE_CHECKING as _TYPE_CHECKING
 
 #: public name -> the module it comes from.
 _FACE = {
@@ -39,7 +39,7 @@ __all__ = ["Accuracy", "CheckFailed", "Estimate", "InputError", "SlumpError", "a
            "critical", "read_table", "roots", "scene", "scenes", "table", "verify",
            "__version__"]
 
-if TYPE_CHECKING:  # what type checkers and IDEs see; at run time the names come lazily
+if _TYPE_CHECKING:  # what type checkers and IDEs see; at run time the names come lazily
     from slump.eigen.accuracy import Accuracy
     from slump.eigen.errors import CheckFailed, InputError, SlumpError
     from slump.eigen.estimate import Estimate
@@ -63,7 +63,7 @@ def __getattr__(name):
 
         value = metadata.version("slump")
     elif name in _FACE:
-        value = getattr(import_module(_FACE[name]), name)
+        value = getattr(_import_module(_FACE[name]), name)
     else:
         raise AttributeError(f"module 'slump' has no attribute {name!r}")
     globals()[name] = value  # looked up once
@@ -71,4 +71,4 @@ def __getattr__(name):
 
 
 def __dir__():
-    return sorted([*globals(), *__all__])
+    return sorted({*globals(), *__all__})

@@ -10,7 +10,6 @@ is a small table printing the digits the command line prints, and ``to_pandas()`
 
 from dataclasses import dataclass, field
 
-import numpy as np
 from slump.eigen.accuracy import Accuracy
 from slump.eigen.enclose import parts
 from slump.eigen.estimate import Estimate
@@ -125,6 +124,8 @@ class RootsResult:
 
     def to_xarray(self):
         """A CF-style Dataset along the root index ``n`` (needs xarray)."""
+        import numpy as np
+
         columns = self.columns()
         n = columns.pop(names.N)
         columns.pop(names.SF)
@@ -234,6 +235,8 @@ class Verification:
 
     def to_xarray(self):
         """A Dataset along the milestone ``name`` (needs xarray)."""
+        import numpy as np
+
         columns = self.columns()
         milestone = columns.pop(names.NAME)
         return frames.dataset({names.NAME: ((names.NAME,), np.array(milestone))},
