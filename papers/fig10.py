@@ -16,8 +16,9 @@ failure and extremal at t_e.  Computation writes fig10.csv; plotting reads it.
 Command: ``python -m slump.papers.fig10 --out DIR [--quick]``.
 Runtime: --quick about 5 s (9 samples per stage); full about 15 s (41 per stage).
 
-fig10.csv columns: curve, colour, t (s), theta (deg), rate (deg/s), t_norm
-((t - t_f)/(t_e - t_f)), Phi, rate_norm ((dθ/dt)/|dθ/dt|_e).
+fig10.csv columns: curve, colour, time (t - t_f, s), theta (deg), rate (deg/s), t_norm
+((t - t_f)/(t_e - t_f)), Phi, rate_norm ((dθ/dt)/|dθ/dt|_e); units and long names in its
+provenance line (:mod:`papers.figdata`).
 """
 
 import math
@@ -27,10 +28,20 @@ import numpy as np
 
 from . import drums
 from . import figdata as fd
+from . import plotting as pl
 from .printed import FISCHER_EVENTS, TABLE3, TABLE3_CHI
 
 #: colours of the two events of Fischer et al. (2008) in panels (d-f).
 EVENT_COLOURS = ("tab:blue", "c")
+#: the columns (none of them in the vocabulary: dimensional or normalised by the event).
+LOCAL = {"curve": ("", "the test case or event drawn"),
+         "colour": ("", "matplotlib colour of the curve"),
+         "time": ("s", "time since failure t − t_f"),
+         "theta": ("deg", "mean inclination θ of the free surface"),
+         "rate": ("deg/s", "rate of change of the inclination dθ/dt"),
+         "t_norm": ("1", "(t − t_f)/(t_e − t_f)"),
+         "Phi": ("1", "normalised inclination Φ = (θ − θ_a)/(θ_f − θ_a)"),
+         "rate_norm": ("1", "normalised rate (dθ/dt)/|dθ/dt|_e")}
 
 
 def history(case, theta_f, n):
@@ -49,13 +60,13 @@ def history(case, theta_f, n):
     te = fd.value(av.te) * T
     theta_a, theta_0 = theta[-1], theta[0]
     rate_e = abs(rate.min())
-    return [{"t": a, "theta": b, "rate": c, "t_norm": a / te,
+    return [{"time": a, "theta": b, "rate": c, "t_norm": a / te,
              "Phi": (b - theta_a) / (theta_0 - theta_a), "rate_norm": c / rate_e}
             for a, b, c in zip(t, theta, rate, strict=True)]
 
 
-def compute(out, quick):
-    n = 9 if quick else 41
+def compute(run):
+    n = 9 if run.quick else 41
     rows = []
     for case, row in TABLE3.items():
         rows += [{"curve": f"{case}: {row['source']}", "colour": row["colour"], **r}
@@ -63,17 +74,17 @@ def compute(out, quick):
     for theta_f, colour in zip(FISCHER_EVENTS, EVENT_COLOURS, strict=True):
         rows += [{"curve": rf"case1 event, $\theta_f$ = {theta_f}°", "colour": colour, **r}
                  for r in history("case1", theta_f, n)]
-    return fd.write_csv(out / "fig10.csv", rows)
+    return run.write_csv("fig10", rows, local=LOCAL)
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig10.csv")
-    fig, ax = fd.pyplot().subplots(2, 3, figsize=(13, 8))
-    cols = ("t", "theta", "rate", "t_norm", "Phi", "rate_norm")
+    fig, ax = pl.pyplot().subplots(2, 3, figsize=(13, 8))
+    cols = ("time", "theta", "rate", "t_norm", "Phi", "rate_norm")
     colour = {r["curve"]: r["colour"] for r in rows}
     for label, c in fd.groups(rows, "curve", cols).items():
         event = "event" in label
-        x = c["t"] if event else c["t_norm"]
+        x = c["time"] if event else c["t_norm"]
         y1, y2 = (c["theta"], c["rate"]) if event else (c["Phi"], c["rate_norm"])
         r = 1 if event else 0
         ax[r, 0].plot(x, y1, color=colour[label], label=label)
@@ -90,20 +101,12 @@ def plot(out):
             a.set_ylabel(ylabel)
     ax[0, 0].legend(fontsize=7)
     ax[1, 0].legend(fontsize=7)
-    fd.letters(ax.flat)
-    fd.title(fig, "Fig. 10: predicted evolution curves, (a-c) normalised by the entrainment "
-             "duration, (d-f) the two events of Fischer et al. (2008), dimensional")
-    return fd.save(fig, out, "fig10")
+    return pl.finish(fig, out, "fig10", "Fig. 10: predicted evolution curves, (a-c) normalised by "
+                     "the entrainment duration, (d-f) the two events of Fischer et al. (2008), "
+                     "dimensional", ax.flat)
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 10", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig10")
-
+main, status = pl.commands("fig10", "Fig. 10", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -16,14 +16,21 @@ Source: ``slump.avalanche("2.70").profile(eta, t_e*)`` and ``.he``; H, U from
 Command: ``python -m slump.papers.fig11 --out DIR [--quick]``.
 Runtime: about 2 s.
 
-fig11.csv columns: case, D_mm, colour, eta (y/h_e), y_mm, u_mm_s, y_over_H, u_over_U.
+fig11.csv columns: case, D_mm, colour, eta (y/h_e), y_mm, u_mm_s, y (y* = y/H), u
+(u* = u/U); units and long names in its provenance line (:mod:`papers.figdata`).
 """
 
 import numpy as np
 
 from . import drums
 from . import figdata as fd
+from . import plotting as pl
 from .printed import TABLE4, TABLE4_CHI, TABLE4_SF
+
+#: the columns the vocabulary does not name.
+LOCAL = {"case": ("", "test case of Table 4"), "D_mm": ("mm", "grain diameter D"),
+         "colour": ("", "matplotlib colour of the case"),
+         "y_mm": ("mm", "depth below the free surface y"), "u_mm_s": ("mm/s", "velocity u")}
 
 
 def scales(row):
@@ -32,30 +39,30 @@ def scales(row):
     return float(sc.H.value), float(sc.U.value)
 
 
-def compute(out, quick):
+def compute(run):
     av = fd.avalanche(TABLE4_SF)
-    etas = np.linspace(0, 1, 11 if quick else 101)
+    etas = np.linspace(0, 1, 11 if run.quick else 101)
     he = fd.value(av.he)
     u_star = av.profile(etas, fd.value(av.te)).u
     rows = []
     for case, row in TABLE4.items():
         H, U = scales(row)
         rows += [{"case": case, "D_mm": float(row["D"]), "colour": row["colour"], "eta": e,
-                  "y_mm": e * he * H, "u_mm_s": u * U, "y_over_H": e * he, "u_over_U": u}
+                  "y_mm": e * he * H, "u_mm_s": u * U, "y": e * he, "u": u}
                  for e, u in zip(etas, u_star, strict=True)]
-    return fd.write_csv(out / "fig11.csv", rows)
+    return run.write_csv("fig11", rows, local=LOCAL)
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig11.csv")
-    fig, ax = fd.pyplot().subplots(1, 2, figsize=(10, 4.6))
-    cols = ("y_mm", "u_mm_s", "y_over_H", "u_over_U", "D_mm")
+    fig, ax = pl.pyplot().subplots(1, 2, figsize=(10, 4.6))
+    cols = ("y_mm", "u_mm_s", "y", "u", "D_mm")
     colour = {r["case"]: r["colour"] for r in rows}
     styles = ("-", (0, (6, 3)), (0, (2, 2)))
     for (case, c), ls in zip(fd.groups(rows, "case", cols).items(), styles, strict=True):
         label = f"D = {c['D_mm'][0]:g} mm"
         ax[0].plot(c["u_mm_s"], c["y_mm"], color=colour[case], label=label)
-        ax[1].plot(c["u_over_U"], c["y_over_H"], color=colour[case], ls=ls, lw=1.6,
+        ax[1].plot(c["u"], c["y"], color=colour[case], ls=ls, lw=1.6,
                    label=label)
     ax[0].set_xlabel(r"$u$ (mm/s)")
     ax[0].set_ylabel(r"depth below the surface $y$ (mm)")
@@ -65,20 +72,12 @@ def plot(out):
         a.invert_yaxis()
         a.set_xlim(left=0)
         a.legend(fontsize=8)
-    fd.letters(ax)
-    fd.title(fig, r"Fig. 11: velocity profiles at peak flow rate, cases 3a-c ($S_f^*$ = 2.70, "
-             r"$\chi$ = 0.95): (a) dimensional, (b) in the scales (2.29), (2.31)")
-    return fd.save(fig, out, "fig11")
+    return pl.finish(fig, out, "fig11", r"Fig. 11: velocity profiles at peak flow rate, cases 3a-c "
+                     r"($S_f^*$ = 2.70, $\chi$ = 0.95): (a) dimensional, (b) in the scales "
+                     "(2.29), (2.31)", ax)
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 11", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig11")
-
+main, status = pl.commands("fig11", "Fig. 11", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -16,8 +16,8 @@ dashed continuations, which no stage of the solution covers, are the paper's for
 Command: ``python -m slump.papers.fig3 --out DIR [--quick]``; writes fig3.csv, fig3.png, fig3.pdf.
 Runtime: about 40 s (``--quick``: about 10 s) on one core.
 
-fig3.csv columns:
-  S_f    failure slope S_f* of the curve (or of the locus point)
+fig3.csv columns (units and long names in its provenance line, see :mod:`papers.figdata`):
+  sf     failure slope S_f* of the curve (or of the locus point)
   stage  entrainment | bypass | detrainment | locus_e (peak (t_e*, S_e* = 1, q_e*)) |
          locus_d (detrainment onset (t_d*, S_d*, q_d*), where γ* = 0)
   valid  1 inside the stage's domain of validity, 0 on a continuation (dashed)
@@ -28,8 +28,11 @@ import numpy as np
 
 from . import figdata as fd
 from . import modal
+from . import plotting as pl
 
-COLUMNS = ("S_f", "stage", "valid", "t", "S", "q")
+COLUMNS = ("sf", "stage", "valid", "t", "S", "q")
+#: the columns the vocabulary does not name.
+LOCAL = {"valid": ("1", "1 inside the stage's domain of validity, 0 on a continuation")}
 #: end of the bypass curves (and of the overdamped complete solution).
 T_END = 4
 #: failure slopes of the γ* = 0 locus (full run; --quick uses the underdamped paper values).
@@ -38,7 +41,7 @@ SF_LOCUS = ("1.52", "1.55", "1.6", "1.7", "1.8", "2.0", "2.2", "2.6", "3.0", "3.
 
 
 def _row(sf, stage, valid, t, S, q):
-    return {"S_f": sf, "stage": stage, "valid": int(valid), "t": float(t), "S": float(S),
+    return {"sf": sf, "stage": stage, "valid": int(valid), "t": float(t), "S": float(S),
             "q": float(q)}
 
 
@@ -73,8 +76,8 @@ def detrainment_rows(sf, n):
                                                                       strict=True)]
 
 
-def compute(out, quick):
-    n = 8 if quick else 30
+def compute(run):
+    n = 8 if run.quick else 30
     rows = []
     for sf in fd.SF_PAPER:
         rows += entrainment_rows(sf, 2 * n) + bypass_rows(sf, n)
@@ -85,31 +88,31 @@ def compute(out, quick):
         av = fd.avalanche(sf)
         rows.append(_row(sf, "locus_e", True, fd.value(av.te), 1, fd.value(av.qe)))
     sc = fd.critical_slope()
-    for sf in (fd.SF_PAPER[1:] if quick else SF_LOCUS):
+    for sf in (fd.SF_PAPER[1:] if run.quick else SF_LOCUS):
         assert float(sf) > sc
         av = fd.avalanche(sf)
         rows.append(_row(sf, "locus_d", True, fd.value(av.td), fd.value(av.Sd), fd.value(av.qd)))
-    return fd.write_csv(out / "fig3.csv", rows, COLUMNS)
+    return run.write_csv("fig3", rows, COLUMNS, LOCAL)
 
 
 def _curves(ax, rows, x, stage, continuation=True, lw=1.2):
     for sf in fd.SF_PAPER:
-        sel = fd.select(rows, S_f=sf, stage=stage)
+        sel = fd.select(rows, sf=sf, stage=stage)
         for valid, style in (("1", "-"), ("0", (0, (8, 4)))):
             part = [r for r in sel if r["valid"] == valid]
             if part and (valid == "1" or continuation):
-                ax.plot(fd.column(part, x), fd.column(part, "q"), color=fd.COLOURS[stage],
+                ax.plot(fd.column(part, x), fd.column(part, "q"), color=pl.COLOURS[stage],
                         ls=style, lw=lw)
     if stage == "entrainment" and x == "S":  # label the curves at their peak
         for sf in fd.SF_PAPER:
-            peak = max(fd.select(rows, S_f=sf, stage="entrainment"), key=lambda r: fd.num(r, "q"))
+            peak = max(fd.select(rows, sf=sf, stage="entrainment"), key=lambda r: fd.num(r, "q"))
             ax.annotate(rf"$S_f^*={sf}$", (fd.num(peak, "S"), fd.num(peak, "q")), fontsize=7,
                         xytext=(2, 2), textcoords="offset points")
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig3.csv")
-    plt = fd.pyplot()
+    plt = pl.pyplot()
     fig, ax = plt.subplots(3, 2, figsize=(10, 11.5))
     short = (0, (2, 2))
     locus_e, locus_d = fd.select(rows, stage="locus_e"), fd.select(rows, stage="locus_d")
@@ -120,7 +123,7 @@ def plot(out):
     _curves(ax[1, 0], rows, "S", "bypass")
     _curves(ax[1, 1], rows, "t", "bypass")
     for a, x in ((ax[1, 0], "S"), (ax[1, 1], "t")):
-        a.plot(fd.column(locus_d, x), fd.column(locus_d, "q"), color=fd.COLOURS["bypass"], ls=short,
+        a.plot(fd.column(locus_d, x), fd.column(locus_d, "q"), color=pl.COLOURS["bypass"], ls=short,
                lw=0.9)
     for stage in ("entrainment", "bypass", "detrainment"):
         _curves(ax[2, 0], rows, "S", stage, continuation=False)
@@ -128,28 +131,19 @@ def plot(out):
     for a in ax[:, 0]:
         a.axhline(0, color="k", lw=0.5)
         a.axvline(0, color="k", lw=0.5)
-        a.set_xlabel(fd.LABELS["S"])
-        a.set_ylabel(fd.LABELS["q"])
+        a.set_xlabel(pl.LABELS["S"])
+        a.set_ylabel(pl.LABELS["q"])
         a.set_xlim(-3, 5)
     for a in ax[:, 1]:
         a.axhline(0, color="k", lw=0.5)
-        a.set_xlabel(fd.LABELS["t"])
-        a.set_ylabel(fd.LABELS["q"])
+        a.set_xlabel(pl.LABELS["t"])
+        a.set_ylabel(pl.LABELS["q"])
         a.set_xlim(0, T_END)
-    fd.letters(ax.flat)
-    fd.title(fig, r"Fig. 3: orbits and hydrographs by stage, $S_f^*$ = 1.4, 2.2, 3.0, 3.8, 4.6 "
-             "(dashed: continuations beyond each stage)")
-    return fd.save(fig, out, "fig3")
+    return pl.finish(fig, out, "fig3", r"Fig. 3: orbits and hydrographs by stage, $S_f^*$ = 1.4, "
+                     "2.2, 3.0, 3.8, 4.6 (dashed: continuations beyond each stage)", ax.flat)
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 3", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig3")
-
+main, status = pl.commands("fig3", "Fig. 3", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

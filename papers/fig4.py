@@ -14,9 +14,9 @@ Source: ``slump.avalanche(...).profile(eta, t)`` (u*(η, t*), η = y*/h*) and
 Command: ``python -m slump.papers.fig4 --out DIR [--quick]``; writes fig4.csv, fig4.png, fig4.pdf.
 Runtime: about 5 s (``--quick``: about 3 s) on one core.
 
-fig4.csv columns:
+fig4.csv columns (units and long names in its provenance line, see :mod:`papers.figdata`):
   panel       a | b | c  (panel d replots the detrainment curves of c)
-  S_f         failure slope S_f*
+  sf          failure slope S_f*
   stage       entrainment | bypass | detrainment
   curve       index of the profile within its panel and stage
   t           t*
@@ -27,8 +27,14 @@ fig4.csv columns:
 import numpy as np
 
 from . import figdata as fd
+from . import plotting as pl
 
-COLUMNS = ("panel", "S_f", "stage", "curve", "t", "y_over_he", "u_over_ue")
+COLUMNS = ("panel", "sf", "stage", "curve", "t", "y_over_he", "u_over_ue")
+#: the columns the vocabulary does not name.
+LOCAL = {"panel": ("", "panel of the figure (a, b, c; d replots the detrainment of c)"),
+         "curve": ("", "index of the profile within its panel and stage"),
+         "y_over_he": ("1", "depth below the surface over the peak thickness, y*/h_e*"),
+         "u_over_ue": ("1", "velocity over the peak surface velocity, u*/u_e*")}
 #: times τ = t* - t_e* of the bypass profiles of panel (b) (S_f* = 1.4).
 TAU_B = (0, 0.25, 0.5, 0.75, 1, 1.5, 2, 3, 4)
 
@@ -39,40 +45,40 @@ def _profile_rows(panel, sf, stage, curve, t, etas):
     he, ue = fd.value(av.he), fd.value(av.state_at(av.te.value).u_surface)
     h = fd.value(av.state_at(t).h) if stage != "bypass" else he
     u = av.profile(etas, t).u
-    return [{"panel": panel, "S_f": sf, "stage": stage, "curve": curve, "t": float(t),
+    return [{"panel": panel, "sf": sf, "stage": stage, "curve": curve, "t": float(t),
              "y_over_he": float(eta * h / he), "u_over_ue": float(v / ue)}
             for eta, v in zip(etas, u, strict=True)]
 
 
-def compute(out, quick):
+def compute(run):
     etas = np.linspace(0, 1, 41)
-    n = 4 if quick else 8
+    n = 4 if run.quick else 8
     under, over = fd.avalanche("3.0"), fd.avalanche("1.4")
     te, td = fd.value(under.te), fd.value(under.td)
     rows = []
     for k in range(1, n + 1):
         rows += _profile_rows("a", "3.0", "entrainment", k, te * k / n, etas)
     te_o = fd.value(over.te)
-    for k, tau in enumerate(TAU_B[::2] if quick else TAU_B):
+    for k, tau in enumerate(TAU_B[::2] if run.quick else TAU_B):
         rows += _profile_rows("b", "1.4", "bypass", k, te_o + tau, etas)
     for k, t in enumerate(np.linspace(te, td, n + 1)):
         rows += _profile_rows("c", "3.0", "bypass", k, t, etas)
     detrainment = [t for t in fd.times(under, n + 2) if t > td]
     for k, t in enumerate([td, *detrainment]):
         rows += _profile_rows("c", "3.0", "detrainment", k, t, etas)
-    return fd.write_csv(out / "fig4.csv", rows, COLUMNS)
+    return run.write_csv("fig4", rows, COLUMNS, LOCAL)
 
 
 def _panel(ax, rows, stage):
     for c in dict.fromkeys(r["curve"] for r in rows):
         sel = [r for r in rows if r["curve"] == c]
         u, y = fd.column(sel, "u_over_ue"), fd.column(sel, "y_over_he")
-        ax.plot(u + [0], y + [1], color=fd.COLOURS[stage], lw=1.1)  # u* = 0 below the layer
+        ax.plot(u + [0], y + [1], color=pl.COLOURS[stage], lw=1.1)  # u* = 0 below the layer
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig4.csv")
-    plt = fd.pyplot()
+    plt = pl.pyplot()
     fig, ax = plt.subplots(1, 4, figsize=(13, 4.4))
     _panel(ax[0], fd.select(rows, panel="a"), "entrainment")
     _panel(ax[1], fd.select(rows, panel="b"), "bypass")
@@ -99,18 +105,10 @@ def plot(out):
         a.annotate(text, xy=(x1, y1), xytext=(x0, y0), xycoords="axes fraction",
                    textcoords="axes fraction", fontsize=8, va="center",
                    arrowprops=dict(arrowstyle="->", lw=0.8))
-    fd.title(fig, "Fig. 4: normalised velocity profiles at the centreline")
-    return fd.save(fig, out, "fig4")
+    return pl.finish(fig, out, "fig4", "Fig. 4: normalised velocity profiles at the centreline")
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 4", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig4")
-
+main, status = pl.commands("fig4", "Fig. 4", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -13,18 +13,19 @@ the closed forms above.
 Command: ``python -m slump.papers.fig5 --out DIR [--quick]``; writes fig5.csv, fig5.png, fig5.pdf.
 Runtime: about 8 s (``--quick``: about 3 s) on one core.
 
-fig5.csv columns:
-  S_f        failure slope S_f*
+fig5.csv columns (units and long names in its provenance line, see :mod:`papers.figdata`):
+  sf         failure slope S_f*
   stage      entrainment | bypass | detrainment | rest | frozen (the frozen-slope response)
   t          t*
-  h          h*;  gamma  basal shear rate γ*;  u_surface  ũ* = u*(y* = 0);  S  S*
+  h          h*;  gamma_b  basal shear rate γ*;  u_s  surface velocity ũ* = u*(y* = 0);  S  S*
 """
 
 import numpy as np
 
 from . import figdata as fd
+from . import plotting as pl
 
-COLUMNS = ("S_f", "stage", "t", "h", "gamma", "u_surface", "S")
+COLUMNS = ("sf", "stage", "t", "h", "gamma_b", "u_s", "S")
 SF = ("1.4", "3.0")
 T_END = 4
 
@@ -35,7 +36,7 @@ def rows_for(sf, n):
     if av.td is not None:
         ts += [fd.value(av.ta), T_END]
     s = av.sample(ts)
-    rows = [{"S_f": sf, "stage": st, "t": t, "h": h, "gamma": g, "u_surface": u, "S": S}
+    rows = [{"sf": sf, "stage": st, "t": t, "h": h, "gamma_b": g, "u_s": u, "S": S}
             for st, t, h, g, u, S in zip(s.stage, s.t, s.h, s.gamma, s.u_surface, s.S,
                                          strict=True)]
     # each stage's curve ends where the next one starts: t_e*, t_d* and the arrest t_a*
@@ -47,55 +48,46 @@ def rows_for(sf, n):
     sfm = float(sf)
     for t in np.linspace(0, 1.5 * te, n + 1):
         h = (3 * (sfm - 1) * t / 2) ** (2 / 3)
-        rows.append({"S_f": sf, "stage": "frozen", "t": t, "h": h, "gamma": np.sqrt(h),
-                     "u_surface": (sfm - 1) * t, "S": sfm})
+        rows.append({"sf": sf, "stage": "frozen", "t": t, "h": h, "gamma_b": np.sqrt(h),
+                     "u_s": (sfm - 1) * t, "S": sfm})
     return sorted(rows, key=lambda r: (r["stage"], r["t"]))
 
 
-def compute(out, quick):
-    n = 8 if quick else 40
+def compute(run):
+    n = 8 if run.quick else 40
     rows = [r for sf in SF for r in rows_for(sf, n)]
-    return fd.write_csv(out / "fig5.csv", rows, COLUMNS)
+    return run.write_csv("fig5", rows, COLUMNS)
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig5.csv")
-    plt = fd.pyplot()
+    plt = pl.pyplot()
     fig, ax = plt.subplots(2, 2, figsize=(10, 7.4))
-    keys = ("h", "gamma", "u_surface", "S")
+    keys = ("h", "gamma_b", "u_s", "S")
     for a, key in zip(ax.flat, keys, strict=True):
         for sf, style in zip(SF, ((0, (8, 4)), "-"), strict=True):
             for stage in ("entrainment", "bypass", "detrainment", "rest", "frozen"):
-                sel = fd.select(rows, S_f=sf, stage=stage)
+                sel = fd.select(rows, sf=sf, stage=stage)
                 if not sel or (stage == "frozen" and key == "S"):
                     continue
-                colour = fd.COLOURS["entrainment" if stage == "frozen" else stage]
+                colour = pl.COLOURS["entrainment" if stage == "frozen" else stage]
                 ls = {"rest": (0, (3, 2)), "frozen": (0, (2, 2))}.get(stage, style)
                 a.plot(fd.column(sel, "t"), fd.column(sel, key), color=colour, ls=ls,
                        lw=0.9 if stage == "frozen" else 1.3,
                        label=rf"$S_f^*$ = {float(sf):g}" if stage == "bypass" else None)
         a.set_xlim(0, T_END)
-        a.set_xlabel(fd.LABELS["t"])
-        a.set_ylabel(fd.LABELS[key])
-    fd.letters(ax.flat)
+        a.set_xlabel(pl.LABELS["t"])
+        a.set_ylabel(pl.LABELS[key])
     ax[1, 1].axhline(0, color="k", ls=(0, (3, 2)), lw=0.8)
     ax[0, 0].set_ylim(0, 1.6)
     ax[0, 1].set_ylim(0, 1.3)
     ax[1, 0].set_ylim(0, 1.2)
     ax[0, 0].legend(fontsize=8)
-    fd.title(fig, r"Fig. 5: time-evolving variables, overdamped ($S_f^*$ = 1.4, long dashes) "
-             r"and underdamped ($S_f^*$ = 3, solid)")
-    return fd.save(fig, out, "fig5")
+    return pl.finish(fig, out, "fig5", r"Fig. 5: time-evolving variables, overdamped "
+                     r"($S_f^*$ = 1.4, long dashes) and underdamped ($S_f^*$ = 3, solid)", ax.flat)
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 5", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig5")
-
+main, status = pl.commands("fig5", "Fig. 5", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

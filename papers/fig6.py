@@ -17,19 +17,20 @@ S_f* = 3 is always sampled.  Source: ``slump.avalanche(sf).te, .td, .ta``.
 Command: ``python -m slump.papers.fig6 --out DIR [--quick]``; writes fig6.csv, fig6.png, fig6.pdf.
 Runtime: about 40 s (``--quick``: about 5 s) on one core.
 
-fig6.csv columns:
-  S_f   S_f*
-  t_e   t_e* (3.16)
-  t_d   t_d* (empty when S_f* ≤ S_c: no detrainment)
-  t_a   t_a* (inf when S_f* ≤ S_c: arrest only as t* → ∞)
-  S_c   S_f,crit* (the same on every row)
+fig6.csv columns (units and long names in its provenance line, see :mod:`papers.figdata`):
+  sf       S_f*
+  te       t_e* (3.16)
+  td       t_d* (empty when S_f* ≤ S_c: no detrainment)
+  ta       t_a* (inf when S_f* ≤ S_c: arrest only as t* → ∞)
+  sf_crit  S_f,crit* = S_c (the same on every row)
 """
 
 import numpy as np
 
 from . import figdata as fd
+from . import plotting as pl
 
-COLUMNS = ("S_f", "t_e", "t_d", "t_a", "S_c")
+COLUMNS = ("sf", "te", "td", "ta", "sf_crit")
 SF_MAX = 5
 #: largest chord error (in t*) of the plotted t_d*, t_a* polylines; the axis spans 10.
 TOL = 0.01
@@ -88,52 +89,44 @@ def refine(points):
     return points
 
 
-def compute(out, quick):
+def compute(run):
     sc = fd.critical_slope()
-    closed, full = grid(quick, sc)
-    rows = [{"S_f": sf, "t_e": fd.value(fd.avalanche(sf).te), "t_d": None, "t_a": float("inf"),
-             "S_c": sc} for sf in closed]
+    closed, full = grid(run.quick, sc)
+    rows = [{"sf": sf, "te": fd.value(fd.avalanche(sf).te), "td": None, "ta": float("inf"),
+             "sf_crit": sc} for sf in closed]
     points = {sf: times_at(sf) for sf in full}
-    if not quick:
+    if not run.quick:
         points = refine(points)
-    rows += [{"S_f": sf, "t_e": te, "t_d": td, "t_a": ta, "S_c": sc}
+    rows += [{"sf": sf, "te": te, "td": td, "ta": ta, "sf_crit": sc}
              for sf, (te, td, ta) in points.items()]
-    rows.sort(key=lambda r: float(r["S_f"]))
-    return fd.write_csv(out / "fig6.csv", rows, COLUMNS)
+    rows.sort(key=lambda r: float(r["sf"]))
+    return run.write_csv("fig6", rows, COLUMNS)
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig6.csv")
-    plt = fd.pyplot()
+    plt = pl.pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 5))
-    sf = fd.column(rows, "S_f")
-    ax.plot(sf, fd.column(rows, "t_e"), color="tab:blue", label=r"$t_e^*$ (entrainment ends)")
-    finite = [r for r in rows if r["t_d"] != ""]
-    ax.plot(fd.column(finite, "S_f"), fd.column(finite, "t_d"), color="tab:green",
+    sf = fd.column(rows, "sf")
+    ax.plot(sf, fd.column(rows, "te"), color="tab:blue", label=r"$t_e^*$ (entrainment ends)")
+    finite = [r for r in rows if r["td"] != ""]
+    ax.plot(fd.column(finite, "sf"), fd.column(finite, "td"), color="tab:green",
             label=r"$t_d^*$ (detrainment starts)")
-    ax.plot(fd.column(finite, "S_f"), fd.column(finite, "t_a"), color="m",
+    ax.plot(fd.column(finite, "sf"), fd.column(finite, "ta"), color="m",
             label=r"$t_a^*$ (arrest)")
-    sc = float(rows[0]["S_c"])
+    sc = float(rows[0]["sf_crit"])
     for x in (1, sc):
         ax.axvline(x, color="k", ls=(0, (5, 3)), lw=0.8)
     ax.text(sc, 9.3, rf" $S_{{f,crit}}^* \approx {sc:.4f}$", fontsize=8, va="top")
     ax.set_xlim(0, SF_MAX)
     ax.set_ylim(0, T_MAX)
-    ax.set_xlabel(fd.LABELS["S_f"])
-    ax.set_ylabel(fd.LABELS["t"])
+    ax.set_xlabel(pl.LABELS["sf"])
+    ax.set_ylabel(pl.LABELS["t"])
     ax.legend(fontsize=8)
-    fd.title(fig, "Fig. 6: characteristic times against slope brittleness")
-    return fd.save(fig, out, "fig6")
+    return pl.finish(fig, out, "fig6", "Fig. 6: characteristic times against slope brittleness")
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 6", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig6")
-
+main, status = pl.commands("fig6", "Fig. 6", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -14,8 +14,10 @@ Command: ``python -m slump.papers.fig9 --out DIR [--quick]``.
 Runtime: --quick about 5 s (the three case values of S_f*); full about 20 s (31 values of
 S_f* in [2, 5]).
 
-fig9.csv columns: S_f, rate_group ((5.7) corrected), Theta_a, t_e, t_a.
-fig9_data.csv columns: case, source, colour, S_f, rate_group, Theta_a, t_e, t_a.
+fig9.csv columns: sf, rate_group ((5.7) corrected), Theta_a, te, ta.
+fig9_data.csv columns: case, source, colour, sf, rate_group, Theta_a, te, ta (te, ta: the
+printed durations over T).  Units and long names: each file's provenance line
+(:mod:`papers.figdata`).
 """
 
 from fractions import Fraction
@@ -24,15 +26,22 @@ import numpy as np
 
 from . import drums
 from . import figdata as fd
+from . import plotting as pl
 from .printed import TABLE3, TABLE3_CHI
 from .table3 import rate_group
+
+#: the columns the vocabulary does not name.
+LOCAL = {"rate_group": ("1", "(dθ/dt)_e (t_e − t_f)/(θ_f − θ_c), (5.7) corrected"),
+         "Theta_a": ("1", "arrest correlation Θ_a = S_a*/S_f* (5.8)"),
+         "case": ("", "test case of Table 3"), "source": ("", "source of the data"),
+         "colour": ("", "matplotlib colour of the source")}
 
 
 def _model_row(sf):
     av = fd.avalanche(sf)
-    return {"S_f": float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
-            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), "t_e": fd.value(av.te),
-            "t_a": fd.value(av.ta)}
+    return {"sf": float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
+            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), "te": fd.value(av.te),
+            "ta": fd.value(av.ta)}
 
 
 def time_scale(row):
@@ -45,10 +54,10 @@ def _data_row(case):
     T = time_scale(row)
     dtheta = float(row["theta_f"]) - float(row["theta_c"])
     return {"case": case, "source": row["source"], "colour": row["colour"],
-            "S_f": 1 / float(row["Theta_e"]),
+            "sf": 1 / float(row["Theta_e"]),
             "rate_group": float(row["rate_e"]) * float(row["te_tf"]) / dtheta,
-            "Theta_a": float(row["Theta_a"]), "t_e": float(row["te_tf"]) / T,
-            "t_a": float(row["ta_tf"]) / T}
+            "Theta_a": float(row["Theta_a"]), "te": float(row["te_tf"]) / T,
+            "ta": float(row["ta_tf"]) / T}
 
 
 def _case_slope(case):
@@ -56,16 +65,17 @@ def _case_slope(case):
     return 1 / Fraction(TABLE3[case]["Theta_e"])
 
 
-def compute(out, quick):
+def compute(run):
     data = [_data_row(c) for c in TABLE3]
-    grid = ([_case_slope(c) for c in TABLE3] if quick
+    grid = ([_case_slope(c) for c in TABLE3] if run.quick
             else [f"{2 + k / 10:.1f}" for k in range(31)])
-    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r["S_f"])
-    return (fd.write_csv(out / "fig9.csv", model), fd.write_csv(out / "fig9_data.csv", data))
+    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r["sf"])
+    return (run.write_csv("fig9", model, local=LOCAL),
+            run.write_csv("fig9_data", data, local=LOCAL))
 
 
 def plot(out):
-    plt = fd.pyplot()
+    plt = pl.pyplot()
     model, data = fd.read_csv(out / "fig9.csv"), fd.read_csv(out / "fig9_data.csv")
     col = lambda rows, k: np.array([float(r[k]) for r in rows])  # noqa: E731
     fig, ax = plt.subplots(1, 3, figsize=(13, 4.3))
@@ -73,34 +83,25 @@ def plot(out):
                r"$(d\bar\theta/dt)_e\,(t_e-t_f)\,/\,(\bar\theta_f-\theta_c)$"),
               (ax[1], "Theta_a", r"$\Theta_a$"))
     for a, key, label in panels:
-        a.plot(col(model, "S_f"), col(model, key), "k-", lw=1.2, label="model")
+        a.plot(col(model, "sf"), col(model, key), "k-", lw=1.2, label="model")
         for d in data:
-            a.plot(float(d["S_f"]), float(d[key]), "o", color=d["colour"], label=d["source"])
-        a.set_xlabel(fd.LABELS["S_f"])
+            a.plot(float(d["sf"]), float(d[key]), "o", color=d["colour"], label=d["source"])
+        a.set_xlabel(pl.LABELS["sf"])
         a.set_ylabel(label)
-    ax[2].plot(col(model, "S_f"), col(model, "t_e"), "k--", lw=1.2, label=r"model $t_e^*$")
-    ax[2].plot(col(model, "S_f"), col(model, "t_a"), "k-", lw=1.2, label=r"model $t_a^*$")
+    ax[2].plot(col(model, "sf"), col(model, "te"), "k--", lw=1.2, label=r"model $t_e^*$")
+    ax[2].plot(col(model, "sf"), col(model, "ta"), "k-", lw=1.2, label=r"model $t_a^*$")
     for d in data:
-        ax[2].plot(float(d["S_f"]), float(d["t_e"]), "o", color=d["colour"], mfc="none")
-        ax[2].plot(float(d["S_f"]), float(d["t_a"]), "+", color=d["colour"], ms=9, mew=1.5)
-    ax[2].set_xlabel(fd.LABELS["S_f"])
+        ax[2].plot(float(d["sf"]), float(d["te"]), "o", color=d["colour"], mfc="none")
+        ax[2].plot(float(d["sf"]), float(d["ta"]), "+", color=d["colour"], ms=9, mew=1.5)
+    ax[2].set_xlabel(pl.LABELS["sf"])
     ax[2].set_ylabel(r"$t^*$:  $(t_e-t_f)/T$ (circles),  $(t_a-t_f)/T$ (plus)")
     ax[0].legend(fontsize=7, loc="upper right")
     ax[2].legend(fontsize=7)
-    fd.letters(ax)
-    fd.title(fig, "Fig. 9: predicted relations against slope brittleness with the data of "
-             "Table 3 (points, coloured by source)")
-    return fd.save(fig, out, "fig9")
+    return pl.finish(fig, out, "fig9", "Fig. 9: predicted relations against slope brittleness "
+                     "with the data of Table 3 (points, coloured by source)", ax)
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 9", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig9", data=("fig9_data.csv",))
-
+main, status = pl.commands("fig9", "Fig. 9", compute, plot, data=("fig9_data.csv",))
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -1,6 +1,7 @@
 """Error of the detrainment closure (3.31) in t_a*, S_a* and q*(t), h*(t) across S_f* ∈ (S_c, 10].
 
-Reproduces nothing printed in the paper: it is the new result of issue 6.  For each S_f* the
+Reproduces nothing printed in the paper: it measures the closure (3.31) that the paper
+assumes (docs/direct.md, "The closure error").  For each S_f* the
 direct solver (``series.direct``, 4 resolutions n = 40..320, Richardson error bars) is compared
 with the semi-analytic solution (``slump.avalanche``, exact variant, 15 digits, whose t_d*
 comes from the full bypass series).  The public API has no access to the direct solver's
@@ -12,21 +13,21 @@ the error bar, bypass being exact).
 
 Command:  python -m slump.papers.fig_closure_error --out DIR [--quick]
 Runtime:  about 1.5 minutes on 2 cores (``--quick``: 4 values of S_f*, about 35 s).
-Computation writes ``DIR/closure_error.csv``; plotting only reads it (``DIR/closure_error.png``).
+Computation writes ``DIR/closure_error.csv`` (units and long names in its provenance line,
+:mod:`papers.figdata`); plotting only reads it (``DIR/closure_error.png``, ``.pdf``).
 """
 
-import argparse
-import csv
 import sys
-from pathlib import Path
 
-import matplotlib
 import numpy as np
 import slump
 from slump.series.direct.compare import against_semianalytic
 from slump.series.direct.reference import sample_levels
 from slump.series.direct.solver import Resolution
 from slump.series.direct.summary import ladder, milestones, solve_levels
+
+from . import plotting as pl
+from .figdata import read_csv
 
 SF_FULL = (1.52, 1.55, 1.6, 1.8, 2.2, 3.0, 3.8, 4.6, 6.0, 8.0, 10.0)
 SF_QUICK = (1.6, 2.2, 4.6, 10.0)
@@ -36,6 +37,17 @@ COLUMNS = ("sf", "td_direct", "td_direct_err", "dtd", "dtd_err",
            "ta_direct", "ta_direct_err", "ta_semi", "dta", "dta_err",
            "Sa_direct", "Sa_direct_err", "Sa_semi", "dSa", "dSa_err",
            "max_dq", "max_dq_err", "max_dh", "max_dh_err")
+#: the columns but sf (dimensionless; d*: closure − direct; *_err: the error bar of the
+#: column named before it).
+_MEANING = {"td_direct": "t_d* of the direct solver", "dtd": "t_d* closure − direct",
+            "ta_direct": "t_a* of the direct solver", "ta_semi": "t_a* of the closure (3.31)",
+            "dta": "t_a* closure − direct", "Sa_direct": "S_a* of the direct solver",
+            "Sa_semi": "S_a* of the closure (3.31)", "dSa": "S_a* closure − direct",
+            "max_dq": "largest |Δq*| (closure − direct) in detrainment",
+            "max_dh": "largest |Δh*| (closure − direct) in detrainment"}
+LOCAL = {**{c: ("1", text) for c, text in _MEANING.items()},
+         **{c: ("1", f"error bar of {c.removesuffix('_err')}")
+            for c in COLUMNS if c.endswith("_err")}}
 
 
 def _max_difference(trajs, av, td, ta, field, semi_field):
@@ -69,32 +81,27 @@ def closure_row(sf):
     }
 
 
-def compute(out, sfs):
-    path = Path(out) / "closure_error.csv"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=COLUMNS)
-        writer.writeheader()
-        for k, sf in enumerate(sfs):
-            print(f"\rclosure error: S_f={sf:g} ({k + 1}/{len(sfs)})", end="", file=sys.stderr,
-                  flush=True)
-            writer.writerow({c: repr(float(v)) for c, v in closure_row(sf).items()})
+def compute(run):
+    """closure_error.csv: one row per S_f* (progress on stderr)."""
+    sfs = SF_QUICK if run.quick else SF_FULL
+    rows = []
+    for k, sf in enumerate(sfs):
+        print(f"\rclosure error: S_f={sf:g} ({k + 1}/{len(sfs)})", end="", file=sys.stderr,
+              flush=True)
+        rows.append({c: repr(float(v)) for c, v in closure_row(sf).items()})
     print(file=sys.stderr)
-    return path
+    return run.write_csv("closure_error", rows, COLUMNS, LOCAL)
 
 
-def plot(csv_path):
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    with open(csv_path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+def plot(out):
+    rows = read_csv(out / "closure_error.csv")
     col = {c: np.array([float(r[c]) for r in rows]) for c in COLUMNS}
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.4), constrained_layout=True)
-    panels = (("dta", r"(a) $t_a^*$ closure $-$ direct"),
-              ("dSa", r"(b) $S_a^*$ closure $-$ direct"),
-              ("max_dq", r"(c) max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment"))
-    for ax, (name, title) in zip(axes, panels, strict=True):
+    fig, axes = pl.pyplot().subplots(1, 3, figsize=(11, 3.6))
+    panels = (("dta", r"(a) $t_a^*$ closure $-$ direct", r"$\Delta t_a^*$ (closure $-$ direct)"),
+              ("dSa", r"(b) $S_a^*$ closure $-$ direct", r"$\Delta S_a^*$ (closure $-$ direct)"),
+              ("max_dq", r"(c) max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment",
+               r"$\max_t |\Delta q^*|$, $\max_t |\Delta h^*|$"))
+    for ax, (name, title, ylabel) in zip(axes, panels, strict=True):
         ax.errorbar(col["sf"], col[name], yerr=col[name + "_err"], fmt="o-", ms=3, capsize=2,
                     label=r"$\max|\Delta q^*|$" if name == "max_dq" else None)
         if name == "max_dq":
@@ -103,30 +110,14 @@ def plot(csv_path):
             ax.legend(frameon=False)
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_xlabel(r"$S_f^*$")
+        ax.set_ylabel(ylabel)
         ax.set_title(title, fontsize=10)
-    fig.suptitle("Closure error of (3.31): semi-analytic (slump, exact variant) minus the direct "
-                 "solver, with the direct error bars", fontsize=9)
-    png = Path(csv_path).with_suffix(".png")
-    fig.savefig(png, dpi=150)
-    plt.close(fig)
-    return png
+    return pl.finish(fig, out, "closure_error", "Closure error of (3.31): semi-analytic (slump, "
+                     "exact variant) minus the direct solver, with the direct error bars")
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--quick", action="store_true", help=f"only S_f* in {SF_QUICK}")
-    args = parser.parse_args(argv)
-    csv_path = compute(args.out, SF_QUICK if args.quick else SF_FULL)
-    print(csv_path)
-    print(plot(csv_path))
-    return 0
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return "exact variant; wrote closure_error.csv, closure_error.png"
-
+main, status = pl.commands("fig_closure_error", "closure error", compute, plot,
+                           stem="closure_error")
 
 if __name__ == "__main__":
-    sys.exit(main())
+    raise SystemExit(main())

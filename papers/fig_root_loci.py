@@ -8,50 +8,46 @@ the collision (``slump.critical``) is marked.  Roots only: no variant is involve
 
 Command:  ``python -m slump.papers.fig_root_loci --out DIR [--quick]``
 Writes ``DIR/root_loci.csv`` (computation: ``slump.table``, continuation in S_f* through
-critical damping) and ``DIR/root_loci.png`` (plotting reads only the CSV).
+critical damping) and ``DIR/root_loci.png``, ``.pdf`` (plotting reads only the CSV).
+root_loci.csv columns: sf, n, lambda_re, lambda_im (Re and Im λ_n); the row with n = c is
+the collision (S_f,crit*, λ_c); units and long names in its provenance line
+(:mod:`papers.figdata`).
 Runtime: about 10 s (``--quick``: about 3 s) on one core.
 """
 
-import argparse
-import csv
-from pathlib import Path
-
 import slump
 
+from . import plotting as pl
+from .figdata import read_csv
+
 DPS = 15
+COLUMNS = ("sf", "n", "lambda_re", "lambda_im")
+#: the columns the vocabulary does not name.
+LOCAL = {"lambda_re": ("1", "real part of the root λ_n of K(λ) = 0 (3.25)"),
+         "lambda_im": ("1", "imaginary part of the root λ_n of K(λ) = 0 (3.25)")}
 
 
-def compute(out_csv, quick=False):
-    """Continuation on S_f* ∈ [1.05, 4.6]; rows (sf, n, re, im) and the collision."""
-    points = 36 if quick else 143
+def compute(run):
+    """Continuation on S_f* ∈ [1.05, 4.6]; rows (sf, n, lambda_re, lambda_im) and the
+    collision."""
+    points = 36 if run.quick else 143
     rows = slump.table("1.05", "4.6", points, 3, dps=DPS)
     cp = slump.critical(dps=DPS)
-    with open(out_csv, "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(["sf", "n", "re", "im"])
-        w.writerow([cp.sf_crit.printed(DPS)["value"], "c",
-                    cp.lambda_crit.printed(DPS)["value"], "0"])
-        for r in rows:
-            w.writerow([r["sf"], r["n"], r["lambda_re"], r["lambda_im"]])
-    return out_csv
+    collision = {"sf": cp.sf_crit.printed(DPS)["value"], "n": "c",
+                 "lambda_re": cp.lambda_crit.printed(DPS)["value"], "lambda_im": "0"}
+    return run.write_csv("root_loci", [collision, *rows], COLUMNS, LOCAL)
 
 
-def plot(in_csv, out_png):
+def plot(out):
     """Three panels from the CSV written by :func:`compute`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    with open(in_csv, newline="", encoding="utf-8") as f:
-        rows = list(csv.DictReader(f))
+    rows = read_csv(out / "root_loci.csv")
     crit = next(r for r in rows if r["n"] == "c")
-    sc, lc = float(crit["sf"]), float(crit["re"])
-    fig, (ax_c, ax_re, ax_im) = plt.subplots(1, 3, figsize=(13, 4))
+    sc, lc = float(crit["sf"]), float(crit["lambda_re"])
+    fig, (ax_c, ax_re, ax_im) = pl.pyplot().subplots(1, 3, figsize=(13, 4))
     for n, colour in (("1", "C0"), ("2", "C1"), ("3", "C2")):
         sel = [r for r in rows if r["n"] == n]
         sf = [float(r["sf"]) for r in sel]
-        re, im = [float(r["re"]) for r in sel], [float(r["im"]) for r in sel]
+        re, im = [float(r["lambda_re"]) for r in sel], [float(r["lambda_im"]) for r in sel]
         if n != "3":
             ax_c.plot(re, im, ".-", color=colour, ms=3, label=rf"$\lambda_{n}$")
         ax_re.semilogy(sf, re, ".-", color=colour, ms=3, label=rf"Re $\lambda_{n}$")
@@ -68,31 +64,12 @@ def plot(in_csv, out_png):
     ax_im.set_title("(c) imaginary parts", loc="left", fontsize=10)
     for ax in (ax_c, ax_re, ax_im):
         ax.legend(fontsize=7)
-    fig.suptitle(r"Root loci $\lambda_n(S_f^*)$ of (3.25) through critical damping "
-                 "(slump.table, continuation; roots only, no variant)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out_png, dpi=150)
-    plt.close(fig)
-    return out_png
+    return pl.finish(fig, out, "root_loci", r"Root loci $\lambda_n(S_f^*)$ of (3.25) through "
+                     "critical damping (slump.table, continuation; roots only, no variant)")
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--quick", action="store_true", help="coarser grid")
-    args = parser.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for path in (compute(out / "root_loci.csv", args.quick),
-                 plot(out / "root_loci.csv", out / "root_loci.png")):
-        print(path)
-    return 0
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return "roots only; wrote root_loci.csv, root_loci.png"
-
+main, status = pl.commands("fig_root_loci", "root loci", compute, plot, stem="root_loci",
+                           variant=None)
 
 if __name__ == "__main__":
     raise SystemExit(main())

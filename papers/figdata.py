@@ -1,4 +1,5 @@
-"""Shared pieces of the figure modules: sampling through the public API, CSV I/O, plotting.
+"""Shared data pieces of the figure modules: sampling through the public API, and CSV files
+that say what they hold.
 
 States come from ``slump.avalanche(sf, dps=DPS, variant=...)`` only: its quantities
 (``te, td, ta, ...``), ``sample(times)`` (S*, q*, h*, γ*, surface velocity and stage at an
@@ -6,36 +7,36 @@ array of times) and ``profile(eta, t)`` (u*(η, t*)).  Two curves the API does n
 written out from the paper's formulas: the entrainment closed forms continued past t_e*
 (:func:`entrainment_orbit`, Fig. 3a,b) and the bypass series continued past t_d*
 (:func:`papers.modal.continued`, Fig. 3c,d); tests check both against the API where the
-stage is valid.  Every figure says in its title which variant it draws.
+stage is valid.
+
+Every figure CSV starts with one provenance line, ``# slump figure {...}`` (JSON: the figure
+module, slump version, the command that reproduces the file, the date, ``quick`` or
+``full``, the variant drawn, and each column's ``units`` and ``long_name``), then the
+header row.  Column names are the vocabulary's (:mod:`slump.series.quantities.names`)
+where it names the quantity, else the figure module's own (its ``LOCAL``).  Read a file
+with :func:`read_csv` and :func:`provenance`, or ``pandas.read_csv(path, comment="#")``.
+The plotting half of a figure module is in :mod:`papers.plotting`.
 """
 
-import argparse
 import csv
-import textwrap
-import time
+import json
+from dataclasses import dataclass
+from datetime import datetime, timezone
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 import slump
 from slump.eigen.accuracy import Accuracy
+from slump.series.quantities import names
 
 #: the paper's five failure slopes (Tables 1-2, Fig. 3).
 SF_PAPER = ("1.4", "2.2", "3.0", "3.8", "4.6")
 DPS = 15
 #: the variant every figure draws.
 VARIANT = "exact"
-VARIANT_NOTE = {
-    "exact": r"slump, exact variant ($t_d^*$ from the converged series; the printed Table 2 "
-             "used the paper's two-term shortcut)",
-    "paper": "slump, paper variant (the two-term shortcuts (3.29)-(3.30) of Table 2)",
-}
-#: stage colours of the paper: entrainment, bypass, detrainment.
-COLOURS = {"entrainment": "tab:blue", "bypass": "tab:green", "detrainment": "m",
-           "rest": "m"}
-#: mathtext names of the sampled quantities.
-LABELS = {"t": r"$t^*$", "S": r"$S^*$", "q": r"$q^*$", "h": r"$h^*$", "gamma": r"$\gamma^*$",
-          "u_surface": r"$\tilde u^*$ (surface velocity)", "S_f": r"$S_f^*$"}
+#: first characters of the provenance line of a figure CSV.
+PROVENANCE_MARK = "# slump figure "
 
 
 @lru_cache(maxsize=128)
@@ -91,22 +92,72 @@ def critical_slope():
 
 
 # --- CSV ----------------------------------------------------------------------------
-def write_csv(path, rows, columns=None):
-    """Write dict rows with exactly ``columns`` (default: the first row's keys; None ->
-    empty cell)."""
-    columns = list(rows[0]) if columns is None else columns
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(columns))
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("" if r[k] is None else r[k]) for k in columns})
-    return path
+def describe(columns, local=()):
+    """{column: {"units", "long_name"}}: the vocabulary's for the names it holds, ``local``'s
+    ({name: (units, long name)}) for a figure's own; a local name the vocabulary also
+    holds is refused (one name, one meaning)."""
+    local = dict(local)
+    shadowed = sorted(set(local) & set(names.QUANTITIES))
+    if shadowed:
+        raise ValueError(f"{shadowed} are vocabulary names (slump.series.quantities.names): "
+                         "use them, do not redefine them")
+    out = {}
+    for c in columns:
+        if c in local:
+            out[c] = {"units": local[c][0], "long_name": local[c][1]}
+        else:
+            out[c] = names.QUANTITIES[c].attrs()
+    return out
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a figure module (``module``, e.g. ``fig3``) into folder ``out``, quick or
+    full, drawing ``variant`` (None: no avalanche is involved)."""
+
+    module: str
+    out: Path
+    quick: bool = False
+    variant: str | None = VARIANT
+
+    def command(self):
+        """The command that writes the same files."""
+        return (f"python -m slump.papers.{self.module} --out {self.out}"
+                + (" --quick" if self.quick else ""))
+
+    def provenance(self, columns, local=()):
+        """The provenance record of a CSV with ``columns``."""
+        return {"figure": self.module, "slump": slump.__version__, "command": self.command(),
+                "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                "mode": "quick" if self.quick else "full", "variant": self.variant,
+                "columns": describe(columns, local)}
+
+    def write_csv(self, name, rows, columns=None, local=()):
+        """``out/name.csv``: the provenance line, then dict rows with exactly ``columns``
+        (default: the first row's keys; None -> empty cell)."""
+        columns = list(rows[0]) if columns is None else list(columns)
+        path = Path(self.out) / f"{name}.csv"
+        record = json.dumps(self.provenance(columns, local), ensure_ascii=False)
+        with open(path, "w", newline="", encoding="utf-8") as fh:
+            fh.write(PROVENANCE_MARK + record + "\n")
+            w = csv.DictWriter(fh, fieldnames=columns)
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: ("" if r[k] is None else r[k]) for k in columns})
+        return path
+
+
+def provenance(path):
+    """The provenance record of a figure CSV (None for a file without one)."""
+    with open(path, encoding="utf-8") as fh:
+        first = fh.readline()
+    return json.loads(first[len(PROVENANCE_MARK):]) if first.startswith(PROVENANCE_MARK) else None
 
 
 def read_csv(path):
-    """Rows as dicts of strings."""
+    """Rows as dicts of strings (the provenance line skipped)."""
     with open(path, newline="", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
+        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
 def num(row, key):
@@ -131,68 +182,3 @@ def groups(rows, key, columns):
         sel = [r for r in rows if r[key] == label]
         out[label] = {c: np.array([num(r, c) for r in sel]) for c in columns}
     return out
-
-
-# --- plotting ------------------------------------------------------------------------
-def pyplot():
-    """matplotlib.pyplot on the Agg backend (no display)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def title(fig, text, variant=VARIANT):
-    """The figure's caption: what it reproduces and which variant it draws (wrapped to
-    the figure's width)."""
-    width = int(fig.get_figwidth() * 15)
-    lines = textwrap.wrap(text, width) + textwrap.wrap(VARIANT_NOTE[variant], width)
-    fig.suptitle("\n".join(lines), fontsize=9)
-
-
-def letters(axes, start="a"):
-    """Panel letters (a), (b), ... at the top left of each axis."""
-    for k, a in enumerate(axes):
-        a.set_title(f"({chr(ord(start) + k)})", loc="left", fontsize=10)
-
-
-def save(fig, out, stem):
-    """Write ``stem``.png and ``stem``.pdf into ``out`` and close the figure."""
-    fig.tight_layout()
-    paths = [Path(out) / f"{stem}.{ext}" for ext in ("png", "pdf")]
-    for p in paths:
-        fig.savefig(p, dpi=150)
-    pyplot().close(fig)
-    return paths
-
-
-def figure_main(name, compute_fn, plot_fn, argv=None):
-    """Command line of the figure modules: ``--out DIR [--quick]``; compute (writes the
-    CSV files and returns their paths), then plot from them only (returns the image
-    paths); prints every file written and the two runtimes."""
-    p = argparse.ArgumentParser(description=f"paper {name}")
-    p.add_argument("--out", default="out", help="output folder (default ./out)")
-    p.add_argument("--quick", action="store_true", help="fewer samples (tests)")
-    args = p.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    start = time.perf_counter()
-    data = compute_fn(out, args.quick)
-    computed = time.perf_counter()
-    images = plot_fn(out)
-    for path in [*_paths(data), *_paths(images)]:
-        print(path)
-    print(f"{name}: compute {computed - start:.1f} s, plot "
-          f"{time.perf_counter() - computed:.1f} s")
-    return 0
-
-
-def _paths(x):
-    return [x] if isinstance(x, (str, Path)) else list(x)
-
-
-def figure_status(stem, variant=VARIANT, data=()):
-    """The one-line summary of the main job for a figure module (``data``: CSV files
-    written besides ``stem``.csv)."""
-    files = [f"{stem}.csv", *data, f"{stem}.png", f"{stem}.pdf"]
-    return f"{variant} variant; wrote {', '.join(files)}"
