@@ -34,6 +34,11 @@ def _nstr(x, n=6, **_):
     return f"{float(x):.{n}g}"
 
 
+#: mpmath names -> the NumPy and SciPy functions of the same meaning.
+_NUMPY = dict(exp="exp", log="log", atan="arctan", re="real", im="imag", conj="conj",
+              sign="sign", isfinite="isfinite")
+_SCIPY = dict(gamma="gamma", hyp0f1="hyp0f1", hyp2f1="hyp2f1", besselj="jv")
+
 FLOAT64 = SimpleNamespace(
     name="float64",
     mpf=float,
@@ -43,19 +48,9 @@ FLOAT64 = SimpleNamespace(
     eps=np.finfo(float).eps,
     dps=15,
     sqrt=_sqrt,
-    exp=np.exp,
-    log=np.log,
-    atan=np.arctan,
-    re=np.real,
-    im=np.imag,
-    conj=np.conj,
-    sign=np.sign,
-    isfinite=np.isfinite,
-    gamma=sc.gamma,
-    hyp0f1=sc.hyp0f1,
-    hyp2f1=sc.hyp2f1,
-    besselj=sc.jv,
     findroot=_findroot,
     nstr=_nstr,
     workdps=lambda dps: nullcontext(),
+    **{name: getattr(np, f) for name, f in _NUMPY.items()},
+    **{name: getattr(sc, f) for name, f in _SCIPY.items()},
 )

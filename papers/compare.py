@@ -141,3 +141,17 @@ def table_main(argv, doc, stem, title, entries, default_dps=None, case_label="S_
         print(path)
     print(f"{stem}: {summary(args.out, stem)}")
     return 0
+
+
+def table_commands(doc, stem, title, entries, default_dps=None, case_label="S_f*"):
+    """``main(argv)`` and ``status(out)`` of a table module: its command line
+    (:func:`table_main`) and the main job's summary (:func:`summary` of ``stem``)."""
+    def main(argv=None):
+        return table_main(argv, doc, stem, title, entries, default_dps, case_label)
+
+    def status(out):
+        """The one-line summary of the main job."""
+        return summary(out, stem)
+
+    main.__doc__ = f"``python -m slump.papers.{stem} [--out DIR]``: {title}."
+    return main, status

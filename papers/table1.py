@@ -11,7 +11,7 @@ variant.
 import slump
 from slump.eigen.estimate import Estimate
 
-from .compare import entry, summary, table_main
+from .compare import entry, table_commands
 from .printed import SF, TABLE1
 
 
@@ -47,14 +47,7 @@ def entries(dps=20):
     return out
 
 
-def main(argv=None):
-    return table_main(argv, __doc__, "table1", "Table 1: roots and coefficients", entries, 20)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return summary(out, "table1")
-
+main, status = table_commands(__doc__, "table1", "Table 1: roots and coefficients", entries, 20)
 
 if __name__ == "__main__":
     raise SystemExit(main())

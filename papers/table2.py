@@ -10,7 +10,7 @@ difference per cell).
 
 import slump
 
-from .compare import entry, summary, table_main
+from .compare import entry, table_commands
 from .printed import SF, TABLE2, TABLE2_COLUMNS
 
 VARIANTS = ("exact", "paper")
@@ -27,14 +27,7 @@ def entries(dps=15, variants=VARIANTS):
     return out
 
 
-def main(argv=None):
-    return table_main(argv, __doc__, "table2", "Table 2: solution properties", entries, 15)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return summary(out, "table2")
-
+main, status = table_commands(__doc__, "table2", "Table 2: solution properties", entries, 15)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -26,7 +26,7 @@ import slump
 from slump.eigen.estimate import Estimate, closed_form
 
 from . import drums
-from .compare import entry, summary, table_main
+from .compare import entry, table_commands
 from .printed import (
     ROTATION_RATIO_PERCENT,
     TABLE3,
@@ -112,16 +112,8 @@ def entries():
     return out
 
 
-def main(argv=None):
-    return table_main(argv, __doc__, "table5",
-                      "Table 5: §5.2, the inverse step and the rotation-rate ratios", entries,
-                      case_label="case")
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return summary(out, "table5")
-
+main, status = table_commands(__doc__, "table5", "Table 5: §5.2, the inverse step and the "
+                              "rotation-rate ratios", entries, case_label="case")
 
 if __name__ == "__main__":
     raise SystemExit(main())
