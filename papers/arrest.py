@@ -91,7 +91,7 @@ def _solve(start, rtol):
 
 
 @dataclass(frozen=True)
-class Arrest:
+class ArrestSolution:
     """The solved stage: t_a*, S_a* (Estimates: the difference of two tolerances) and
     the fine trajectory in s."""
 
@@ -135,7 +135,7 @@ def arrest(start):
     if max(dt, dS) > CHECK:
         raise CheckFailed(f"arrest from {start}: two tolerances differ by {max(dt, dS):.2e}")
     eps = 1e-15
-    return Arrest(start, Estimate(start.td + tf, dt + eps * (start.td + tf)),
+    return ArrestSolution(start, Estimate(start.td + tf, dt + eps * (start.td + tf)),
                   Estimate(Sf, dS + eps * abs(Sf)), fine)
 
 

@@ -111,7 +111,7 @@ def describe(columns, local=()):
 
 
 @dataclass(frozen=True)
-class Run:
+class FigureRun:
     """One run of a figure module (``module``, e.g. ``fig3``) into folder ``out``, quick or
     full, drawing ``variant`` (None: no avalanche is involved)."""
 

@@ -31,8 +31,9 @@ NODES = 48
 
 
 @dataclass(frozen=True)
-class Modes:
-    """h_e*, the first N roots λ_n and their biorthogonal coefficients C_n (slump.roots)."""
+class ModeSum:
+    """What an N-term modal sum needs: h_e*, the first N roots λ_n and their biorthogonal
+    coefficients C_n (slump.roots)."""
 
     sf: str
     dps: int
@@ -48,14 +49,14 @@ class Modes:
         return Accuracy.of(dps=self.dps).context()
 
     def with_coefficients(self, C):
-        return Modes(self.sf, self.dps, self.he, self.lam, tuple(C))
+        return ModeSum(self.sf, self.dps, self.he, self.lam, tuple(C))
 
 
 @lru_cache(maxsize=64)
 def modes(sf, n, dps=20):
-    """The :class:`Modes` of ``slump.roots(sf, n, dps=dps)``."""
+    """The :class:`ModeSum` of ``slump.roots(sf, n, dps=dps)``."""
     r = slump.roots(sf, n, dps=dps)
-    return Modes(sf, dps, r.he.value, tuple(m.lam.value for m in r.modes),
+    return ModeSum(sf, dps, r.he.value, tuple(m.lam.value for m in r.modes),
                  tuple(m.C.value for m in r.modes))
 
 

@@ -1,8 +1,8 @@
 """The plotting half of the figure modules: one way to finish a figure, and their command line.
 
 A figure module has ``compute(run)``, which writes its CSV files through
-:meth:`papers.figdata.Run.write_csv` and returns their paths, and ``plot(out)``, which reads
-only those files and ends in :func:`finish`.  ``main, status = commands(...)`` gives it the
+:meth:`papers.figdata.FigureRun.write_csv` and returns their paths, and ``plot(out)``, which
+reads only those files and ends in :func:`finish`.  ``main, status = commands(...)`` gives it the
 command line ``--out DIR [--quick]`` and the main job's one-line summary.
 
 :func:`finish` reads the caption's last facts from the figure's own CSV (``STEM.csv``, the
@@ -90,7 +90,7 @@ def figure_main(module, name, compute, plot, variant, argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    data = compute(figdata.Run(module, out, args.quick, variant))
+    data = compute(figdata.FigureRun(module, out, args.quick, variant))
     computed = time.perf_counter()
     images = plot(out)
     for path in [*_paths(data), *_paths(images)]:

@@ -21,8 +21,8 @@ from slump.papers import (
     modal,
     plotting,
 )
-from slump.series.quantities import names
 from slump.papers.printed import TABLE3, TABLE4
+from slump.series.quantities import names
 
 FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig9": fig9,
            "fig10": fig10, "fig11": fig11}

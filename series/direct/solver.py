@@ -79,7 +79,7 @@ class Switch:
 
 
 @dataclass(frozen=True)
-class Arrest:
+class DirectArrest:
     """Arrest (h → 0) extrapolated from the last state with the extinction law H ∝ t_a - t."""
 
     t: float
@@ -100,7 +100,7 @@ class Trajectory:
     states: np.ndarray = field(repr=False)
     stages: tuple = field(repr=False)
     switches: tuple
-    arrest: Arrest | None
+    arrest: DirectArrest | None
     complete: bool
     message: str
     newton_iterations: int
@@ -253,7 +253,7 @@ def _arrest(grid, x):
         raise CheckFailed(f"layer not thinning at the stop (dH/dt = {P:.3g} >= 0)")
     tail = -H / P
     q = H ** (5.0 / 3.0) * grid.integral(x[:n])
-    return Arrest(t=t + tail, S=S - 3.0 * q * tail, t_tail=tail, S_tail=3.0 * q * tail)
+    return DirectArrest(t=t + tail, S=S - 3.0 * q * tail, t_tail=tail, S_tail=3.0 * q * tail)
 
 
 class _Progress:
