@@ -99,7 +99,7 @@ def test_continuation_cheaper_than_cold_start(dps):
     the E family (E, its derivatives, Taylor expansions) than a cold start at every
     point, counting the critical point, the continuation's own cold start and the
     checks, and at most 3 corrector iterations per root per accepted step (issue 3).
-    Counts, not seconds: machine independent (papers/bench_continuation.py)."""
+    Counts, not seconds: machine independent (papers/bench/continuation.py)."""
     with mpmath.workdps(30):
         grid = [mpmath.nstr(mpmath.mpf("1.2") + mpmath.mpf("0.05") * k, 20) for k in range(17)]
     path = track(grid, 3, dps)

@@ -1,6 +1,8 @@
-"""Benchmark of issue 3: continuation vs cold start, and S_c across precisions.
+"""Continuation against a cold start at every point, and S_c across precisions.
 
-Writes ``DIR/bench_continuation.csv`` with one row per measurement:
+The measurements behind docs/method.md, "Critical damping, continuation and certified
+tables"; not part of ``slump bench`` (run it on its own).  Writes
+``DIR/bench_continuation.csv`` with one row per measurement:
 
 * ``sweep``: a grid of M points on S_f* ∈ [1.2, 2.0] (through S_c ≈ 1.4976),
   N ∈ {3, 8} roots, dps D ∈ {30, 100, 1000}, side by side in the same run:
@@ -17,7 +19,7 @@ Writes ``DIR/bench_continuation.csv`` with one row per measurement:
 * ``critical``: S_c and λ_c at D and 2D digits for D = 50, 200, 1000, the number
   of agreeing digits and the seconds of each solve.
 
-Command:  ``python -m slump.papers.bench_continuation --out DIR [--quick]``
+Command:  ``python -m slump.papers.bench.continuation --out DIR [--quick]``
 Runtime: about 1 min (``--quick``: M = 9, D ≤ 200 for ``critical``, about 25 s) on one
 core.  Timings are wall-clock and machine dependent; evaluation counts are not.
 """
@@ -30,7 +32,7 @@ from pathlib import Path
 from slump.eigen import critical
 from slump.eigen.continuation import track
 from slump.eigen.roots import find_roots
-from slump.papers.bench.common import HYP0F1_CALLS, Counted, context
+from .common import HYP0F1_CALLS, Counted, context
 
 FIELDS = ("kind", "dps", "n", "points", "seconds_continuation", "seconds_cold",
           "evaluations_continuation", "evaluations_cold",
