@@ -1,4 +1,5 @@
-"""Accuracy as the input (issue 5): achieved error at or below the requested rtol.
+"""Accuracy as the input (``rtol``; docs/method.md, "Accuracy"): achieved error at or below
+the requested rtol.
 
 Independent reference: an :class:`series.model.avalanche.Avalanche` at 40 digits (mpmath
 path, extrapolation integrator; its own estimates are below 1e-37), and for the roots

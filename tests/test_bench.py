@@ -85,9 +85,9 @@ def test_targets_well_formed(out):
 def test_honesty_table(out):
     """Every claimed error covers the true one (ratio ≤ 1, against a run 20 digits higher)
     and is tight: no claim exceeds the accuracy asked for while the truth is 100 times
-    below it (issue 17; the mpmath t_d*, S_d*, q_d*, ψ, t_a*, S_a* of S_f* = 3 at dps 15
-    used to claim ~1e-15 with true errors of 1e-22 to 1e-27), and the integrator's own
-    claims from exact inputs are at most the accuracy asked for."""
+    below it (docs/cost.md, the tightness target; the mpmath t_d*, S_d*, q_d*, ψ, t_a*,
+    S_a* of S_f* = 3 at dps 15 used to claim ~1e-15 with true errors of 1e-22 to 1e-27),
+    and the integrator's own claims from exact inputs are at most the accuracy asked for."""
     rows = _read(out / "honesty.csv")
     assert {r["backend"] for r in rows} == {"float64", "mpmath"}
     for r in rows:

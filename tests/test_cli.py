@@ -1,7 +1,8 @@
 """The ``slump`` console script (series.app.cli:main), run as a subprocess.
 
-Source of the expected behaviour: the interface section of issue 2 (stage and regime
-names, "inf"/null conventions, exit status 2 with a one-line message for bad input) and
+Source of the expected behaviour: the README, "The `slump` command" (stage and regime
+names, "inf"/null conventions) and "Bad input and exit codes" (exit status 2 with a
+one-line message), and
 the output contract of the shipped schema (slump/series/output/schema.json: every quantity
 ``{"value", "error"}`` or ``{"re", "im", "error"}`` with decimal strings).  Numbers are
 checked against the library (eigen.find_roots, series.model.avalanche) at a higher precision;
@@ -59,7 +60,7 @@ def is_decimal(s):
         "missing-sf", "unknown-command"])
 def test_bad_input_exit_2(args, word):
     """Bad input exits with status 2, prints nothing on stdout and exactly one stderr line
-    naming the problem, without a traceback (issue 2 interface)."""
+    naming the problem, without a traceback (README, "Bad input and exit codes")."""
     res = slump(*args, timeout=60)
     assert res.returncode == 2, (res.returncode, res.stderr)
     assert "Traceback" not in res.stderr
@@ -167,7 +168,8 @@ def test_solve_no_avalanche():
 
 
 def test_text_output():
-    """Without --json both commands print a readable table and exit 0 (issue 2)."""
+    """Without --json both commands print a readable table and exit 0 (README, "The `slump`
+    command")."""
     for args in (("roots", "--sf", "3", "--n", "2"), ("solve", "--sf", "1.4")):
         res = slump(*args)
         assert res.returncode == 0, res.stderr

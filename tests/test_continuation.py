@@ -98,7 +98,8 @@ def test_continuation_cheaper_than_cold_start(dps):
     """On 17 points of [1.2, 2.0] (through S_c), N = 3: fewer mpmath evaluations of
     the E family (E, its derivatives, Taylor expansions) than a cold start at every
     point, counting the critical point, the continuation's own cold start and the
-    checks, and at most 3 corrector iterations per root per accepted step (issue 3).
+    checks, and at most 3 corrector iterations per root per accepted step (docs/method.md,
+    "Critical damping, continuation and certified tables").
     Counts, not seconds: machine independent (papers/bench/continuation.py)."""
     with mpmath.workdps(30):
         grid = [mpmath.nstr(mpmath.mpf("1.2") + mpmath.mpf("0.05") * k, 20) for k in range(17)]

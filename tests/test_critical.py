@@ -115,7 +115,8 @@ def test_bad_dps_raises_input_error(bad):
 @pytest.mark.slow
 @pytest.mark.parametrize("dps", [200, 1000])
 def test_critical_value_torture(dps):
-    """dps and 2·dps agree to dps − 2 digits (issue 3 benchmark, as a slow test)."""
+    """dps and 2·dps agree to dps − 2 digits (the precision pairs of
+    papers.bench.continuation, as a slow test)."""
     lo, hi = find_critical(dps), find_critical(2 * dps)
     with mpmath.workdps(2 * dps + 10):
         tol = mpmath.mpf(10) ** (2 - dps)

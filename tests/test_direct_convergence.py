@@ -1,8 +1,8 @@
 """Direct solver of (2.33)–(2.37): discretisation exactness, observed orders, start/stop effects.
 
 Design order is 2 in space (grid in s = η^{3/4}) and in time (BDF2 in σ).  Orders are accepted in
-the band [1.7, 2.3] of the design order 2 (observed values are 1.9–2.05, see the report of
-issue 6); expected values are either exact (Bagnold profile, manufactured data) or differences
+the band [1.7, 2.3] of the design order 2 (observed values are 1.8–2.05, docs/direct.md);
+expected values are either exact (Bagnold profile, manufactured data) or differences
 between runs that the analysis predicts to vanish.
 """
 

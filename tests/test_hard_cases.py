@@ -1,4 +1,4 @@
-"""Named grid of the hard cases of issue 4, each against an independent reference.
+"""Named grid of the hard cases of docs/stability.md, each against an independent reference.
 
 (a) through critical damping S_f* = S_c, S_c ± 10^-k; (b) weak avalanches
 S_f* = 1 + 10^-k; (c) brittle slopes S_f* = 10, 100, 10^4; (d) high modes n = 200;
@@ -45,7 +45,8 @@ getcontext().prec = 80
 
 #: S_f,crit* to 50 digits (eigen.critical.find_critical(50)).
 SC = "1.4976005746149367145070329363497298679185933249754"
-#: limits as S_f* ↓ S_c, measured at dps 40 (the brief of issue 4); checked below
+#: limits as S_f* ↓ S_c, measured at S_c + 1e-30, dps 40 (docs/stability.md, "Through
+#: critical damping"); checked below
 #: against the Jordan-chain reference computed in this module.
 TA_MINUS_TD_LIMIT = "0.0810052727848795334"
 PHI_LIMIT = "1.580475009284652788"
@@ -222,7 +223,7 @@ def jordan_limit(dps=25):
 
 def test_jordan_limit_reproduces_measured_constants():
     """The Jordan-chain limits (dps 25) against the values measured at S_c + 1e-30,
-    dps 40 (brief of issue 4): t_a* - t_d*, φ, ψ to 1e-18 relative; γ*_pair(K) = 0 to
+    dps 40 (docs/stability.md): t_a* - t_d*, φ, ψ to 1e-18 relative; γ*_pair(K) = 0 to
     1e-30 (K is its zero by construction)."""
     lim = jordan_limit()
     assert abs(lim["gamma_at_K"]) <= 1e-30
@@ -342,7 +343,7 @@ def closed_forms_60(k):
 @pytest.mark.parametrize("k", WEAK)
 def test_weak_closed_forms(k):
     """h_e*, q_e*, t_e* at dps 20 against the closed forms re-derived here at 60 digits;
-    tolerance relative 1e-18 (far below the 1e-12 of the issue); regime overdamped, no
+    tolerance relative 1e-18 (docs/stability.md, "Weak avalanches"); regime overdamped, no
     t_d*, t_a* = ∞, S_a* = 0, nothing NaN."""
     av = avalanche(weak_sf(k), 20)
     assert av.regime == "overdamped"

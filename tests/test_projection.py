@@ -45,8 +45,8 @@ TABLE1_C = [
     ("4.6", 3, "re", "-0.0431", "-0.0428"),
 ]
 
-#: C_3 to 5 significant digits from the dps-30 projection (reference values quoted in
-#: the brief and the module docstring).
+#: C_3 to 5 significant digits from the dps-30 projection (the values of this module's
+#: docstring and of docs/reproduction.md §3).
 TRUE_C3 = {"3.0": "-0.0054811", "3.8": "-0.018529", "4.6": "-0.042787"}
 
 

@@ -139,7 +139,7 @@ def test_table1_lambda3_sf14_true_value(roots30):
 @pytest.mark.parametrize("sf", SFS)
 def test_conjugate_pairs_adjacent_and_ordered(roots30, sf):
     """Roots are ordered by real part; a complex root α + iβ (β > 0) is immediately followed
-    by α − iβ (issue 2 interface); S_f* = 1.4 < S_f,crit ≈ 1.4976 has real λ_1 < λ_2 and
+    by α − iβ (README, "The `slump` command"); S_f* = 1.4 < S_f,crit ≈ 1.4976 has real λ_1 < λ_2 and
     the others a complex λ_{1,2} (paper §3.2); all n ≥ 3 are real.  Exact comparisons,
     conjugates to 1e-35 relative."""
     roots = [r.value for r in roots30[sf].roots]
@@ -238,7 +238,8 @@ def test_large_roots_near_bessel_zeros(roots30, sf):
     {"sf": "3.0", "n": 3, "dps": 20.0},
 ], ids=["nan", "inf", "nan-str", "complex", "mpc", "abc", "dps3", "n0", "n-float", "dps-float"])
 def test_bad_input_raises_input_error(kwargs):
-    """Out-of-range arguments raise eigen.errors.InputError (issue 2 interface), quickly
+    """Out-of-range arguments raise eigen.errors.InputError (README, "Bad input and exit
+    codes"), quickly
     and before any root search."""
     with pytest.raises(InputError):
         find_roots(kwargs["sf"], kwargs["n"], dps=kwargs["dps"])

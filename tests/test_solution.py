@@ -95,8 +95,9 @@ def test_underdamped_regimes(av22, av30):
 
 
 def test_lazy_stages():
-    """The entrainment closed forms never trigger the root finder (issue 2: the
-    solution object is lazy); exact list comparison of ``ran``."""
+    """The entrainment closed forms never trigger the root finder (the solution object is
+    lazy, docs/method.md: ``Avalanche.ran`` lists what ran); exact list comparison of
+    ``ran``."""
     av = Avalanche("3.0", dps=15)
     assert av.ran == []
     _ = av.te, av.qe, av.he
@@ -108,7 +109,8 @@ def test_lazy_stages():
     {"sf": float("nan"), "dps": 15}, {"sf": "abc", "dps": 15}, {"sf": 3j, "dps": 15},
 ])
 def test_bad_input(kwargs):
-    """Invalid arguments raise InputError at construction (issue 2 interface)."""
+    """Invalid arguments raise InputError at construction (README, "Bad input and exit
+    codes")."""
     with pytest.raises(InputError):
         Avalanche(**kwargs)
 
@@ -186,8 +188,8 @@ def test_ta_22_true_value(av22):
 @pytest.mark.parametrize("name", ["td", "Sd", "qd", "phi", "psi", "ta", "Sa"])
 def test_dps15_agrees_with_dps25_22(av22, av22_25, name):
     """Each quantity at dps 15 agrees with the dps-25 run to the sum of the two error
-    estimates (reference: dps-25 run), and the dps-15 estimate is below the issue's
-    accuracy goal scaled to dps 15 (1e-10 relative for t_a*, S_a*; 1e-12 otherwise)."""
+    estimates (reference: dps-25 run), and the dps-15 estimate is below the accuracy goal
+    at dps 15: 1e-10 relative for t_a*, S_a*, 1e-12 for the others."""
     a, b = getattr(av22, name), getattr(av22_25, name)
     with mpmath.workdps(30):
         assert abs(a.value - b.value) <= a.error + b.error, (name, a, b)

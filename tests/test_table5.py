@@ -5,7 +5,8 @@ Sources of expected values: the printed θ_f of Table 4 (33.9, 39.3, 45.2 deg) a
 §5.2 ratios (1, 12, 36 %); the Table 3 entries Ω and (dθ̄/dt)_e (exact arithmetic); an
 independent forward evaluation of q_e = q_e* U H with (3.9), (2.29), (2.31) and (2.37)
 typed in here in float64 (round trip of the inversion); the g = 9.8 m/s² inversions
-33.901, 39.252, 45.169 deg of an independent re-derivation (issue notes), to their last
+33.901, 39.252, 45.169 deg of an independent re-derivation (quoted in docs/reproduction.md
+§7), to their last
 printed digit.  Runtime: about 3 s.
 """
 

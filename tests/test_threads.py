@@ -1,4 +1,5 @@
-"""The eigen layer is safe in threads and leaves the global mpmath context alone (issue 12).
+"""The eigen layer is safe in threads and leaves the global mpmath context alone (README,
+"Precision, threads and how a solution is built").
 
 find_roots, find_critical and track at mixed precision (15, 60, 100 digits) in a
 ThreadPoolExecutor(4) give results identical, digit for digit (==), to serial runs, and

@@ -35,7 +35,7 @@ RTOL = 1e-12
 QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 #: extra digits of the reference of the ``unit``, ``critical`` and ``certified`` runs.
 REFERENCE_EXTRA = 20
-#: digits of the ``certified`` case (issue 15: a certified solve at 30 digits).
+#: digits of the ``certified`` case (the target: a certified solve at 30 digits).
 CERTIFIED_DPS = 30
 
 COLUMNS = ("case", "method", "path", "dps", "rtol", "reference_dps", "error", "worst",

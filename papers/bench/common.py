@@ -215,7 +215,8 @@ def read_csv(path):
 
 @dataclass(frozen=True)
 class Target:
-    """One row of ``targets.csv``: a target of issue 5 and what was measured."""
+    """One row of ``targets.csv``: a target of the cost report (docs/cost.md) and what was
+    measured."""
 
     target: str
     measured: float | None

@@ -32,6 +32,7 @@ from pathlib import Path
 from slump.eigen import critical
 from slump.eigen.continuation import track
 from slump.eigen.roots import find_roots
+
 from .common import HYP0F1_CALLS, Counted, context
 
 FIELDS = ("kind", "dps", "n", "points", "seconds_continuation", "seconds_cold",
