@@ -40,14 +40,18 @@ def test_avalanche_repr_is_readable():
 
 
 def test_sample_arrays():
-    """Arrays in, arrays out: one row per time, every value with its error."""
+    """Arrays in, arrays out: one row per time, every value with its error, and the stage of
+    each time: failure, the midpoints of [0, t_e*], [t_e*, t_d*], [t_d*, t_a*] (from the
+    avalanche's own t_e* = 0.680, t_d* = 1.197, t_a* = 1.395 at S_f* = 3) and t_a* + 1."""
     av = slump.avalanche("3.0", dps=15)
-    times = np.linspace(0, 2, 5)
+    te, td, ta = (float(x.value) for x in (av.te, av.td, av.ta))
+    assert 0 < te < td < ta
+    times = np.array([0, te / 2, (te + td) / 2, (td + ta) / 2, ta + 1])
     s = av.sample(times)
     assert len(s) == 5 and s.S.shape == s.S_error.shape == (5,)
-    assert list(s.stage) == ["entrainment", "bypass", "bypass", "rest", "rest"] or \
-        s.stage[0] == "entrainment"
+    assert list(s.stage) == ["entrainment", "entrainment", "bypass", "detrainment", "rest"]
     assert s.S[0] == pytest.approx(3.0, abs=1e-14)  # S* = S_f* at failure
+    assert s.S[-1] == pytest.approx(float(av.Sa.value), abs=1e-14)  # at rest, S* = S_a*
     assert np.all(s.S_error >= 0)
 
 

@@ -10,7 +10,7 @@ exercises the branch it claims (``ran``, ``path``, ``confluent``, ``RootSet.coun
 """
 
 import functools
-from decimal import Decimal, getcontext
+from decimal import Decimal, localcontext
 
 import mpmath
 import pytest
@@ -25,8 +25,8 @@ from slump.series.model.detrainment.arrest import NEWTON_DPS, DetrainmentStart, 
 from slump.series.model.regime import PAIR_WINDOW
 from slump.symbolic import generated as gen
 
-getcontext().prec = 80
-
+#: digits of the decimal sums S_c + offset (exact: S_c has 50 digits, the offsets few).
+SUM_DIGITS = 80
 SC = "1.4976005746149367145070329363497298679185933249754"
 FIELDS = ("S", "q", "h", "gamma", "u_surface")
 
@@ -147,9 +147,16 @@ def test_stage_switch_at_te_overdamped():
 # ---------------------------------------------------------------------------------
 # confluent-pair window
 # ---------------------------------------------------------------------------------
+def sc_plus(offset):
+    """S_c + ``offset`` (a decimal string or Decimal) as an exact decimal string."""
+    with localcontext(prec=SUM_DIGITS):
+        return str(Decimal(SC) + Decimal(offset))
+
+
 def window_sf(sign, factor):
     """S_c + sign·PAIR_WINDOW·factor as an exact decimal string."""
-    return str(Decimal(SC) + sign * Decimal(str(PAIR_WINDOW)) * Decimal(factor))
+    with localcontext(prec=SUM_DIGITS):
+        return sc_plus(sign * Decimal(str(PAIR_WINDOW)) * Decimal(factor))
 
 
 WINDOW_T = ("2", "5")
@@ -196,7 +203,7 @@ def test_confluent_vs_modal_inside_window(offset):
     find_roots at dps 30, C_1,2 ~ 50 cancelling) give the same S*, q*, γ* at τ = 0.5, 2
     with the same number of modes (12): within the sum of the reported errors plus
     1e-27·|v| (the 30-digit rounding floor)."""
-    sf = str(Decimal(SC) + Decimal(offset))
+    sf = sc_plus(offset)
     av = avalanche(sf)
     assert av.confluent
     conf = av.bypass.evaluators.series_of(12)
@@ -213,7 +220,7 @@ def test_confluent_vs_modal_inside_window(offset):
 def test_float64_path_refuses_confluent_window():
     """rtol = 1e-10 at S_c + 5e-4: the float64 path has no confluent form, so asking for
     the pair raises CheckFailed naming the fix (reference: Avalanche.confluent)."""
-    av = Avalanche(str(Decimal(SC) + Decimal("5e-4")), rtol=1e-10)
+    av = Avalanche(sc_plus("5e-4"), rtol=1e-10)
     assert av.backend == "float64"
     with pytest.raises(CheckFailed, match="mpmath"):
         av.td  # noqa: B018
@@ -223,7 +230,7 @@ def test_solve_escalates_inside_confluent_window():
     """solve(S_c + 5e-4, rtol=1e-10) should escalate to mpmath (its docstring: retries on
     the mpmath path when the float64 one misses) and return t_d* to rtol; reference: the
     dps-20 Avalanche, tolerance 1e-10 relative."""
-    sf = str(Decimal(SC) + Decimal("5e-4"))
+    sf = sc_plus("5e-4")
     av = solve(sf, 1e-10)
     ref = avalanche(sf)
     assert av.backend == "mpmath"
