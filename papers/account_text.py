@@ -305,40 +305,13 @@ implementation that reproduces slump's t_a*, S_a* to {sci(agree)}) with φ round
 
 
 def ta(r):
+    """§6: the printed t_a* against slump's, then one bullet per hypothesis."""
     rows = r["rows"]
     off = [(sf, x["printed_ta"], num(x["ta"], 4), num(x["offset"], 4)) for sf, x in rows.items()]
-    ds1 = [x["dS_at_printed_ta"] for x in rows.values()]
-    ds2 = [x["dS_early"] for x in rows.values()]
-    lev = []
-    for sf, x in rows.items():
-        lev.append((sf, *(f"{num(x[f'{k}_levels'][0], places)} … {num(x[f'{k}_levels'][1], places)}"
-                          for k, places in (("h", 4), ("ub", 4), ("q", 5)))))
-    common = r["common"]
-    empty = {k: v[0] > v[1] for k, v in common.items()}
-    pert = []
-    for sf, x in rows.items():
-        pert.append([sf] + [pr(f"{x['perturbations'][k]['relative'] * 100:+.1f} % ")
-                            + f"({'S_a* ok' if x['perturbations'][k]['Sa_ok'] else 'S_a* ✗'})"
-                            for k in ("ubd", "he", "Sd", "phi", "psi")])
-    all_pert = [k for k in ("ubd", "he", "Sd", "phi", "psi")
-                if all(x["perturbations"][k]["Sa_ok"] for x in rows.values())]
-    spans = {k: span([abs(x["perturbations"][k]["relative"]) * 100 for x in rows.values()],
-                     lambda v: f"{v:.1f}") for k in ("ubd", "he", "Sd", "phi", "psi")}
-    shift = max(x["rounded_inputs_shift"] for x in rows.values())
     variants = max(abs(x["ta_exact"] - x["ta"]) for x in rows.values())
-    fixed = [(f["method"], f["dt"], listing(f["matches"])) for f in r["fixed_step"]]
-    fixed_all = [f for f in r["fixed_step"] if len(f["matches"]) == len(rows)]
-    direct = [(sf, x["ta"]["value"], x["ta"]["error"], rows[sf]["printed_ta"],
-               x["Sa"]["value"], rows[sf]["printed_Sa"]) for sf, x in r["direct"].items()]
-    direct_rows = [(sf, f"{num(t, 4)} ± {sci(e)}", p, num(S, 4), pr(q))
-                   for sf, t, e, p, S, q in direct]
-    direct_ok = [sf for sf, x in r["direct"].items() if x["ta"]["ok"]]
-    earlier = all(t < rows[sf]["ta"] for sf, t, *_ in direct)
-    less = all(rows[sf]["ta"] - t < rows[sf]["offset"] for sf, t, *_ in direct)
-    closure = ("arrests earlier, but by less" if earlier and less else
-               "arrests earlier" if earlier else "does not arrest earlier in every row")
     agree = max(x["slump_difference"] for x in rows.values())
-    rounding = max(x["printed_rounding"] for x in rows.values())
+    bullets = "\n".join((_ta_stopping(r), _ta_inputs(rows), _ta_fixed_steps(r["fixed_step"], rows),
+                         _ta_closure(r["direct"], rows)))
     return f"""## 6. Table 2: t_a*, unexplained
 
 Command: {command("ta")}.
@@ -353,6 +326,22 @@ integration of `papers/arrest.py` (different variables, float64 DOP853 at two to
 agrees with it to {sci(agree)}.  Hypotheses for the printed values, each tested from the
 paper variant's onset:
 
+{bullets}
+
+The printed t_a* remain unexplained; slump keeps its t_a*.
+"""
+
+
+def _ta_stopping(r):
+    """The bullets on stopping early and on stopping thresholds."""
+    rows = r["rows"]
+    ds1 = [x["dS_at_printed_ta"] for x in rows.values()]
+    ds2 = [x["dS_early"] for x in rows.values()]
+    lev = [(sf, *(f"{num(x[f'{k}_levels'][0], places)} … {num(x[f'{k}_levels'][1], places)}"
+                  for k, places in (("h", 4), ("ub", 4), ("q", 5)))) for sf, x in rows.items()]
+    common = r["common"]
+    empty = {k: v[0] > v[1] for k, v in common.items()}
+    return f"""\
 * **Stopping early.**  The previous account argued that stopping early would leave S_a*
   less negative and so could not explain the printed values.  That argument is wrong:
   near arrest S* − S_a* ∝ (t_a* − t*)^{{8/3}} (dS*/dt* = −8h*ū*, h* ∝ (t_a* − t*)^{{2/3}},
@@ -364,7 +353,21 @@ paper variant's onset:
 
 {_indent(table(("S_f*", "h*/h_e*", "ū*/ū_d*", "q*/q_e*"), lev), 2)}
 
-  {_threshold_sentence(common, empty)}
+  {_threshold_sentence(common, empty)}"""
+
+
+def _ta_inputs(rows):
+    """The bullets on rounded and on perturbed onset inputs."""
+    keys = ("ubd", "he", "Sd", "phi", "psi")
+    pert = [[sf] + [pr(f"{x['perturbations'][k]['relative'] * 100:+.1f} % ")
+                    + f"({'S_a* ok' if x['perturbations'][k]['Sa_ok'] else 'S_a* ✗'})"
+                    for k in keys] for sf, x in rows.items()]
+    all_pert = [k for k in keys if all(x["perturbations"][k]["Sa_ok"] for x in rows.values())]
+    spans = {k: span([abs(x["perturbations"][k]["relative"]) * 100 for x in rows.values()],
+                     lambda v: f"{v:.1f}") for k in keys}
+    shift = max(x["rounded_inputs_shift"] for x in rows.values())
+    rounding = max(x["printed_rounding"] for x in rows.values())
+    return f"""\
 * **Rounded inputs.**  With the printed φ, ψ, or all printed onset values (t_d*, S_d*, q_d*,
   φ, ψ), t_a* moves by at most {sci(shift)} (§5): not the cause.
 * **Perturbed inputs.**  The relative change of one onset input that moves t_a* to the
@@ -375,14 +378,35 @@ paper variant's onset:
   {"No single input" if not all_pert else "Only " + listing(all_pert)} keeps S_a* as printed
   in every row; the changes needed ({listing(f"{NAMES.get(k, k)} {v} %" for k, v in
   spans.items())}) are larger than the rounding of the printed onset values (at most
-  {100 * rounding:.1f} %).
+  {100 * rounding:.1f} %)."""
+
+
+def _ta_fixed_steps(fixed_step, rows):
+    """The bullet on fixed-step Euler and RK4."""
+    fixed = [(f["method"], f["dt"], listing(f["matches"])) for f in fixed_step]
+    fixed_all = [f for f in fixed_step if len(f["matches"]) == len(rows)]
+    return f"""\
 * **Fixed-step integration in t*** (Euler, RK4; "arrest" at the last step with h*, ū* > 0),
   rows whose t_a* and S_a* both print as in the paper:
 
 {_indent(table(("method", "Δt", "rows reproduced"), fixed), 2)}
 
   {"No step reproduces all four rows." if not fixed_all else
-   "Reproducing all four rows: " + listing(f"{f['method']} Δt = {f['dt']}" for f in fixed_all)}
+   "Reproducing all four rows: " + listing(f"{f['method']} Δt = {f['dt']}" for f in fixed_all)}"""
+
+
+def _ta_closure(direct, rows):
+    """The bullet on the closure (3.31): the direct solver's t_a*, S_a*."""
+    found = [(sf, x["ta"]["value"], x["ta"]["error"], rows[sf]["printed_ta"],
+              x["Sa"]["value"], rows[sf]["printed_Sa"]) for sf, x in direct.items()]
+    direct_rows = [(sf, f"{num(t, 4)} ± {sci(e)}", p, num(S, 4), pr(q))
+                   for sf, t, e, p, S, q in found]
+    direct_ok = [sf for sf, x in direct.items() if x["ta"]["ok"]]
+    earlier = all(t < rows[sf]["ta"] for sf, t, *_ in found)
+    less = all(rows[sf]["ta"] - t < rows[sf]["offset"] for sf, t, *_ in found)
+    closure = ("arrests earlier, but by less" if earlier and less else
+               "arrests earlier" if earlier else "does not arrest earlier in every row")
+    return f"""\
 * **The closure (3.31) itself.**  The full moving-boundary problem solved directly
   (`slump.verify`, no self-similar closure, Richardson error bars) {closure}:
 
@@ -390,10 +414,7 @@ paper variant's onset:
                direct_rows), 2)}
 
   {"It prints the printed t_a* in " + listing(direct_ok) if direct_ok else
-   "It reproduces none of the printed t_a*"}.
-
-The printed t_a* remain unexplained; slump keeps its t_a*.
-"""
+   "It reproduces none of the printed t_a*"}."""
 
 
 def _threshold_sentence(common, empty):
