@@ -100,7 +100,7 @@ def plot(out):
     panels = (("dta", r"(a) $t_a^*$ closure $-$ direct", r"$\Delta t_a^*$ (closure $-$ direct)"),
               ("dSa", r"(b) $S_a^*$ closure $-$ direct", r"$\Delta S_a^*$ (closure $-$ direct)"),
               ("max_dq", r"(c) max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment",
-               r"$\max_t |\Delta q^*|$, $\max_t |\Delta h^*|$"))
+               r"largest $|\Delta q^*|$, $|\Delta h^*|$"))
     for ax, (name, title, ylabel) in zip(axes, panels, strict=True):
         ax.errorbar(col["sf"], col[name], yerr=col[name + "_err"], fmt="o-", ms=3, capsize=2,
                     label=r"$\max|\Delta q^*|$" if name == "max_dq" else None)
