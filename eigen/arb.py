@@ -33,6 +33,20 @@ def workprec(bits):
         yield
 
 
+@contextmanager
+def series_workprec(bits, length):
+    """flint's working precision ``bits`` and power-series length cap ``length`` (also
+    process-global: every series operation truncates to it) for the block, under
+    :data:`FLINT_LOCK`."""
+    with FLINT_LOCK, flint.ctx.workprec(bits):
+        cap = flint.ctx.cap
+        flint.ctx.cap = length
+        try:
+            yield
+        finally:
+            flint.ctx.cap = cap
+
+
 def bits(dps, extra=0):
     """Working bits for ``dps`` decimal digits plus ``extra`` digits of guard."""
     return int(math.ceil((dps + extra) * BITS_PER_DIGIT)) + 8

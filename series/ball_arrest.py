@@ -19,7 +19,8 @@ k = |S_d*| (the system is homogeneous of degree one in (S, ū); w scales like 1/
 *One step* s_k → s_k + Δ.  Y_k is a box holding y(s_k), ỹ_k its midpoint.
 
 1. *Point solution.*  Taylor coefficients c_0 … c_p of the solution through ỹ_k
-   (recurrences of the right-hand sides, :func:`_taylor`).  Its truncation error comes
+   (:func:`_taylor`: the series engine of the estimated arrest, Newton's iteration on
+   power series in balls, :mod:`series.arb_newton`).  Its truncation error comes
    from a Cauchy estimate: a complex box B_c with ỹ_k + D(0, ρ)·f(s_k + D(0, ρ), B_c) ⊂ B_c
    (ρ = Δ/q; f over boxes in the mean value form) holds the solution, analytic on the
    disc |s − s_k| ≤ ρ (the Picard operator maps the analytic functions with values in
@@ -39,18 +40,21 @@ S(∞) − S(L) ∈ −3φ ū(L)^{8/3}·[w^{5/3}/D over the region].
 """
 
 from dataclasses import dataclass
-from operator import mul
 
 import flint
-from flint import acb, arb
-from slump.eigen.arb import ARB, interval
+from flint import acb, arb, arb_series
+from slump.eigen.arb import ARB, interval, series_workprec
 from slump.eigen.errors import CheckFailed
 from slump.symbolic import generated as gen
 
+from . import arb_newton
+
 #: ρ = Δ / Q: the disc of the Cauchy estimate against the step.
 Q = arb(1) / 4
-#: largest Taylor order.
-MAX_ORDER = 90
+#: largest Taylor order, per bit of the working precision: the order needed is about
+#: log(M/tol)/log(1/Q) ≈ 0.5 per bit of the tolerance (an order one and a half times that
+#: means the step is far too long).
+MAX_ORDER_PER_BIT = 0.75
 #: most steps (accepted or rejected) before the integration gives up.
 MAX_STEPS = 3000
 #: first step.
@@ -149,47 +153,18 @@ def _centred(decay, box):
     return out + [0 * box[3]] * (len(box) - 3)
 
 
-def _dot(a, b, n, first=0):
-    """Σ_{j=first}^{n} a_j b_{n−j} (coefficient n of a product, the terms j < first left out)."""
-    return sum(map(mul, a[first:n + 1], b[n - first::-1]), arb(0))
-
-
-def _square(a, n):
-    """Coefficient n of a², each pair of distinct factors once."""
-    half = sum(map(mul, a[:(n + 1) // 2], a[n:n // 2:-1]), arb(0))
-    return 2 * half + a[n // 2] ** 2 if n % 2 == 0 else 2 * half
-
-
-def _taylor(y0, s0, order):
-    """Taylor coefficients c_0 … c_order of the solution with y(s0) = y0 (points), by
-    the recurrences of the right-hand sides (each coefficient once): w = P/S and the
-    quotients by D = (φ − 2)P + 2ψ from q_n = (a_n − Σ_{j≥1} d_j q_{n−j})/d_0,
-    H = ū^{8/3} w^{5/3} from w H' = (−(8/3) w + (5/3) w') H, i.e.
-    n w_0 H_n = Σ_{j≥1} ((8/3)(j w_j − w_{j−1}) − n w_j) H_{n−j}, and e^{-s} as an
-    exponential."""
-    _, S0, P0, phi, psi, ubd = y0
-    t, S, P = [y0[0]], [S0], [P0]
-    E = [(-s0).exp()]
-    w, H, A, T1, X, Y, dS = ([] for _ in range(7))
-    slope, D0, relax = phi - 2, P0 * (phi - 2) + 2 * psi, 5 - 4 * phi
-
-    def by_D(a, q, n):
-        return (a - slope * _dot(P, q, n, 1)) / D0
-
-    for n in range(order):
-        if n:
-            E.append(-E[-1] / n)
-        w.append((P[n] - _dot(S, w, n, 1)) / S0)
-        A.append(8 * (n * w[n] - w[n - 1]) / 3 if n else arb(0))
-        H.append((ubd * E[0]) ** (arb(8) / 3) * w[0] ** (arb(5) / 3) if n == 0 else
-                 (_dot(A, H, n, 1) - n * _dot(w, H, n, 1)) / (n * w[0]))
-        T1.append(by_D(_dot(E, w, n), T1, n))
-        X.append(by_D(H[n], X, n))
-        dS.append(-8 * phi * X[n])
-        Y.append(by_D((5 * psi) * P[n] - relax * _square(P, n), Y, n))
-        t.append(ubd * phi * T1[n] / (n + 1))
-        S.append(dS[n] / (n + 1))
-        P.append((_dot(w, dS, n) + Y[n]) / (n + 1))
+def _taylor(y0, s0, order, step):
+    """Taylor coefficients c_0 … c_order of the solution with y(s0) = y0 (points): the
+    engine of the estimated arrest (:func:`series.arb_newton.expand`, Newton's iteration
+    on power series in balls, in σ = τ/step) in (t, S, w = P/S, ū = ū_d e^{-s0},
+    U = ū^{8/3}), and P = S w by one product; the constants (φ, ψ, ū_d) have rate 0."""
+    t0, S0, P0, phi, psi, ubd = y0
+    ub0 = ubd * (-s0).exp()
+    with series_workprec(flint.ctx.prec, order + 2):
+        t, S, w, _, _ = arb_newton.expand([t0, S0, P0 / S0, ub0, ub0 ** (arb(8) / 3)],
+                                          order, phi, psi, step)
+        P = (arb_series(S, prec=order + 1) * arb_series(w, prec=order + 1)).coeffs()
+    P = P + [arb(0)] * (order + 1 - len(P))
     zeros = [arb(0)] * order
     return [t, S, P] + [[y0[i]] + zeros for i in range(3, 6)]
 
@@ -309,10 +284,10 @@ def _step(Y, s, step, tol):
     order = 1
     while Q ** (order + 1) / (1 - Q) * scale > 1:
         order += 1
-        if order > MAX_ORDER:
+        if order > MAX_ORDER_PER_BIT * flint.ctx.prec:
             return None
     mid = [arb(y.mid()) for y in Y]
-    point = _taylor(mid, arb(s), order)
+    point = _taylor(mid, arb(s), order, step)
     out = []
     for i in range(size):
         remainder = bound[i] * Q ** (order + 1) / (1 - Q)

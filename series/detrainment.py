@@ -40,7 +40,7 @@ from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.estimate import Estimate
 from slump.symbolic import generated as gen
 
-from . import taylor, taylor_newton
+from . import arb_newton, taylor
 
 #: digits of the step tolerance beyond the requested accuracy.
 TOLERANCE_DIGITS = 5
@@ -56,14 +56,14 @@ SENSITIVITY_MARGIN = 1e-3
 SCALE_DPS = 30
 #: expansions kept for evaluating states (one per step; recomputed when evicted).
 CACHED_STEPS = 8
-#: digits from which the mpmath backend expands by Newton's iteration on power series
-#: (series.taylor_newton) instead of the recurrences (measured crossover, see the bench).
+#: order of the float64 expansion that estimates the first radius of convergence.
+PILOT_ORDER = 20
+#: digits from which the mpmath backend expands by Newton's iteration on power series in
+#: balls (series.arb_newton) instead of the recurrences (measured crossover, see the bench).
 NEWTON_DPS = 60
 #: Taylor order per digit with Newton's iteration: its cost grows about linearly with the
 #: order (FFT products), so longer series and fewer steps pay (ln 10 / 1.3).
 NEWTON_ORDER_PER_DIGIT = math.log(10) / 1.3
-#: order of the float64 expansion that estimates the first radius of convergence.
-PILOT_ORDER = 20
 #: times this close below t_d* (relatively: a float64 rounding of it) count as t_d*.
 START_ROUNDING = 2.0 ** -50
 #: states of the arrest system, in the order of :func:`symbolic.generated.arrest_taylor`.
@@ -240,8 +240,10 @@ class _Path:
             f = taylor.FLOAT_SERIES
             pilot = gen.arrest_taylor(f, PILOT_ORDER, *(float(x) for x in self.y0),
                                       float(self.phi), float(self.psi))
-            radius = taylor_newton.radius_estimate(f, pilot, (S, W))
-            self.engine = taylor_newton.NewtonExpansion(self.ctx, self.phi, self.psi, radius)
+            radius = arb_newton.radius_estimate(f, pilot, (S, W))
+            self.engine = arb_newton.BallExpansion(
+                self.ctx, self.phi, self.psi, radius,
+                self._atol(self.ctx, self.tol, self.phi, self.psi), CONTROLLED)
         else:
             self.order = taylor.order_for(digits)
             self.engine = self._expand

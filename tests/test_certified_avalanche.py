@@ -162,10 +162,11 @@ def test_threads_give_the_same_balls():
     assert flint.ctx.prec == before
 
 
-def test_arrest_recurrences_match_the_generated_right_hand_sides():
-    """The Taylor coefficients of series.ball_arrest (hand-written recurrences in
-    (t, S, P = S w)) equal those from arb_series arithmetic on the generated arrest_*
-    right-hand sides in (t, S, w), to 40 digits, for 30 orders."""
+def test_arrest_coefficients_match_the_generated_right_hand_sides():
+    """The Taylor coefficients of series.ball_arrest (Newton's iteration in balls,
+    series.arb_newton, mapped to (t, S, P = S w)) equal those from term-by-term arb_series
+    arithmetic on the generated arrest_* right-hand sides in (t, S, w), to 40 digits, for
+    30 orders."""
     from flint import arb_series
     from slump.eigen.arb import ARB
     from slump.series.ball_arrest import _taylor
@@ -177,7 +178,7 @@ def test_arrest_recurrences_match_the_generated_right_hand_sides():
         try:
             S0, w0, s0 = arb(-1), arb("9.84"), arb("0.3")
             constants = [arb("1.56"), arb("3.647"), arb("0.1212")]
-            ours = _taylor([arb(0), S0, S0 * w0] + constants, s0, order)
+            ours = _taylor([arb(0), S0, S0 * w0] + constants, s0, order, arb("0.5"))
             ref = [[arb(0)], [S0], [w0]]
             for n in range(order):
                 length = n + 1

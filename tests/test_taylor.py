@@ -8,7 +8,8 @@ Sources of the expected values, each test says which:
   SymPy (an independent way to the same coefficients);
 * the tangents (variational recurrences) against central differences of the plain
   recurrences at 50 digits;
-* Newton's iteration on power series (series.taylor_newton) against the recurrences.
+* Newton's iteration on power series in balls (series.arb_newton) against the
+  recurrences at 30 more digits, and the arrest it gives against the recurrences' arrest.
 """
 
 import math
@@ -16,7 +17,9 @@ import math
 import mpmath
 import pytest
 import sympy as sp
-from slump.series import taylor, taylor_newton
+from flint import arb
+from slump.eigen.arb import series_workprec, to_arb
+from slump.series import arb_newton, taylor
 from slump.symbolic import codegen, detrainment
 from slump.symbolic import generated as gen
 
@@ -166,21 +169,50 @@ def _scaled_state(ctx):
 
 
 @pytest.mark.parametrize("dps", [40, 90])
-def test_newton_series_equal_recurrences(dps):
-    """series.taylor_newton.expand (fixed-point power series, Newton's iteration) gives the
-    Taylor polynomial of the recurrences: every coefficient times 0.2^k (a step of the
-    run) agrees to 10^-(dps-3), for the series variable scaled by the radius estimate
-    and by twice it."""
-    ctx = _ctx(dps)
+def test_ball_newton_series_hold_the_recurrences(dps):
+    """series.arb_newton.expand (Newton's iteration on power series in balls, at dps
+    digits and its guard bits) holds the coefficients of the generated recurrences run on
+    the same exact
+    state at dps + 30 digits (an independent way to them), to their rounding, and its
+    radii times 0.2^k (a step of the run) are below 10^-(dps-3): for the series variable
+    unscaled, scaled by the radius estimate and by twice it."""
+    ctx, fine = _ctx(dps), _ctx(dps + 30)
     y, phi, psi = _scaled_state(ctx)
     order = taylor.order_for(dps)
-    want = gen.arrest_taylor(ctx, order, *y, phi, psi)
-    radius = taylor_newton.radius_estimate(ctx, want, (1, 2))
-    for H in (radius, 2 * radius):
-        got = taylor_newton.expand(ctx, y, order, phi, psi, H)
-        for a, b in zip(got, want):
-            worst = max(abs(p - q) * ctx.mpf("0.2") ** k for k, (p, q) in enumerate(zip(a, b)))
-            assert worst <= ctx.mpf(10) ** -(dps - 3)
+    want = gen.arrest_taylor(fine, order, *(fine.mpf(x) for x in y), fine.mpf(phi),
+                             fine.mpf(psi))
+    radius = arb_newton.radius_estimate(fine, want, (1, 2))
+    for H in (1, radius, 2 * radius):
+        with series_workprec(ctx.prec + arb_newton.GUARD_BITS, order + 2):
+            got = arb_newton.expand([to_arb(x) for x in y], order, to_arb(phi), to_arb(psi),
+                                    to_arb(fine.mpf(H)))
+            for a, b in zip(got, want):
+                for k, (p, q) in enumerate(zip(a, b)):
+                    slack = arb(10) ** -(dps + 25) * (abs(to_arb(q)) + 1)
+                    assert abs(arb(p.mid()) - to_arb(q)) <= arb(p.rad()) + slack, (H, k)
+                    assert arb(p.rad()) * arb("0.2") ** k <= arb(10) ** -(dps - 3), (H, k)
+
+
+@pytest.mark.parametrize("dps", [30, 100])
+def test_ball_newton_arrest_agrees_with_the_recurrences(dps, monkeypatch):
+    """The detrainment stage from the 40-digit start of S_f* = 3 (inputs exact) with the
+    coefficients from Newton's iteration in balls and from the generated recurrences
+    (series.detrainment.NEWTON_DPS moved to force each): t_a*, S_a* agree within the sum
+    of their estimates, and each estimate is below 10^-dps relative."""
+    from slump.eigen.accuracy import Accuracy
+    from slump.papers.bench.integrator import start
+    from slump.series import detrainment
+
+    st, accuracy = start(), Accuracy.of(dps=dps)
+    runs = {}
+    for name, switch in (("newton", 0), ("recurrences", 10**6)):
+        monkeypatch.setattr(detrainment, "NEWTON_DPS", switch)
+        runs[name] = detrainment.integrate(st, accuracy, accuracy.context())
+        assert runs[name].expansion == name
+    for q in ("ta", "Sa"):
+        x, y = getattr(runs["newton"], q), getattr(runs["recurrences"], q)
+        assert abs(x.value - y.value) <= x.error + y.error, q
+        assert max(x.error, y.error) <= mpmath.mpf(10) ** -dps * abs(y.value), q
 
 
 def test_order_grows_with_digits():
@@ -204,10 +236,10 @@ def test_step_size_from_the_last_two_terms():
 @pytest.mark.slow
 def test_newton_arrest_honest_at_700_digits():
     """The arrest stage from the 40-digit start of S_f* = 3 (inputs exact) at 700 digits
-    (order 1250, Newton's iteration) against the same start at 720: t_a*, S_a* within
-    their own estimates.  With 64 fixed guard bits S_a* lost 83 bits to the fixed-point
-    rounding and missed its estimate ninefold (series.taylor_newton.guard_bits).
-    Runtime: about 2 minutes."""
+    (order 1250, Newton's iteration in balls) against the same start at 720: t_a*, S_a*
+    within their own estimates.  (A fixed-point version of the iteration with 64 guard
+    bits once lost 83 bits in S_a* and missed its estimate ninefold; the balls' radii
+    now carry that rounding.)  Runtime: about 2 minutes."""
     from slump.eigen.accuracy import Accuracy
     from slump.papers.bench.integrator import start
     from slump.series import detrainment
