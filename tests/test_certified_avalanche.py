@@ -5,8 +5,8 @@ mpmath roots, heuristic tails, a float scan for t_d*, GBS extrapolation for t_a*
 twice the digits, at S_f* values that are not in the paper; every printed ball
 (enclosure rule, compared in exact rationals) must hold it and be tight (radius below
 10^-dps relative).  Refusals: below and too close to S_c.  The zero finder on a
-manufactured series with known zeros; the Taylor recurrences of the arrest system
-against arb_series arithmetic on the generated right-hand sides.
+manufactured series with known zeros; the Taylor coefficients of the arrest system
+against term-by-term arb_series arithmetic on the generated right-hand sides.
 """
 
 import math
@@ -69,6 +69,20 @@ def test_printed_balls_hold_the_double_precision_solution_slow(sf, dps, arrest):
     1.7 and 5.3 (dps 20), against twice the digits."""
     _check_against(certify_avalanche(sf, dps=dps, arrest=arrest),
                    slump.avalanche(sf, dps=2 * dps))
+
+
+def test_arrest_certified_past_51_digits():
+    """At 60 digits (the validated arrest once stalled above 51) the certified avalanche
+    of S_f* = 3 holds slump.avalanche at 120 digits, every ball tight."""
+    _check_against(certify_avalanche("3", dps=60), slump.avalanche("3", dps=120))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sf", ["2.5", "3.7"])
+def test_arrest_certified_at_100_digits(sf):
+    """At 100 digits, the certified avalanche holds slump.avalanche at 200 digits.
+    Runtime: about 30 s each."""
+    _check_against(certify_avalanche(sf, dps=100), slump.avalanche(sf, dps=200))
 
 
 def test_regime_must_be_proven_underdamped():
