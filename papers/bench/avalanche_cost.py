@@ -15,13 +15,18 @@ Cases (column ``case``):
 * ``certified``: the cost of proof at 30 digits: ``Avalanche(dps=30)`` (method
   ``dps30``) against :func:`series.certified.certify_avalanche` at 30 digits to arrest
   (``certified30``) and to the onset of detrainment only (``certified30_onset``, no
-  t_a*, S_a*: their errors are left out); ``estimate`` of a certified row is its
-  largest proven radius.
+  t_a*, S_a*: their errors are left out); full run only, the same at 300 digits
+  (``dps300``, ``certified300``); ``estimate`` of a certified row is its largest proven
+  radius;
+* ``sample`` (full run only): ``Avalanche(dps=20)`` solved to arrest (``dps20``) and the
+  same avalanche's ``sample`` of :data:`SAMPLE_TIMES` times from 0 to past arrest
+  (``sample20``, timed alone, the solve before it not counted).
 
 Every run starts from a fresh object (no cached stage).  ``error`` is the largest
 relative error of t_d*, S_d*, q_d*, φ, ψ, t_a*, S_a* (``worst`` names it) against an
 Avalanche at ``reference_dps`` digits; ``estimate`` is the run's own largest error
-estimate (None for the baseline).  Runtime: about 15 s (full: about 1 min more).
+estimate (None for the baseline).  Runtime: about 15 s (full: about 5 min more, most of
+it the certified avalanche at 300 digits).
 """
 
 from slump.series.avalanche import Avalanche, solve
@@ -35,8 +40,12 @@ RTOL = 1e-12
 QUANTITIES = ("td", "Sd", "qd", "phi", "psi", "ta", "Sa")
 #: extra digits of the reference of the ``unit``, ``critical`` and ``certified`` runs.
 REFERENCE_EXTRA = 20
-#: digits of the ``certified`` case (issue 15: a certified solve at 30 digits).
+#: digits of the ``certified`` case (a certified solve at 30 digits; 300 in a full run).
 CERTIFIED_DPS = 30
+CERTIFIED_HIGH_DPS = 300
+#: times of the ``sample`` case, and its digits.
+SAMPLE_TIMES = 1000
+SAMPLE_DPS = 20
 
 COLUMNS = ("case", "method", "path", "dps", "rtol", "reference_dps", "error", "worst",
            "estimate", "seconds", "evaluations", "derivative_evaluations", "float_samples",
@@ -85,11 +94,36 @@ def _digits(case, sf, dps):
     return _ours(case, f"dps{dps}", ref, ref_dps, lambda: Avalanche(sf, dps=dps))
 
 
-def _certified(ref, ref_dps, arrest):
-    run = measure(certify_avalanche, SF, dps=CERTIFIED_DPS, arrest=arrest)
+def _certified(ref, ref_dps, arrest, dps=CERTIFIED_DPS):
+    run = measure(certify_avalanche, SF, dps=dps, arrest=arrest)
     estimate = max(q.error for q in run.value.quantities.values())
-    method = f"certified{CERTIFIED_DPS}" + ("" if arrest else "_onset")
-    return _row("certified", method, run, ref, ref_dps, "arb", CERTIFIED_DPS, None, estimate)
+    method = f"certified{dps}" + ("" if arrest else "_onset")
+    return _row("certified", method, run, ref, ref_dps, "arb", dps, None, estimate)
+
+
+def _sample():
+    """The ``sample`` rows: a solve at SAMPLE_DPS digits, then its sample of SAMPLE_TIMES
+    times (errors: the largest estimate of the sample's states)."""
+    import numpy as np
+
+    ref_dps = SAMPLE_DPS + REFERENCE_EXTRA
+    ref = _reference(ref_dps)
+    solved = _ours("sample", f"dps{SAMPLE_DPS}", ref, ref_dps,
+                   lambda: Avalanche(SF, dps=SAMPLE_DPS))
+    av = _full(Avalanche(SF, dps=SAMPLE_DPS))
+    times = np.linspace(0, 1.2 * float(av.ta.value), SAMPLE_TIMES)
+    run = measure(av.sample, times)
+    sampled = dict(solved, method=f"sample{SAMPLE_DPS}", seconds=run.seconds,
+                   evaluations=run.evaluations, cost_in_E=run.seconds / solved["seconds_per_E"])
+    return [solved, sampled]
+
+
+def _certified_high():
+    dps = CERTIFIED_HIGH_DPS
+    ref_dps = dps + REFERENCE_EXTRA
+    ref = _reference(ref_dps)
+    return [_ours("certified", f"dps{dps}", ref, ref_dps, lambda: Avalanche(SF, dps=dps)),
+            _certified(ref, ref_dps, arrest=True, dps=dps)]
 
 
 def rows(quick=False):
@@ -110,6 +144,7 @@ def rows(quick=False):
         out.append(_digits("unit", SF, 100))
         sf = honesty.near_critical()
         out += [_digits("critical", sf, 15), _digits("critical", sf, 60)]
+        out += _sample() + _certified_high()
     return out
 
 

@@ -28,12 +28,12 @@ def run(out, quick=False, log=print):
     missing = roots_compare.cxroots_missing()
     if missing:
         log(missing)
-    results = {}
+    before, results = targets.previous_units(), {}
     for name, module in STUDIES.items():
         t0 = time.perf_counter()
         results[name] = module.write(out, quick)
         log(f"{name}: {time.perf_counter() - t0:.1f} s")
     plots.write_all(out)
-    found = targets.evaluate(results, quick)
+    found = targets.evaluate(results, quick, before)
     targets.write(out, found)
     return found

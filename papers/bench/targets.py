@@ -6,12 +6,19 @@ measured in the same run; a target whose measurement is not in the run (a --quic
 or an optional package missing) says so in its note.
 """
 
+import csv
+import math
+from pathlib import Path
+
 from . import avalanche_cost, honesty, precision, roots_compare
 from .common import Target, context, write_csv
 
 COLUMNS = ("target", "measured", "goal", "met", "note")
-#: wall-clock budget of ``slump solve --sf 3.0 --dps 1000`` (seconds).
-SOLVE_1000_SECONDS = 600
+#: wall-clock budgets of ``slump solve --sf 3.0`` at 1000 and 300 digits (seconds).
+SOLVE_1000_SECONDS = 40
+SOLVE_300_SECONDS = 3
+#: the committed run the no-slowdown targets compare with (avalanche.csv).
+PREVIOUS = Path(__file__).resolve().parents[1] / "bench_results" / "avalanche.csv"
 
 
 def _at_most(name, measured, goal, note):
@@ -56,9 +63,32 @@ def _ratio_text(value):
     return "not run" if value is None else f"{value:.3g}x"
 
 
-def _solve_1000(table):
-    rows = [r for r in table if r["quantity"] == "ta" and int(r["dps"]) == 1000]
+def _solve(table, dps):
+    """Seconds of the t_a* row at ``dps`` digits of the precision study (None if absent)."""
+    rows = [r for r in table if r["quantity"] == "ta" and int(r["dps"]) == dps]
     return float(rows[0]["seconds"]) if rows else None
+
+
+def _growth_300_1000(table):
+    """The cost growth exponent of t_a* from 300 to 1000 digits (two points)."""
+    low, high = _solve(table, 300), _solve(table, 1000)
+    return math.log(high / low) / math.log(1000 / 300) if low and high else None
+
+
+def previous_units():
+    """{method: seconds} of the ``unit`` rows of the committed run (read before a run that
+    writes into its directory replaces it; empty if there is none)."""
+    if not PREVIOUS.exists():
+        return {}
+    with PREVIOUS.open(newline="") as f:
+        return {r["method"]: float(r["seconds"]) for r in csv.DictReader(f)
+                if r["case"] == "unit"}
+
+
+def _slowdown(aval, before, method):
+    """Seconds of the ``unit`` row ``method`` over those of the committed run, or None."""
+    now = {r["method"]: float(r["seconds"]) for r in aval if r["case"] == "unit"}
+    return now[method] / before[method] if method in now and method in before else None
 
 
 def _precision_honesty(table):
@@ -70,8 +100,10 @@ def _precision_honesty(table):
     return float(max(ratios.values())), [k for k, v in ratios.items() if v > 1]
 
 
-def evaluate(results, quick):
-    """Targets from ``results`` = {study: rows} (rows as the studies return them)."""
+def evaluate(results, quick, before=None):
+    """Targets from ``results`` = {study: rows} (rows as the studies return them);
+    ``before`` = :func:`previous_units` of the committed run."""
+    before = before or {}
     aval, roots = results["avalanche"], results["roots"]
     fit_range = precision.FIT_RANGE if not quick else (15, 60)
     arrest_fit = precision.ARREST_FIT if not quick else (15, 30)
@@ -106,8 +138,14 @@ def evaluate(results, quick):
         _at_most("S_c + 1e-6: avalanche at 60 digits / at 15 digits (seconds)",
                  avalanche_cost.ratio(aval, "critical", "dps60", "dps15"), 20, full_only),
         _at_most("slump solve --sf 3.0 --dps 1000 (seconds, one Avalanche to t_a*)",
-                 _solve_1000(results["precision"]), SOLVE_1000_SECONDS,
+                 _solve(results["precision"], 1000), SOLVE_1000_SECONDS,
                  "--quick runs it not" if quick else "precision.csv, t_a* at 1000 digits"),
+        _at_most("slump solve --sf 3.0 --dps 300 (seconds, one Avalanche to t_a*)",
+                 _solve(results["precision"], 300), SOLVE_300_SECONDS,
+                 "--quick runs it not" if quick else "precision.csv, t_a* at 300 digits"),
+        _at_most("cost growth exponent, t_a*, 300 -> 1000 digits",
+                 _growth_300_1000(results["precision"]), 2,
+                 "--quick runs it not" if quick else "precision.csv, two points"),
         _at_most("cost growth exponent, t_a* (one avalanche)", fitted("ta", arrest_exps), 2.5,
                  span("ta", arrest_exps, "30-300")),
         _at_most("honesty: largest true/claimed error ratio", worst, 1,
@@ -121,10 +159,21 @@ def evaluate(results, quick):
                  len(loose_arrest), 0, "honesty.csv, method arrest: "
                  + (", ".join(loose_arrest) or "none")),
         _at_most("certified avalanche to arrest / uncertified, 30 digits (seconds)",
-                 avalanche_cost.ratio(aval, "certified", "certified30", "dps30"), 10,
+                 avalanche_cost.ratio(aval, "certified", "certified30", "dps30"), 3,
                  "to the onset of detrainment: "
                  + _ratio_text(avalanche_cost.ratio(aval, "certified", "certified30_onset",
                                                     "dps30"))),
+        _at_most("certified avalanche to arrest / uncertified, 300 digits (seconds)",
+                 avalanche_cost.ratio(aval, "certified", "certified300", "dps300"), 5,
+                 full_only),
+        _at_most("sample of 1000 times / one solve to arrest, 20 digits (seconds)",
+                 avalanche_cost.ratio(aval, "sample", "sample20", "dps20"), 5, full_only),
+        _at_most("S_c to 100000 digits (seconds)", None, 600,
+                 "the precision study stops at 1000 digits"),
+        _at_most("no slowdown at 15 digits: Avalanche(dps=15) / the committed run",
+                 _slowdown(aval, before, "dps15"), 1.1, "avalanche.csv against the committed one"),
+        _at_most("no slowdown at 50 digits: Avalanche(dps=50) / the committed run",
+                 _slowdown(aval, before, "dps50"), 1.1, "avalanche.csv against the committed one"),
         _at_most("avalanche cost at 15 digits / one E evaluation", _unit(aval, "dps15"), 300,
                  "Avalanche(dps=15), seconds over one mpmath E at 15 digits"),
         _at_most("avalanche cost at 50 digits / one E evaluation", _unit(aval, "dps50"), 500,
