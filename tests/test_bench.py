@@ -130,7 +130,7 @@ def test_without_cxroots(monkeypatch, tmp_path):
     logged = []
     monkeypatch.setattr(suite, "STUDIES", {})
     monkeypatch.setattr(suite.plots, "write_all", lambda out: [])
-    monkeypatch.setattr(suite.targets, "evaluate", lambda results, quick: [])
+    monkeypatch.setattr(suite.targets, "evaluate", lambda results, quick, before: [])
     monkeypatch.setattr(suite.targets, "write", lambda out, found: None)
     suite.run(tmp_path, quick=True, log=logged.append)
     assert message in logged
