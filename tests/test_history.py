@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from slump.eigen.errors import InputError
 from slump.series.app.cli import main
+from slump.series.app.output.history import read_csv
 from slump.series.app.output.scenes import write as write_scene
 from slump.series.physical import history, scenes
 
@@ -132,5 +133,5 @@ def test_bad_history_file(tmp_path, capsys):
     p = tmp_path / "bad.csv"
     p.write_text("time,angle\n0,1\n1,2\n")
     with pytest.raises(InputError, match="bad.csv: column 1 must be 't \\(s\\)'"):
-        history.read_csv(p)
+        read_csv(p)
     assert main(["analyse", str(p)]) == 2

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from slump.eigen.estimate import Estimate
 from slump.series.app.cli import main
+from slump.series.app.output.reference_units import PROFILE_HEADER, SERIES_HEADER
 from slump.series.physical import dimensional as dim
 from slump.series.physical import scenes
-from slump.series.physical.reference_units import PROFILE_HEADER, SERIES_HEADER
 
 CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
 CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet", "--samples", "41"]

@@ -8,13 +8,19 @@ import numpy as np
 import pytest
 from slump.eigen.errors import InputError
 from slump.series.app.cli import main
-from slump.series.direct.compare import compare_series
-from slump.series.direct.reference import compute_reference, read_series, write_reference
+from slump.series.app.output.reference import read_series, write_reference
+from slump.series.direct.compare import compare_table
+from slump.series.direct.reference import compute_reference
 from slump.series.direct.solver import Resolution
-from slump.series.direct.summary import ladder
+from slump.series.direct.summary import ladder, solve_levels
 
 LADDER = ladder(Resolution(16, 0.04), 3)
 CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
+
+
+def compare_series(path, sf, resolutions):
+    """The file at ``path`` against the direct solution on ``resolutions``."""
+    return compare_table(read_series(path), path, sf, solve_levels(sf, resolutions))
 
 
 @pytest.fixture(scope="module")

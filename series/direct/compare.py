@@ -3,7 +3,7 @@ milestones against the semi-analytic solution of paper §3 (:func:`slump.avalanc
 
 A file value is flagged when it differs from the reference by more than the combined error bar
 (reference error + the file's own ``*_err`` column when present) plus ``rel_tol`` times the
-reference scale of that column.  A file written by ``write_reference`` with the same resolutions
+reference scale of that column.  A file written by ``slump reference`` with the same resolutions
 reproduces the reference bit for bit: all norms are exactly zero.
 """
 
@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .reference import FIELD_OF, read_series, sample_levels
-from .summary import DEFAULT_CONTROLS, MILESTONES, solve_levels
+from .reference import FIELD_OF, sample_levels
+from .summary import MILESTONES
 
 
 @dataclass(frozen=True)
@@ -47,15 +47,10 @@ def _column_report(name, diff, tolerance):
                         worst, bool(worst > 1.0))
 
 
-def compare_series(path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
-    """Compare the series CSV at ``path`` with the direct reference at its own sample times."""
-    trajs = solve_levels(sf, resolutions, controls)
-    return compare_table(read_series(path), path, sf, trajs, rel_tol)
-
-
 def compare_table(table, path, sf, trajs, rel_tol=0.0):
-    """Compare a :class:`~series.direct.reference.SeriesTable` read from ``path`` with the
-    direct reference of the solved ladder ``trajs`` at the table's own sample times."""
+    """Compare a series table read from ``path`` (times ``t``, ``columns``, ``values``,
+    ``errors``: a :class:`~slump.series.app.output.reference.SeriesTable`) with the direct
+    reference of the solved ladder ``trajs`` at the table's own sample times."""
     ref = sample_levels(trajs, table.t)
     reports = []
     for name, values, errors in zip(table.columns, table.values, table.errors, strict=True):

@@ -16,7 +16,6 @@ slope S* = (tan θ − tan θ_c)/S_e is linear in (2.22), which removes the bias
 angle-linear fit on model data (see :data:`SPACES`).
 """
 
-import csv
 import math
 from dataclasses import dataclass
 
@@ -33,8 +32,6 @@ WINDOW, ORDER = 7, 3
 THRESHOLD = 10
 #: the fit space of the paper's correlations (5.3), (5.5).
 DEFAULT_SPACE = "angle"
-#: most samples read from a history file.
-SAMPLES_MAX = 10_000_000
 
 
 @dataclass(frozen=True)
@@ -75,54 +72,6 @@ class Analysis:
         return tuple((k, getattr(self, k)) for k in (
             "theta_f_mean", "theta_a_mean", "Theta_a", "theta_n", "theta_c", "Theta_e", "S_f",
             "Theta_e_master", "entrainment_duration", "avalanche_duration", "peak_rate"))
-
-
-# --- input ---------------------------------------------------------------------------
-def read_csv(path):
-    """(t in s, θ in deg) arrays from a CSV with header ``t (s),theta (deg)``, read line by
-    line: every row two finite plain numbers, times strictly increasing, angles in (0, 90)
-    deg.  InputError names the file and the line."""
-    from slump.series.direct.reference import read_cell
-
-    t, theta = [], []
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            header = next(reader, [])
-            _check_header(path, header)
-            for line, row in enumerate(reader, start=2):
-                if not row:
-                    continue
-                if len(row) != 2:
-                    raise InputError(f"{path}: line {line} has {len(row)} fields; expected 2 "
-                                     "(t, theta)")
-                t.append(read_cell(path, line, "t", row[0].strip()))
-                theta.append(read_cell(path, line, "theta", row[1].strip()))
-                if len(t) > SAMPLES_MAX:
-                    raise InputError(f"{path}: more than {SAMPLES_MAX} samples")
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read history ({exc.strerror})") from exc
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{path}: not UTF-8 text (byte {exc.start} is invalid)") from None
-    t, theta = np.array(t, dtype=float), np.array(theta, dtype=float)
-    if t.size < 2 * WINDOW:
-        raise InputError(f"{path}: {t.size} samples; a history needs at least {2 * WINDOW}")
-    if np.any(np.diff(t) <= 0):
-        raise InputError(f"{path}: times must be strictly increasing")
-    if np.any(theta <= 0) or np.any(theta >= 90):
-        raise InputError(f"{path}: inclinations theta must lie in (0, 90) deg")
-    return t, theta
-
-
-def _check_header(path, header):
-    if len(header) < 2:
-        raise InputError(f"{path}: expected a header 't (s),theta (deg)' and data rows")
-    for col, (name, unit) in enumerate((("t", "s"), ("theta", "deg"))):
-        head = header[col].strip()
-        if head.split(" ")[0] != name or (len(head.split(" ")) > 1 and head.split(" ", 1)[1]
-                                          != f"({unit})"):
-            raise InputError(f"{path}: column {col + 1} must be '{name} ({unit})', got "
-                             f"{head[:30]!r}")
 
 
 # --- segmentation --------------------------------------------------------------------

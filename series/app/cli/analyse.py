@@ -10,6 +10,7 @@ from pathlib import Path
 
 from slump.series.app.cli import common
 from slump.series.app.files import write_csv
+from slump.series.app.output.history import read_csv
 from slump.series.physical import history
 from slump.series.quantities import records
 
@@ -39,7 +40,7 @@ def run(args):
     if args.window % 2 == 0:
         raise common.UsageError(f"argument --window: must be odd, got {args.window}")
     out = common.check_out_dir(args.out) if args.out else None
-    t, theta = history.read_csv(args.file)
+    t, theta = read_csv(args.file)
     if args.window > t.size:
         raise common.UsageError(f"argument --window: must not exceed the {t.size} samples "
                                 f"of {args.file}, got {args.window}")

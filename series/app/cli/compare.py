@@ -13,8 +13,8 @@ from slump.series.app.cli.direct_options import (
     resolutions_from,
     solve_ladder,
 )
+from slump.series.app.output.reference import read_series, sidecar_check
 from slump.series.direct.compare import compare_table
-from slump.series.direct.reference import read_series, sidecar_check
 from slump.series.quantities import records
 
 NAME = "compare"

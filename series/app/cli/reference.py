@@ -4,9 +4,9 @@ reference data (CSV + JSON sidecar).
 With ``--scene`` S_f* comes from the scene's brittleness (an ``--sf`` that disagrees is an
 error) and the series and profiles are also written in physical units
 (``<stem>_dimensional.csv``, ``<stem>_profiles_dimensional.csv``, a "dimensional" block in the
-sidecar); see :mod:`series.physical.reference_units`.  Everything is checked before anything
-is solved; the set is written into a temporary directory renamed onto DIR at the end, so DIR
-holds a complete set or its previous content.  The sidecar records each file's row count and
+sidecar); see :mod:`slump.series.app.output.reference_units`.  Everything is checked before
+anything is solved; the set is written into a temporary directory renamed onto DIR at the end,
+so DIR holds a complete set or its previous content.  The sidecar records each file's row count and
 SHA-256, which ``slump compare`` verifies.
 """
 
@@ -18,9 +18,11 @@ from slump.eigen.errors import InputError
 from slump.series.app.cli import common
 from slump.series.app.cli.direct_options import add_solver_arguments, check_sf, run_ladder
 from slump.series.app.files import atomic_directory, directory_lock
-from slump.series.direct.reference import build_reference, default_times, write_reference
+from slump.series.app.output.reference import write_reference
+from slump.series.app.output.reference_units import write_dimensional
+from slump.series.direct.reference import build_reference, default_times
 from slump.series.physical import scenes
-from slump.series.physical.reference_units import scene_scales, write_dimensional
+from slump.series.physical.reference_units import scene_scales
 from slump.series.quantities import records
 
 NAME = "reference"
