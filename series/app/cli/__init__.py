@@ -15,7 +15,6 @@ Every argument is checked before anything is computed; the exit status is
 * 130 — interrupted (Ctrl-C): one line saying what was kept.
 """
 
-import argparse
 import importlib
 import signal
 import sys
@@ -23,13 +22,7 @@ import threading
 
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.inputs import MAX_LENGTH
-from slump.series.app.cli.common import (
-    Interrupted,
-    UsageError,
-    attach_values,
-    check_duplicates,
-    inputs_of,
-)
+from slump.series.app.cli.common import Interrupted, Parser, UsageError
 from slump.series.quantities.records import version
 
 #: command name -> module, in the order ``slump --help`` lists them.
@@ -38,45 +31,15 @@ COMMANDS = {name: f"{__name__}.{name}" for name in (
     "analyse")}
 
 
-class _Parser(argparse.ArgumentParser):
-    """Errors raise instead of exiting; flags must be spelled out (no abbreviations);
-    every added argument is remembered in ``registered``."""
-
-    def __init__(self, *args, **kwargs):
-        kwargs.setdefault("allow_abbrev", False)
-        self.registered = []
-        super().__init__(*args, **kwargs)
-
-    def error(self, message):
-        raise UsageError(message)
-
-    def add_argument(self, *args, **kwargs):
-        action = super().add_argument(*args, **kwargs)
-        self.registered.append(action)
-        return action
-
-    def add_mutually_exclusive_group(self, **kwargs):
-        group = super().add_mutually_exclusive_group(**kwargs)
-        add = group.add_argument
-
-        def remembered(*args, **kw):
-            action = add(*args, **kw)
-            self.registered.append(action)
-            return action
-
-        group.add_argument = remembered
-        return group
-
-
 def build_parser(commands, chosen=None):
     """The top-level parser and {name: (module, sub-parser)} for ``chosen`` (or all)."""
-    parser = _Parser(prog="slump", description="slump: the continuum model of discrete granular "
+    parser = Parser(prog="slump", description="slump: the continuum model of discrete granular "
                      "avalanches in slowly rotating drums (certified eigenmodes, bypass series, "
                      "arrest)",
                      epilog="exit status: 0 result, 1 failed check, 2 bad input, "
                             "130 interrupted; 'slump COMMAND --help' for a command's flags")
     parser.add_argument("--version", action="version", version=f"slump {version()}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     found = {}
     for name in [chosen] if chosen else list(commands):
         module = importlib.import_module(commands[name])
@@ -121,16 +84,12 @@ def _main(argv, commands):
             return 0
         if chosen is None and not argv[0].startswith("-"):
             raise UsageError(f"unknown command {argv[0]!r} (commands: {', '.join(commands)})")
-        if chosen is not None:
-            argv = [argv[0], *attach_values(found[chosen][1], argv[1:])]
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()
             return 0
-        module, sub = found[args.command]
-        check_duplicates(sub, argv[1:])
-        args.inputs = inputs_of(sub, args, argv[1:])
-        return module.run(args)
+        args.inputs = vars(args).get("inputs", {})
+        return found[args.command][0].run(args)
     except (UsageError, InputError) as exc:
         print(f"slump: error: {_one_line(exc)}", file=sys.stderr)
         return 2

@@ -299,83 +299,68 @@ def check_out_dir(path, flag="--out"):
     return path
 
 
-# --- duplicates and the inputs record --------------------------------------------------
-def _option_actions(parser):
-    return {s: a for a in parser.registered for s in a.option_strings}
+# --- the parser: values as typed, each flag once ---------------------------------------
+#: a token starting with one "-" that is not a flag is a value (``--x -1e-9``, ``--sf -inf``):
+#: argparse's own pattern takes only plain negative numbers (``-1``, ``-.5``) for values.
+_VALUE = re.compile(r"-[^-]")
 
 
-def check_duplicates(parser, argv):
-    """Refuse a flag given twice (argparse would silently keep the last value)."""
-    seen = {}
-    options = _option_actions(parser)
-    for token in argv:
-        if token == "--":
-            break
-        flag = token.split("=", 1)[0]
-        if flag in options:
-            dest = options[flag].dest
-            if dest in seen:
-                raise UsageError(f"argument {flag}: given twice ({seen[dest]} and {token}); "
-                                 "give each flag once")
-            seen[dest] = token
+def _record(action, namespace, option_string, raw):
+    """Keep ``raw`` (the text as typed, True for a bare flag) in ``namespace.inputs`` under
+    the flag's name (a positional's: its dest); a flag given twice is refused."""
+    inputs = namespace.__dict__.setdefault("inputs", {})
+    key = option_string.lstrip("-") if option_string else action.dest
+    if key in inputs:
+        raise argparse.ArgumentError(action, "given twice; give each flag once")
+    inputs[key] = raw
 
 
-def attach_values(parser, argv):
-    """``--flag -1e-9`` as ``--flag=-1e-9``: argparse takes a value that starts with "-"
-    and is not a plain negative number for a flag, so negative values in scientific
-    notation (and "-inf", refused later with its reason) would be lost."""
-    options = _option_actions(parser)
-    out, k = [], 0
-    while k < len(argv):
-        token = argv[k]
-        action = options.get(token)
-        if (action is not None and action.nargs is None and k + 1 < len(argv)
-                and argv[k + 1].startswith("-") and argv[k + 1].split("=", 1)[0] not in options
-                and argv[k + 1] != "--"):
-            out.append(f"{token}={argv[k + 1]}")
-            k += 2
-            continue
-        if token == "--":
-            out += argv[k:]
-            break
-        out.append(token)
-        k += 1
-    return out
+class _Store(argparse.Action):
+    """Store one value, converted by ``type`` here so that the text as typed is kept too."""
+
+    def __init__(self, option_strings, dest, type=None, **kwargs):
+        super().__init__(option_strings, dest, **kwargs)
+        self.convert = type
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        _record(self, namespace, option_string, values)
+        if self.convert is not None:
+            try:
+                values = self.convert(values)
+            except argparse.ArgumentTypeError as exc:
+                raise argparse.ArgumentError(self, str(exc)) from None
+        setattr(namespace, self.dest, values)
 
 
-def inputs_of(parser, args, argv):
-    """The arguments given on the command line, as typed: {flag or name: text}; flags
-    without a value are true, and a flag with several values gives a list."""
-    options = _option_actions(parser)
-    given, positional, k = {}, [], 0
-    while k < len(argv):
-        token = argv[k]
-        k += 1
-        if token == "--":
-            positional += argv[k:]
-            break
-        flag, eq, value = token.partition("=")
-        action = options.get(flag)
-        if action is None:
-            positional.append(token)
-            continue
-        key = flag.lstrip("-")
-        if action.nargs == 0:
-            given[key] = True
-        elif eq:
-            given[key] = value
-        elif action.nargs in ("+", "*"):
-            values = []
-            while k < len(argv) and not argv[k].startswith("--"):
-                values.append(argv[k])
-                k += 1
-            given[key] = values
-        elif k < len(argv):
-            given[key] = argv[k]
-            k += 1
-    names = [a.dest for a in parser.registered if not a.option_strings]
-    given.update(zip(names, positional))
-    return given
+class _Flag(argparse.Action):
+    """A flag without a value: True when given (once)."""
+
+    def __init__(self, option_strings, dest, default=False, required=False, help=None):
+        super().__init__(option_strings, dest, nargs=0, default=default, required=required,
+                         help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        _record(self, namespace, option_string, True)
+        setattr(namespace, self.dest, True)
+
+
+class Parser(argparse.ArgumentParser):
+    """The parser of ``slump`` and its commands: errors raise :class:`UsageError` instead
+    of exiting; flags must be spelled out (no abbreviations); a flag given twice is
+    refused (argparse would keep the last value); values may start with "-"; the
+    arguments as typed end up in ``args.inputs`` ({flag or name: text}, True for a flag
+    without a value), which the JSON envelope records."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _Store)
+        self.register("action", "store", _Store)
+        self.register("action", "store_true", _Flag)
+        self._negative_number_matcher = _VALUE
+
+    def error(self, message):
+        raise UsageError(message)
 
 
 # --- progress --------------------------------------------------------------------------
