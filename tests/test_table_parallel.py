@@ -82,3 +82,41 @@ def test_cli_scheduler_writes_the_same_file(tmp_path, cluster, serial, capsys):
     assert _values(read_rows(out)) == serial
     assert main(argv) == 0
     assert json.loads(capsys.readouterr().out)["result"]["points_resumed"] == 6
+
+
+#: a table built by the default local pool from a parent that runs another thread
+#: (Python >= 3.12 warns when a threaded process forks; os.fork reports the warning but
+#: never raises it, so it is looked for in stderr).
+THREADED_PARENT = """
+import threading
+stop = threading.Event()
+threading.Thread(target=stop.wait, daemon=True).start()
+import slump
+rows = slump.table("1.45", "1.6", 4, n=2, dps=15)
+stop.set()
+print(len(rows))
+"""
+
+
+def test_local_pool_never_forks_the_parent():
+    """The local workers start by forkserver or spawn (no fork of the parent: deprecated
+    in threaded processes from Python 3.12, absent on Windows), and a table built from a
+    threaded parent, every DeprecationWarning shown, has every row (4 points x 2) and no
+    warning."""
+    import os
+    import subprocess
+    import sys
+
+    from slump.series.app.table import WorkerPool, start_method
+
+    assert start_method() in ("forkserver", "spawn")
+    pool = WorkerPool(1)
+    try:
+        assert pool._mp_context.get_start_method() == start_method()
+    finally:
+        pool.shutdown()
+    env = {**os.environ, "PYTHONWARNINGS": "always::DeprecationWarning"}
+    run = subprocess.run([sys.executable, "-c", THREADED_PARENT], capture_output=True,
+                         text=True, timeout=240, env=env, cwd="/")
+    assert run.returncode == 0 and run.stdout.strip() == "8", run.stderr
+    assert "Warning" not in run.stderr, run.stderr

@@ -7,20 +7,18 @@
   written and the SHA-256 of the bytes, which a sidecar records;
 * :class:`Appender` — rows appended to an open file in one write per batch, flushed
   and synced, and cut back to the last whole row if a write fails (a full disk);
-* :func:`locked` — an exclusive ``flock`` on an output, refused at once (exit 2,
-  "in use") when another process holds it;
+* :func:`output_lock` / :func:`locked` — an exclusive lock on an output (``filelock``: a
+  hidden ``.NAME.lock`` sibling), refused at once (exit 2, "in use") when another
+  process holds it;
 * :func:`atomic_directory` — a directory built under a temporary name and renamed
   into place.
 
 Numbers are formatted by the callers (:mod:`slump.series.quantities.records` for the
-commands, :mod:`slump.eigen.enclose` for table rows); this module moves text.  It sits
-in ``eigen`` because the root tables (:mod:`slump.series.app.table`) are its lowest user.
+commands, :mod:`slump.eigen.enclose` for table rows); this module moves text.
 """
 
 import contextlib
 import csv
-import errno
-import fcntl
 import hashlib
 import io
 import json
@@ -28,6 +26,7 @@ import os
 import shutil
 from pathlib import Path
 
+import filelock
 from slump.eigen.errors import InputError
 
 
@@ -129,53 +128,62 @@ class Appender:
             raise
 
 
-@contextlib.contextmanager
-def locked(path, what="--out"):
-    """Hold an exclusive lock on ``path`` (a regular file, created if missing, opened
-    read-write); yields its descriptor.  Another holder makes this raise InputError
-    ("in use") at once.  The lock is released when the block ends."""
-    path = Path(path)
-    while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as exc:
-            os.close(fd)
-            if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
-                raise InputError(f"{what} {path}: in use by another slump process "
-                                 "(wait for it to finish or choose another --out)") from None
-            raise
-        try:
-            same = os.path.samestat(os.fstat(fd), os.stat(path))
-        except FileNotFoundError:
-            same = False
-        if same:
-            break
-        os.close(fd)  # the file was replaced while we waited for it: lock the new one
-    try:
-        yield fd
-    finally:
-        os.close(fd)
+def lock_path(target):
+    """The lock file guarding the output ``target`` (a file or a directory): a hidden
+    sibling ``.NAME.lock``."""
+    target = Path(target)
+    return target.with_name(f".{target.name}.lock")
 
 
-def lock_path(directory):
-    """The lock file guarding the output directory ``directory`` (a hidden sibling)."""
-    directory = Path(directory)
-    return directory.with_name(f".{directory.name}.lock")
+#: attempts to take a lock whose file another process removed meanwhile.
+_LOCK_ATTEMPTS = 10
 
 
 @contextlib.contextmanager
-def directory_lock(target, what="--out"):
-    """Hold the lock of the output directory ``target`` for the whole block (a second
-    process writing ``target`` meanwhile gets InputError, "in use"); the lock file is
-    removed at the end."""
+def output_lock(target, what="--out"):
+    """Hold the lock of the output ``target`` for the whole block: a second process (or
+    thread) writing ``target`` meanwhile gets InputError ("in use") at once.  The lock
+    is a ``filelock.FileLock`` on :func:`lock_path` (``flock`` on POSIX, ``msvcrt``
+    locking on Windows); its file is removed at the end, while still held, and a lock
+    taken on a file that was removed meanwhile is given up and taken again."""
     guard = lock_path(target)
-    with locked(guard, what):
+    for _ in range(_LOCK_ATTEMPTS):
+        lock = filelock.FileLock(str(guard), timeout=0)
         try:
-            yield
-        finally:
+            lock.acquire()
+        except filelock.Timeout:
+            raise InputError(f"{what} {target}: in use by another slump process (wait for it "
+                             "to finish or choose another --out)") from None
+        if guard.exists():
+            break
+        lock.release()  # the holder before us removed the file we locked
+    else:
+        raise InputError(f"{what} {target}: its lock file {guard.name} keeps disappearing; "
+                         "choose another --out")
+    try:
+        yield
+    finally:
+        try:
             with contextlib.suppress(FileNotFoundError):
                 guard.unlink()
+        finally:
+            lock.release()
+
+
+#: the lock of an output directory (the same lock as a file's).
+directory_lock = output_lock
+
+
+@contextlib.contextmanager
+def locked(path, what="--out"):
+    """Hold :func:`output_lock` of the regular file ``path`` and open it (created if
+    missing) for reading and appending; yields its descriptor, closed at the end."""
+    with output_lock(path, what):
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        try:
+            yield fd
+        finally:
+            os.close(fd)
 
 
 def _stale(path):

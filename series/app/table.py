@@ -14,7 +14,8 @@ The table file (:class:`TableFile`) is written so that it cannot be corrupted:
 * rows are appended whole, one write and one fsync per finished chunk; a write that
   fails (a full disk) is cut back to the last whole row, and a torn last row left by a
   killed process is detected and dropped when the file is opened again;
-* the file is locked (``flock``) while a sweep writes it: a second writer is refused;
+* the file is locked (:func:`slump.series.app.files.locked`, a ``filelock`` lock) while a
+  sweep writes it: a second writer is refused;
 * resuming computes only the grid points whose N rows are not in the file yet; the
   file is read line by line, never whole.
 
@@ -319,45 +320,50 @@ def default_chunk_size(points, workers=None):
     return max(2, min(CHUNK_MAX, math.ceil(points / (4 * workers))))
 
 
-def _watch_parent(parent):
+def _watch_parent():
     """In a worker: exit as soon as the parent process is gone (it was killed)."""
-    while True:
+    parent = multiprocessing.parent_process()
+    while parent is not None and parent.is_alive():
         threading.Event().wait(0.5)
-        if os.getppid() != parent:
-            os._exit(1)
+    os._exit(1)
 
 
-def _init_worker(parent):
+def _init_worker():
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # terminate() stops a worker at once
-    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+    threading.Thread(target=_watch_parent, daemon=True).start()
 
 
-class WorkerPool(concurrent.futures.Executor):
-    """Local worker processes that ignore Ctrl-C (the parent stops them), exit when the
-    parent dies, and can be stopped at once with :meth:`terminate`."""
+def start_method():
+    """How local workers start: ``forkserver`` where the platform has it (a clean,
+    single-threaded server forks them: safe under a threaded parent), else ``spawn``;
+    never a fork of the parent itself."""
+    return "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() \
+        else "spawn"
+
+
+class WorkerPool(concurrent.futures.ProcessPoolExecutor):
+    """Local worker processes (started by :func:`start_method`) that ignore Ctrl-C (the
+    parent stops them), exit when the parent dies, and can be stopped at once with
+    :meth:`terminate`."""
 
     def __init__(self, workers=None):
-        self._pool = multiprocessing.get_context("fork").Pool(
-            workers or os.cpu_count() or 1, initializer=_init_worker, initargs=(os.getpid(),))
-
-    def submit(self, fn, /, *args, **kwargs):
-        future = concurrent.futures.Future()
-        future.set_running_or_notify_cancel()
-        self._pool.apply_async(fn, args, kwargs, callback=future.set_result,
-                               error_callback=future.set_exception)
-        return future
+        context = multiprocessing.get_context(start_method())
+        if start_method() == "forkserver":
+            context.set_forkserver_preload([__name__])
+        super().__init__(workers or os.cpu_count() or 1, mp_context=context,
+                         initializer=_init_worker)
 
     def terminate(self):
-        self._pool.terminate()
-        self._pool.join()
-
-    def shutdown(self, wait=True, *, cancel_futures=False):
-        if cancel_futures or not wait:
-            self.terminate()
-            return
-        self._pool.close()
-        self._pool.join()
+        """Cancel the queued chunks and stop the workers now (a chunk being computed is
+        abandoned)."""
+        stop = getattr(super(), "terminate_workers", None)  # Python >= 3.14
+        if stop is not None:
+            stop()
+        else:
+            for process in list((self._processes or {}).values()):
+                process.terminate()
+        self.shutdown(wait=True, cancel_futures=True)
 
 
 def sweep(spec, table, *, executor=None, workers=None, chunk_size=None, progress=None,

@@ -373,20 +373,18 @@ class _Silent:
 
 
 class _Bar:
-    """A tqdm bar on stderr; with ``refresh`` a thread redraws it twice a second so that a
-    long single step shows its clock (not used where worker processes are forked: no
-    thread may hold the stderr lock at a fork)."""
+    """A tqdm bar on stderr; a thread redraws it twice a second so that a long single step
+    shows its clock."""
 
-    def __init__(self, total, desc, unit, refresh):
+    def __init__(self, total, desc, unit):
         import tqdm
 
         tqdm.tqdm.monitor_interval = 0  # no tqdm monitor thread either
         self.bar = tqdm.tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, leave=False,
                              dynamic_ncols=True)
         self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._tick, daemon=True) if refresh else None
-        if self._thread is not None:
-            self._thread.start()
+        self._thread = threading.Thread(target=self._tick, daemon=True)
+        self._thread.start()
 
     def _tick(self):
         while not self._stop.wait(0.5):
@@ -400,20 +398,18 @@ class _Bar:
 
     def close(self):
         self._stop.set()
-        if self._thread is not None:
-            self._thread.join()
+        self._thread.join()
         self.bar.close()
 
 
 @contextlib.contextmanager
-def progress(args, total=None, desc="", unit="step", refresh=True):
+def progress(args, total=None, desc="", unit="step"):
     """A progress bar on stderr if it is a terminal and ``--quiet`` was not given;
-    otherwise an object whose methods do nothing.  Yields it (``update``, ``describe``).
-    ``refresh=False`` draws only on updates (no thread; for commands that fork workers)."""
+    otherwise an object whose methods do nothing.  Yields it (``update``, ``describe``)."""
     if getattr(args, "quiet", False) or not sys.stderr.isatty():
         yield _Silent()
         return
-    bar = _Bar(total, desc, unit, refresh)
+    bar = _Bar(total, desc, unit)
     try:
         yield bar
     finally:

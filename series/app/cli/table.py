@@ -116,7 +116,7 @@ def run(args):
             resumed = len(table.done)
             try:
                 with common.progress(args, total=args.points, desc="slump table",
-                                     unit="point", refresh=False) as bar:
+                                     unit="point") as bar:
                     bar.update(resumed)
                     sweep(spec, table, executor=executor, workers=args.workers,
                           chunk_size=args.chunk_size, progress=bar,
