@@ -197,7 +197,7 @@ def test_table_second_writer_is_refused(tmp_path):
 # --- reference ---------------------------------------------------------------------------
 def _reference_set(directory):
     """The files of a reference set, each checked against the sidecar (rows, SHA-256)."""
-    from slump.series.app.output.reference import sidecar_check
+    from slump.series.app.output.sidecar import sidecar_check
 
     names = sorted(p.name for p in directory.iterdir())
     meta = json.loads((directory / "sf2.2.json").read_text(encoding="utf-8"))

@@ -13,7 +13,8 @@ from slump.series.app.cli.direct_options import (
     resolutions_from,
     solve_ladder,
 )
-from slump.series.app.output.reference import read_series, sidecar_check
+from slump.series.app.output.reference import read_series
+from slump.series.app.output.sidecar import sidecar_check
 from slump.series.direct.compare import compare_table
 from slump.series.quantities import records
 

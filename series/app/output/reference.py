@@ -2,12 +2,12 @@
 
 ``write_reference`` stores the series and profiles of a
 :class:`~slump.series.direct.reference.Reference` and a sidecar that records each file's row
-count and SHA-256, which :func:`sidecar_check` verifies when a file is read back;
+count and SHA-256, sealed by a checksum over its whole content, which
+:func:`slump.series.app.output.sidecar.sidecar_check` verifies when a file is read back;
 ``read_series`` reads a series file (ours or another solver's) strictly.
 """
 
 import csv
-import json
 import math
 import platform
 import re
@@ -17,10 +17,9 @@ from pathlib import Path
 
 import numpy as np
 from slump.eigen.errors import CheckFailed, InputError
-from slump.series.app.files import file_digest, write_csv, write_json
+from slump.series.app.files import atomic_text, write_csv
+from slump.series.app.output.sidecar import FORMAT_VERSION, seal
 from slump.series.direct.reference import FIELD_OF, SERIES_COLUMNS
-
-FORMAT_VERSION = 1
 
 
 def _version(name):
@@ -80,7 +79,8 @@ def reference_stem(sf):
 def write_reference(ref, out_dir, extra=None):
     """Write ``sf<X>_series.csv``, ``sf<X>_profiles.csv`` and ``sf<X>.json`` into the
     existing directory ``out_dir``; return the paths.  Each file is written whole or not
-    at all; the sidecar records each CSV's row count and SHA-256.
+    at all; the sidecar records each CSV's row count and SHA-256 and is sealed
+    (:func:`~slump.series.app.output.sidecar.seal`).
 
     ``extra`` maps further sidecar keys to their blocks (e.g. "dimensional")."""
     out = Path(out_dir)
@@ -91,7 +91,9 @@ def write_reference(ref, out_dir, extra=None):
     meta = metadata_record(ref, {"series": series_path.name, "profiles": profile_path.name},
                            written)
     meta.update(extra or {})
-    json_path = write_json(out / f"{stem}.json", meta)
+    json_path = out / f"{stem}.json"
+    with atomic_text(json_path) as fh:
+        fh.write(seal(meta))
     return series_path, profile_path, json_path
 
 
@@ -178,36 +180,3 @@ def read_series(path):
         if e is not None and np.any(e < 0):
             raise InputError(f"{path}: column {c}_err must be >= 0 (an error bar)")
     return SeriesTable(t, present, values, errors)
-
-
-def sidecar_check(path):
-    """Check the series file ``path`` against the sidecar of its reference set, if it has
-    one (``<stem>.json`` beside it naming the file): "verified", or "absent"; a file whose
-    row count or SHA-256 differs from the recorded ones raises InputError."""
-    path = Path(path)
-    name = path.name
-    stem = name.rsplit("_", 1)[0] if "_" in name else path.stem
-    sidecar = path.with_name(f"{stem}.json")
-    if not sidecar.is_file():
-        return "absent"
-    try:
-        meta = json.loads(sidecar.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputError(f"{path}: its sidecar {sidecar.name} is unreadable ({exc})") from None
-    blocks = [meta] + ([meta["dimensional"]] if isinstance(meta.get("dimensional"), dict)
-                       else [])
-    for block in blocks:
-        files = block.get("files") if isinstance(block, dict) else None
-        if not isinstance(files, dict):
-            continue
-        for kind, fname in files.items():
-            if fname == name and kind in block.get("sha256", {}):
-                lines, digest = file_digest(path)
-                rows, want = block["rows"][kind], block["sha256"][kind]
-                if lines - 1 != rows or digest != want:
-                    raise InputError(
-                        f"{path}: does not match its sidecar {sidecar.name} ({lines - 1} rows, "
-                        f"recorded {rows}; checksum {'differs' if digest != want else 'agrees'}"
-                        "): the file was truncated or changed after it was written")
-                return "verified"
-    return "absent"
