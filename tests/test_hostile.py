@@ -50,11 +50,37 @@ def _forbid(monkeypatch):
         monkeypatch.setattr(module, name, boom)
 
 
+#: what the placeholders of a template stand for: a cell longer than csv's field limit of
+#: 128 KiB, and a byte that is not UTF-8.
+LONG_CELL, NOT_UTF8 = "1" * 200_000, b"\xff"
+
+
+def _render(template):
+    """The bytes of a file made from a template ``NAME.in``: ``{version}`` is the slump
+    version, ``{long}`` a 200 000-digit cell, ``{ff}`` the byte 0xff, and a line starting
+    with "+" a table row whose check is appended (computed for the template's first line,
+    the settings), so that only the defect the case is about is wrong."""
+    from slump.series.app.table import row_check
+    from slump.series.quantities.records import version
+
+    lines = template.read_text(encoding="utf-8").replace("{version}", version()) \
+        .replace("{long}", LONG_CELL).splitlines(keepends=True)
+    out = []
+    for line in lines:
+        if line.startswith("+"):
+            cells = line[1:].rstrip("\n").split(",")  # plain cells: no quotes
+            line = line[1:].rstrip("\n") + "," + row_check(lines[0], cells) + "\n"
+        out.append(line)
+    return "".join(out).encode("utf-8").replace(b"{ff}", NOT_UTF8)
+
+
 def _prepare(case, tmp):
     for name in case.get("copy", []):
         src = FILES / name.rstrip("/")
         if name.endswith("/"):
             shutil.copytree(src, tmp / src.name)
+        elif name.endswith(".in"):
+            (tmp / src.name[:-len(".in")]).write_bytes(_render(src))
         else:
             shutil.copy(src, tmp / src.name)
     return [a.replace("{data}", str(FILES)).replace("{tmp}", str(tmp)) for a in case["args"]]
@@ -62,13 +88,18 @@ def _prepare(case, tmp):
 
 def test_corpus_is_large_and_well_formed():
     """At least 300 cases, each with an exit status, a message fragment and a note; every
-    file a case names exists."""
+    file a case names exists; no fragment is part of a path the case gives (a message that
+    only echoes the path would match it)."""
     assert len(CASES) >= 300
     for case in CASES:
         assert case["exit"] == 2 and case["message"] and case["note"], case
+        paths = [a for a in case["args"] if "/" in a] + case.get("copy", [])
+        assert not any(case["message"].lower() in a.lower() for a in paths), case
         for arg in case["args"]:
             if arg.startswith("{data}/") and "does_not_exist" not in arg:
                 assert (FILES / arg[len("{data}/"):]).exists(), arg
+        for name in case.get("copy", []):
+            assert (FILES / name.rstrip("/")).exists(), name
 
 
 def test_every_case_fails_before_computing(monkeypatch, tmp_path):

@@ -14,8 +14,8 @@ import mpmath
 import pytest
 from slump.series.app.cli import main
 from slump.series.app.table import (
-    COLUMNS,
     SETTINGS_MARK,
+    TableFile,
     TableSpec,
     build_table,
     compute_chunk,
@@ -49,11 +49,9 @@ def test_chunked_process_pool_equals_one_piece(tmp_path, one_piece):
 def test_resume_computes_only_missing_points(tmp_path, one_piece):
     """A file holding the first two points is completed, not recomputed."""
     out = tmp_path / "t.csv"
-    with out.open("w", encoding="utf-8") as f:
-        f.write(SETTINGS_MARK + json.dumps(SPEC.settings()) + "\n")
-        f.write(",".join(COLUMNS) + "\n")
-        for row in one_piece[:4]:
-            f.write(",".join(row[c] for c in COLUMNS) + "\n")
+    with TableFile(SPEC, out) as table:
+        table.append(one_piece[:4])
+    assert out.read_text(encoding="utf-8").startswith(SETTINGS_MARK)
     with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
         rows, evaluations = build_table(SPEC, out, executor=pool, chunk_size=5, progress=None)
     assert _values(rows) == _values(one_piece)

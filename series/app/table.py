@@ -14,6 +14,10 @@ The table file (:class:`TableFile`) is written so that it cannot be corrupted:
 * rows are appended whole, one write and one fsync per finished chunk; a write that
   fails (a full disk) is cut back to the last whole row, and a torn last row left by a
   killed process is detected and dropped when the file is opened again;
+* each row ends in a check (16 hex digits of a SHA-256 over the settings line and the
+  row): a resume keeps only rows whose check matches, in the order they were written
+  (every point once, its roots n = 1..N); an edited, invented or duplicated row is
+  refused, never carried into the output;
 * the file is locked (:func:`slump.series.app.files.locked`, a ``filelock`` lock) while a
   sweep writes it: a second writer is refused;
 * resuming computes only the grid points whose N rows are not in the file yet; the
@@ -33,11 +37,13 @@ workers and keeps every row written; the local workers also exit if the parent d
 
 import concurrent.futures
 import csv
+import hashlib
 import io
 import json
 import math
 import multiprocessing
 import os
+import re
 import signal
 import threading
 from dataclasses import dataclass
@@ -59,9 +65,14 @@ from slump.series.quantities.records import version
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
            "Cprime_re", "Cprime_im", "Cprime_error", "radius", "proven", "iterations")
+#: the columns of the file: the values and each row's check (:func:`row_check`).
+FILE_COLUMNS = (*COLUMNS, "check")
+#: longest line of a table file read (a row at 5000 digits has about 40 kB).
+LINE_MAX = 1 << 20
+_COUNT = re.compile(r"[1-9][0-9]{0,5}", re.ASCII)
 #: first characters of the settings line of a table file.
 SETTINGS_MARK = "# slump table "
-FORMAT_VERSION = 3
+FORMAT_VERSION = 4
 #: digits of the grid values beyond the table's dps.
 GRID_GUARD = 10
 #: largest number of grid points.
@@ -188,13 +199,30 @@ def _settings_line(settings):
     return SETTINGS_MARK + json.dumps(settings, sort_keys=True) + "\n"
 
 
+def row_check(settings_line, cells):
+    """The check of a row: 16 hex digits of the SHA-256 of the file's settings line and the
+    row's value cells (so that a row edited, invented, or taken from a table of other
+    settings is seen)."""
+    text = settings_line + _csv_line(cells)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
 class TableFile:
-    """An open, locked table file: its settings checked, a torn tail dropped, the points
-    already complete in :attr:`done`.  Use as a context manager."""
+    """An open, locked table file: its settings checked, every kept row checked, a torn
+    tail dropped, the points already complete in :attr:`done`.  Use as a context manager.
+
+    A row is kept only if it is whole UTF-8 text with the fields of :data:`FILE_COLUMNS`,
+    its check (:func:`row_check`) matches, and it continues the rows n = 1, 2, ... of a
+    grid point not seen before; the last point may be incomplete (a run was killed while
+    writing it) and is dropped with a torn last line.  Any other row — edited, junk, a
+    duplicate point, a point cut short in the middle — is refused (InputError naming the
+    line): its values would otherwise be carried into the output.
+    """
 
     def __init__(self, spec, path, what="--out"):
         self.spec, self.path, self.what = spec, Path(path), what
         self.grid = spec.grid()
+        self.settings_line = _settings_line(spec.settings())
         self.done = set()
         #: rows dropped from the tail when the file was opened (a torn or partial point).
         self.dropped = 0
@@ -205,12 +233,10 @@ class TableFile:
         fd = self._lock.__enter__()
         try:
             self._appender = Appender(fd)
-            counts, end = self._scan()
+            self.done, end = self._scan()
             os.ftruncate(fd, end)
             if end == 0:
-                self._appender.append(_settings_line(self.spec.settings())
-                                      + _csv_line(COLUMNS))
-            self.done = {sf for sf, c in counts.items() if c >= self.spec.n} & set(self.grid)
+                self._appender.append(self.settings_line + _csv_line(FILE_COLUMNS))
         except BaseException:
             self._lock.__exit__(None, None, None)
             raise
@@ -219,46 +245,78 @@ class TableFile:
     def __exit__(self, *exc):
         return self._lock.__exit__(*exc)
 
-    def _damaged(self, line_no):
-        return InputError(f"{self.what} {self.path}: line {line_no} is damaged (not a whole "
-                          "row) and is not at the end, so resuming cannot repair the file; "
-                          "choose another file")
+    def _refuse(self, line_no, why):
+        return InputError(f"{self.what} {self.path}: line {line_no} {why}, so resuming "
+                          "cannot trust the file; choose another file")
+
+    def _lines(self, fh):
+        """(line number, bytes) of every line, each at most :data:`LINE_MAX` bytes."""
+        line_no = 0
+        while raw := fh.readline(LINE_MAX + 1):
+            line_no += 1
+            if len(raw) > LINE_MAX:
+                raise self._refuse(line_no, f"is longer than {LINE_MAX} bytes (not a row)")
+            yield line_no, raw
 
     def _scan(self):
-        """({sf: rows}, offset to keep): everything after the last whole row of the last
-        complete point is dropped.  InputError for a foreign or damaged file or for other
-        settings."""
-        counts, line_no, offset = {}, 0, 0
-        point_start, current, bad = 0, None, None
+        """(points complete in the file, offset to keep): everything after the last whole
+        row of the last complete point is dropped.  InputError for a foreign or damaged
+        file or for other settings."""
+        grid, n = set(self.grid), self.spec.n
+        done, offset, point_start, current, count = set(), 0, 0, None, n
         with open(self.path, "rb") as fh:
-            for raw in fh:
-                line_no += 1
-                if bad is not None:
-                    raise self._damaged(bad)
-                whole = raw.endswith(b"\n")
-                text = raw.decode("utf-8", errors="replace")
-                if line_no <= 2 and not whole:
-                    return {}, 0  # torn while the file was being created
-                if line_no == 1:
-                    self._check_settings(text)
-                elif line_no == 2:
-                    if text != _csv_line(COLUMNS):
-                        raise InputError(f"{self.what} {self.path}: line 2 is not the header "
-                                         "of a slump table")
-                else:
-                    cells = next(csv.reader([text]), [])
-                    if not whole or len(cells) != len(COLUMNS):
-                        bad = line_no
-                        continue
-                    if cells[0] != current:
-                        current, point_start = cells[0], offset
-                    counts[current] = counts.get(current, 0) + 1
+            for line_no, raw in self._lines(fh):
+                if not raw.endswith(b"\n"):
+                    self.dropped += line_no > 2  # torn while written: only the last line
+                    break
+                if line_no <= 2:
+                    self._check_head(line_no, raw)
+                    offset += len(raw)
+                    continue
+                sf, k = self._row(line_no, raw, grid)
+                if sf != current:
+                    if count != n:
+                        raise self._refuse(line_no - 1, f"ends the point S_f* = {current} "
+                                           f"after {count} of its {n} rows")
+                    if sf in done:
+                        raise self._refuse(line_no, f"repeats the point S_f* = {sf}")
+                    current, count, point_start = sf, 0, offset
+                if k != count + 1:
+                    raise self._refuse(line_no, f"holds root n = {k} of S_f* = {sf} where "
+                                       f"n = {count + 1} is due")
+                count += 1
+                if count == n:
+                    done.add(sf)
                 offset += len(raw)
-        if current is not None and counts[current] < self.spec.n:
-            self.dropped = counts.pop(current)
+        if count != n:
+            self.dropped += count
             offset = point_start
-        self.dropped += bad is not None
-        return counts, offset
+        return done, offset
+
+    def _check_head(self, line_no, raw):
+        text = raw.decode("utf-8", errors="replace")
+        if line_no == 1:
+            self._check_settings(text)
+        elif text != _csv_line(FILE_COLUMNS):
+            raise InputError(f"{self.what} {self.path}: line 2 is not the header of a slump "
+                             f"table (format version {FORMAT_VERSION})")
+
+    def _row(self, line_no, raw, grid):
+        """(S_f*, n) of a whole row, checked."""
+        try:
+            cells = next(csv.reader([raw.decode("utf-8")]), [])
+        except UnicodeDecodeError:
+            raise self._refuse(line_no, "is not UTF-8 text") from None
+        except csv.Error as exc:
+            raise self._refuse(line_no, f"is not a CSV row ({exc})") from None
+        if len(cells) != len(FILE_COLUMNS):
+            raise self._refuse(line_no, f"has {len(cells)} fields, a row {len(FILE_COLUMNS)}")
+        if cells[-1] != row_check(self.settings_line, cells[:-1]):
+            raise self._refuse(line_no, "does not match its check (the row was changed or "
+                               "added after it was written)")
+        if cells[0] not in grid or not _COUNT.fullmatch(cells[1]):
+            raise self._refuse(line_no, "is not a row of this grid")
+        return cells[0], int(cells[1])
 
     def _check_settings(self, text):
         if not text.startswith(SETTINGS_MARK):
@@ -276,14 +334,19 @@ class TableFile:
             raise InputError(f"{self.what} {self.path} was computed with other settings: "
                              f"{', '.join(differ)}; resume with the same settings or choose "
                              "another file")
+        if text != self.settings_line:
+            raise self._refuse(1, "(the settings) was changed after it was written")
 
     def append(self, rows):
         """Append ``rows`` (dicts of strings) whole, synced to disk (an OSError names the
         file; the file is left ending in a whole row)."""
         try:
-            self._appender.append("".join(_csv_line([r[c] for c in COLUMNS]) for r in rows))
+            self._appender.append("".join(self._line([r[c] for c in COLUMNS]) for r in rows))
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
+
+    def _line(self, cells):
+        return _csv_line([*cells, row_check(self.settings_line, cells)])
 
 
 def read_rows(path):
@@ -296,8 +359,8 @@ def read_rows(path):
         first = f.readline()
         if not first.startswith(SETTINGS_MARK):
             f.seek(0)
-        return [row for row in csv.DictReader(f) if None not in row.values()
-                and len(row) == len(COLUMNS)]
+        return [{c: row[c] for c in COLUMNS} for row in csv.DictReader(f)
+                if None not in row.values() and len(row) == len(FILE_COLUMNS)]
 
 
 # --- the sweep ---------------------------------------------------------------------------
@@ -437,4 +500,5 @@ def iter_rows(path):
         first = f.readline()
         if not first.startswith(SETTINGS_MARK):
             f.seek(0)
-        yield from csv.DictReader(f)
+        for row in csv.DictReader(f):
+            yield {c: row[c] for c in COLUMNS}

@@ -1,11 +1,9 @@
 """An inclination history file θ(t) (CSV with header ``t (s),theta (deg)``), read strictly
 for :func:`slump.series.physical.history.analyse`."""
 
-import csv
-
 import numpy as np
 from slump.eigen.errors import InputError
-from slump.series.app.output.reference import read_cell
+from slump.series.app.output.reference import csv_records, read_cell
 from slump.series.physical import history
 
 #: most samples read from a history file.
@@ -19,10 +17,10 @@ def read_csv(path):
     t, theta = [], []
     try:
         with open(path, newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            header = next(reader, [])
+            records = csv_records(path, fh)
+            header = next(records, (1, []))[1]
             _check_header(path, header)
-            for line, row in enumerate(reader, start=2):
+            for line, row in records:
                 if not row:
                     continue
                 if len(row) != 2:

@@ -145,13 +145,29 @@ def read_cell(path, line, name, text):
     return value
 
 
+def csv_records(path, fh):
+    """The records of the open CSV file ``fh`` as (line number, cells); a record csv cannot
+    read (a cell longer than its field limit of 128 KiB: no number is that long) is an
+    InputError naming the file and the line."""
+    reader = csv.reader(fh)
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            raise InputError(f"{path}: line {reader.line_num} is not a CSV record of numbers "
+                             f"({exc})") from None
+        yield reader.line_num, row
+
+
 def read_series(path):
     """Read a series CSV in the reference format (``t`` and any of the value columns, each
     optionally with ``<column>_err``), line by line and strictly: every row as long as the
     header, every cell a finite plain decimal, 0 ≤ t ≤ 1e4.  InputError names the line."""
     with open(path, newline="", encoding="utf-8") as fh:
-        reader = csv.reader(fh)
-        header = next(reader, None)
+        records = csv_records(path, fh)
+        header = next(records, (1, None))[1]
         if header is None or "t" not in header:
             raise InputError(f"{path}: no 't' column (the header must name t and any of "
                              f"{', '.join(SERIES_COLUMNS)})")
@@ -162,7 +178,7 @@ def read_series(path):
                                                  if c + "_err" in header]
         index = {c: header.index(c) for c in wanted}
         data = {c: [] for c in wanted}
-        for line, row in enumerate(reader, start=2):
+        for line, row in records:
             if len(row) != len(header):
                 raise InputError(f"{path}: line {line} has {len(row)} fields, the header "
                                  f"{len(header)}")
