@@ -97,7 +97,8 @@ def test_corpus_is_large_and_well_formed():
         assert not any(case["message"].lower() in a.lower() for a in paths), case
         for arg in case["args"]:
             if arg.startswith("{data}/") and "does_not_exist" not in arg:
-                assert (FILES / arg[len("{data}/"):]).exists(), arg
+                path = FILES / arg[len("{data}/"):]
+                assert path.exists() or path.is_symlink(), arg
         for name in case.get("copy", []):
             assert (FILES / name.rstrip("/")).exists(), name
 

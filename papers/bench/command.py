@@ -7,6 +7,7 @@ import sys
 
 from slump.eigen.errors import InputError
 from slump.series.app.cli import common
+from slump.series.app.files import mark
 from slump.series.quantities import records
 
 NAME = "bench"
@@ -15,7 +16,8 @@ HELP = "benchmark suite: error against cost, side-by-side comparisons, targets (
 
 def add_arguments(parser):
     parser.add_argument("--out", required=True, metavar="DIR",
-                        help="output DIRECTORY for the CSV files and plots (created)")
+                        help="output DIRECTORY for the CSV files and plots (created; an "
+                             "existing one must be empty or written by slump bench)")
     parser.add_argument("--quick", action="store_true",
                         help="small grids (well under a minute) instead of the full run "
                              "(about 15 min)")
@@ -30,9 +32,11 @@ def _measured(value):
 
 
 def run(args):
-    out = common.check_out_dir(args.out)
+    out = common.check_out_dir(args.out, NAME)
     from slump.papers.bench import suite  # heavy (matplotlib): only for this command
 
+    out.mkdir(exist_ok=True)
+    mark(out, NAME)
     try:
         with common.progress(args, total=len(suite.STUDIES), desc="slump bench",
                              unit="study") as bar:

@@ -11,7 +11,11 @@
   hidden ``.NAME.lock`` sibling), refused at once (exit 2, "in use") when another
   process holds it;
 * :func:`atomic_directory` — a directory built under a temporary name and renamed
-  into place.
+  into place;
+* :func:`mark` / :func:`marked_by` — the marker file by which an output directory is
+  known as slump's (an ``--out`` is replaced or written into only if slump wrote it);
+* :func:`sibling` — the temporary, old and lock files beside an output, named so that
+  they fit the file system's name limit whatever the output's name.
 
 Numbers are formatted by the callers (:mod:`slump.series.quantities.records` for the
 commands, :mod:`slump.eigen.enclose` for table rows); this module moves text.
@@ -19,6 +23,7 @@ commands, :mod:`slump.eigen.enclose` for table rows); this module moves text.
 
 import contextlib
 import csv
+import glob
 import hashlib
 import io
 import json
@@ -42,8 +47,55 @@ class _Hashing(io.TextIOBase):
         return self.target.write(text)
 
 
+#: longest file name where the file system does not say (POSIX pathconf, Windows).
+NAME_MAX = 255
+#: room a sibling's suffix needs (".tmp-" or ".old-" and a process id, ".partial.csv").
+_SUFFIX_ROOM = 16
+
+
+def name_max(directory):
+    """The longest file name (bytes) the file system of ``directory`` allows."""
+    try:
+        return os.pathconf(directory, "PC_NAME_MAX")
+    except (AttributeError, OSError, ValueError):
+        return NAME_MAX
+
+
+def sibling(path, suffix, hidden=True):
+    """The file beside ``path`` named ``.NAME<suffix>`` (``NAME<suffix>`` unless
+    ``hidden``); for a name too long to take a suffix, NAME is replaced by 16 hex digits
+    of its SHA-256 (the same for every sibling of ``path``)."""
+    path = Path(path)
+    name = path.name
+    if len(os.fsencode(name)) + 1 + _SUFFIX_ROOM > name_max(path.parent):
+        name = hashlib.sha256(os.fsencode(name)).hexdigest()[:16]
+    return path.with_name(("." if hidden else "") + name + suffix)
+
+
 def _temporary(path):
-    return path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    return sibling(path, f".tmp-{os.getpid()}")
+
+
+#: the file that marks a directory as written by slump: JSON naming the command.
+MARKER = ".slump-output"
+
+
+def mark(directory, command):
+    """Mark ``directory`` as an output of the slump command ``command``."""
+    return write_json(Path(directory) / MARKER, {"format": "slump-output-directory",
+                                                 "command": command})
+
+
+def marked_by(directory):
+    """The command whose output ``directory`` is by its marker, or None."""
+    try:
+        with open(Path(directory) / MARKER, "rb") as fh:
+            meta = json.loads(fh.read(4096).decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None
+    if isinstance(meta, dict) and meta.get("format") == "slump-output-directory":
+        return meta.get("command")
+    return None
 
 
 @contextlib.contextmanager
@@ -131,8 +183,7 @@ class Appender:
 def lock_path(target):
     """The lock file guarding the output ``target`` (a file or a directory): a hidden
     sibling ``.NAME.lock``."""
-    target = Path(target)
-    return target.with_name(f".{target.name}.lock")
+    return sibling(target, ".lock")
 
 
 #: attempts to take a lock whose file another process removed meanwhile.
@@ -215,8 +266,8 @@ def atomic_directory(target):
     Hold :func:`directory_lock` around it when other processes may write ``target``.
     """
     target = Path(target)
-    for prefix in (f".{target.name}.tmp-", f".{target.name}.old-"):
-        for left in target.parent.glob(prefix + "*"):
+    for prefix in (sibling(target, ".tmp-"), sibling(target, ".old-")):
+        for left in target.parent.glob(glob.escape(prefix.name) + "*"):
             if _stale(left):
                 shutil.rmtree(left, ignore_errors=True)
     tmp = _temporary(target)
@@ -225,7 +276,7 @@ def atomic_directory(target):
         yield tmp
         old = None
         if target.exists():
-            old = target.with_name(f".{target.name}.old-{os.getpid()}")
+            old = sibling(target, f".old-{os.getpid()}")
             os.replace(target, old)
         os.replace(tmp, target)
         if old is not None:

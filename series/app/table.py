@@ -349,6 +349,15 @@ class TableFile:
         return _csv_line([*cells, row_check(self.settings_line, cells)])
 
 
+def is_table_file(path):
+    """Whether the file ``path`` is a table file slump wrote (its settings line)."""
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(len(SETTINGS_MARK)) == SETTINGS_MARK.encode("ascii")
+    except OSError:
+        return False
+
+
 def read_rows(path):
     """Rows of a table file as dicts of strings (empty if the file does not exist);
     read line by line."""

@@ -9,7 +9,7 @@ linear in the angle as in the paper (``--space tangent`` fits tan θ instead).
 from pathlib import Path
 
 from slump.series.app.cli import common
-from slump.series.app.files import write_csv
+from slump.series.app.files import mark, write_csv
 from slump.series.app.output.history import read_csv
 from slump.series.physical import history
 from slump.series.quantities import records
@@ -31,7 +31,8 @@ def add_arguments(parser):
                         help="variable of the linear fits (default angle, as the paper's "
                              "(5.3), (5.5); tangent: tan θ)")
     parser.add_argument("--out", metavar="DIR",
-                        help="output DIRECTORY for the events and master-curve CSVs")
+                        help="output DIRECTORY for the events and master-curve CSVs (created; "
+                             "an existing one must be empty or written by slump analyse)")
     common.add_json(parser, "the parameters")
     common.add_quiet(parser)
 
@@ -39,7 +40,7 @@ def add_arguments(parser):
 def run(args):
     if args.window % 2 == 0:
         raise common.UsageError(f"argument --window: must be odd, got {args.window}")
-    out = common.check_out_dir(args.out) if args.out else None
+    out = common.check_out_dir(args.out, NAME) if args.out else None
     t, theta = read_csv(args.file)
     if args.window > t.size:
         raise common.UsageError(f"argument --window: must not exceed the {t.size} samples "
@@ -52,6 +53,7 @@ def run(args):
               "parameters": params}
     if out is not None:
         out.mkdir(exist_ok=True)
+        mark(out, NAME)
         stem = Path(args.file).stem
         written = []
         for suffix, table in (("events", history.events_table(result.events)),

@@ -13,8 +13,10 @@ Limits (each refused with exit status 2 and one line naming the argument):
 * ``--n`` (roots) in [1, :data:`ROOTS_MAX`]; times t* finite, in [0, :data:`TIME_MAX`],
   at most :data:`TIMES_MAX` of them;
 * input files exist, are regular, readable, UTF-8 text of at most :data:`FILE_MAX`
-  bytes; an ``--out`` FILE or DIR must have an existing writable parent, be of the
-  right kind if it exists, and not be written by another slump process meanwhile.
+  bytes; an ``--out`` FILE or DIR must have an existing writable parent, a name the
+  file system allows, be of the right kind if it exists and written by slump (a file
+  slump recognises as its own, a directory with slump's marker or empty), and not be
+  written by another slump process meanwhile; a symbolic link is followed.
 """
 
 import argparse
@@ -30,6 +32,7 @@ from slump.eigen.accuracy import DEFAULT_DPS, DPS_MAX, DPS_MIN, RTOL_MAX, Accura
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import parse_decimal
 from slump.eigen.validate import N_MAX
+from slump.series.app import files
 from slump.series.model.text_table import table_text
 from slump.series.quantities import records
 
@@ -268,11 +271,45 @@ def _parent_writable(path, flag):
                          "writable")
 
 
-def check_out_file(path, flag="--out"):
-    """``path`` may be written as a file: its directory exists and is writable, and if it
-    exists it is a writable regular file.  Returns the Path."""
+def _resolved(path, flag):
+    """``path`` itself, or the target of a symbolic link (which is written, the link
+    kept); a dangling link, a name longer than the file system allows and a path too
+    long are refused."""
     path = Path(path)
-    if path.exists() or path.is_symlink():
+    try:
+        _check_name(path, flag)
+        if path.is_symlink():
+            target = Path(os.path.realpath(path))
+            if not target.exists():
+                raise InputError(f"{flag} {_short(path, 60)!r} is a symbolic link to "
+                                 f"{_short(target, 60)!r}, which does not exist")
+            path = target
+            _check_name(path, flag)
+        path.exists()  # a path too long for the system raises here
+    except OSError as exc:
+        raise InputError(f"{flag} {_short(path, 60)!r}: {exc.strerror or exc}") from None
+    return path
+
+
+def _check_name(path, flag):
+    limit = files.name_max(path.parent if path.parent.is_dir() else ".")
+    size = len(os.fsencode(path.name))
+    if size > limit:
+        raise InputError(f"{flag}: the name {_short(path.name, 30)!r} has {size} bytes; the "
+                         f"file system allows at most {limit}")
+
+
+def _not_ours(flag, path, what, kind):
+    return InputError(f"{flag} {_short(path, 60)!r} exists and is not {what}; choose another "
+                      f"{kind} (slump replaces or adds to only what it wrote)")
+
+
+def check_out_file(path, flag="--out", owned=None, what="a file slump wrote"):
+    """``path`` may be written as a file: its directory exists and is writable, and if it
+    exists it is a writable regular file for which ``owned(path)`` is true (slump wrote
+    it).  A symbolic link is followed (its target is written).  Returns the Path."""
+    path = _resolved(path, flag)
+    if path.exists():
         if path.is_dir():
             raise InputError(f"{flag} {str(path)!r} is a directory; {flag} names a FILE here")
         if not path.is_file():
@@ -280,20 +317,28 @@ def check_out_file(path, flag="--out"):
                              f"{flag} names a FILE here")
         if not os.access(path, os.W_OK):
             raise InputError(f"{flag} {str(path)!r} is not writable")
+        if owned is not None and not owned(path):
+            raise _not_ours(flag, path, what, "FILE")
     _parent_writable(path, flag)
     return path
 
 
-def check_out_dir(path, flag="--out"):
-    """``path`` may be written as a directory: if it exists it is a writable directory,
-    otherwise its parent is.  Returns the Path."""
-    path = Path(path)
+def check_out_dir(path, command, flag="--out", owned=None):
+    """``path`` may be written as the output directory of ``command``: if it exists it is
+    a writable directory that is empty or was written by ``command`` (its marker, see
+    :func:`slump.series.app.files.mark`, or ``owned(path)``), otherwise its parent is
+    writable.  A symbolic link is followed.  Returns the Path."""
+    path = _resolved(path, flag)
     if path.exists():
         if not path.is_dir():
             raise InputError(f"{flag} {str(path)!r} exists and is not a directory; {flag} "
                              "names a DIRECTORY here")
         if not _writable_directory(path):
             raise InputError(f"{flag} {str(path)!r} is not writable")
+        if any(path.iterdir()) and files.marked_by(path) != command and not (
+                owned is not None and owned(path)):
+            raise _not_ours(flag, path, f"an output directory of slump {command} (it holds "
+                            "files slump did not write there)", "DIRECTORY")
         return path
     _parent_writable(path, flag)
     return path

@@ -20,6 +20,7 @@ from slump.series.app.cli.direct_options import add_solver_arguments, check_sf, 
 from slump.series.app.files import atomic_directory, directory_lock
 from slump.series.app.output.reference import write_reference
 from slump.series.app.output.reference_units import write_dimensional
+from slump.series.app.output.sidecar import SIDECAR_MAX
 from slump.series.direct.reference import build_reference, default_times
 from slump.series.physical import scenes
 from slump.series.physical.reference_units import scene_scales
@@ -43,8 +44,8 @@ def add_arguments(parser):
     parser.add_argument("--variant", metavar="NAME", default=None,
                         help="use [variants.NAME] of the scene file")
     parser.add_argument("--out", required=True, metavar="DIR",
-                        help="output DIRECTORY (created, or replaced if it holds a previous "
-                             "reference set)")
+                        help="output DIRECTORY (created, or replaced whole if it holds a "
+                             "previous slump reference set and nothing else)")
     parser.add_argument("--samples", type=common.count("--samples", 2, SAMPLES_MAX), default=241,
                         metavar="N", help=f"number of uniform sample times up to 1.1 t_a, "
                                           f"2..{SAMPLES_MAX} (default 241)")
@@ -72,21 +73,42 @@ def scene_of(args):
 
 
 def _check_target(out):
-    """DIR must be new, empty, or a previous reference set (it will be replaced)."""
-    out = common.check_out_dir(out)
-    if out.exists() and any(out.iterdir()):
-        sidecars = [p for p in out.glob("*.json") if _is_reference(p)]
-        if not sidecars:
-            raise InputError(f"--out {str(out)!r} exists and holds files that are not a slump "
-                             "reference set; choose a new or empty directory")
+    """DIR must be new, empty, or a previous reference set (it will be replaced whole):
+    its sidecar is slump's mark, and it holds nothing but the files of its set."""
+    out = common.check_out_dir(out, NAME, owned=lambda d: bool(_sidecars(d)))
+    if out.exists():
+        extra = sorted(p.name for p in out.iterdir() if p.name not in _set_files(out))
+        if extra:
+            raise InputError(f"--out {str(out)!r} holds files that are not of its slump "
+                             f"reference set ({', '.join(extra[:3])}); the set is replaced "
+                             "whole, so move them or choose another directory")
     return out
 
 
-def _is_reference(path):
-    try:
-        return json.loads(path.read_text(encoding="utf-8")).get("format") == "slump-reference"
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError):
-        return False
+def _sidecars(directory):
+    """{sidecar name: its JSON} of the reference sidecars in ``directory``."""
+    found = {}
+    for path in directory.glob("*.json"):
+        try:
+            meta = json.loads(path.read_bytes()[:SIDECAR_MAX].decode("utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError):
+            continue
+        if isinstance(meta, dict) and meta.get("format") == "slump-reference":
+            found[path.name] = meta
+    return found
+
+
+def _set_files(directory):
+    """The names of the files of the reference set(s) in ``directory``: the sidecars and
+    the files they list."""
+    names = set()
+    for name, meta in _sidecars(directory).items():
+        names.add(name)
+        for block in (meta, meta.get("dimensional")):
+            listed = block.get("files") if isinstance(block, dict) else None
+            if isinstance(listed, dict):
+                names |= {v for v in listed.values() if isinstance(v, str)}
+    return names
 
 
 def run(args):

@@ -6,6 +6,7 @@ one CSV per sampled output into DIR (created if missing; nothing is written on e
 """
 
 from slump.series.app.cli import common
+from slump.series.app.files import mark
 from slump.series.app.output.scenes import write as write_scene
 from slump.series.physical import scenes
 from slump.series.quantities import records
@@ -19,7 +20,8 @@ def add_arguments(parser):
                         help="scene file (TOML, UTF-8)")
     parser.add_argument("--variant", metavar="NAME", help="use [variants.NAME] of the file")
     parser.add_argument("--out", metavar="DIR",
-                        help="output DIRECTORY for <stem>.json and the CSV tables")
+                        help="output DIRECTORY for <stem>.json and the CSV tables (created; "
+                             "an existing one must be empty or written by slump scene)")
     common.add_json(parser)
     common.add_quiet(parser)
 
@@ -42,7 +44,7 @@ def _text(result, record):
 
 def run(args):
     scene = scenes.load(args.file, args.variant)
-    out = common.check_out_dir(args.out) if args.out else None
+    out = common.check_out_dir(args.out, NAME) if args.out else None
     with common.progress(args, total=len(scene.outputs), desc="slump scene",
                          unit="output") as bar:
         result = scenes.run(scene, args.variant)
@@ -52,6 +54,7 @@ def run(args):
     env = records.envelope(NAME, args.inputs, block, record)
     if out is not None:
         out.mkdir(exist_ok=True)
+        mark(out, NAME)
         record["written"] = [str(p) for p in write_scene(result, out, env)]
     if args.json:
         common.emit(args, NAME, block, record)

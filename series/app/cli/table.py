@@ -6,13 +6,22 @@ import re
 
 from slump.eigen.errors import InputError
 from slump.series.app.cli import common
-from slump.series.app.files import atomic_text
-from slump.series.app.table import POINTS_MAX, TableFile, TableSpec, iter_rows, sweep
+from slump.series.app.files import atomic_text, sibling
+from slump.series.app.table import (
+    POINTS_MAX,
+    TableFile,
+    TableSpec,
+    is_table_file,
+    iter_rows,
+    sweep,
+)
 from slump.series.quantities import records
 
 NAME = "table"
 HELP = "root table λ_n, C_n, C'_n on a grid of S_f* (continuation; resumable, parallel)"
 _SCHEDULER = re.compile(r"(tcp|tls)://[A-Za-z0-9.\-\[\]:]+:(\d{1,5})", re.ASCII)
+#: the start of a JSON table (the envelope's first members, as records.envelope orders them).
+_JSON_HEAD = re.compile(r'\{\s*"format": "slump-output",[^{]*"command": "table"')
 #: seconds allowed to connect to a dask scheduler.
 CONNECT_TIMEOUT = 10
 
@@ -37,7 +46,8 @@ def add_arguments(parser):
                              "from the resume file FILE.partial.csv")
     parser.add_argument("--out", required=True, metavar="FILE",
                         help="output FILE (csv: also the resume file; rerun the same command "
-                             "to finish an interrupted table)")
+                             "to finish an interrupted table); an existing FILE must be one "
+                             "slump wrote")
     parser.add_argument("--chunk-size", type=common.count("--chunk-size", 1, POINTS_MAX),
                         default=None, metavar="K",
                         help="grid points per continuation run (default: a few runs per "
@@ -86,15 +96,39 @@ def json_row(row):
             "iterations": int(row["iterations"])}
 
 
-def _write_json(args, block, summary, work):
-    """Stream the rows of the resume file ``work`` into the JSON FILE (atomically)."""
+def _write_json(args, block, summary, out, work):
+    """Stream the rows of the resume file ``work`` into the JSON FILE ``out``
+    (atomically)."""
     env = records.envelope(NAME, args.inputs, block, {**summary, "rows": []})
     head, tail = records.dumps(env).rsplit('"rows": []', 1)
-    with atomic_text(args.out) as fh:
+    with atomic_text(out) as fh:
         fh.write(head + '"rows": [')
         for k, row in enumerate(iter_rows(work)):
             fh.write(("," if k else "") + "\n  " + records.dumps(json_row(row), indent=None))
         fh.write("\n ]" + tail + "\n")
+
+
+def is_table_json(path):
+    """Whether ``path`` is a JSON table slump wrote (the envelope of ``slump table``)."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096).decode("utf-8", errors="replace")
+    except OSError:
+        return False
+    return _JSON_HEAD.match(head) is not None
+
+
+def _outputs(args):
+    """The checked FILE and the resume file (the FILE itself for csv)."""
+    if args.format == "csv":
+        out = common.check_out_file(args.out, owned=is_table_file, what="a slump table file")
+        return out, out
+    out = common.check_out_file(args.out, owned=is_table_json,
+                                what="a JSON table slump wrote")
+    work = common.check_out_file(sibling(out, ".partial.csv", hidden=False),
+                                 "--out (resume file)", owned=is_table_file,
+                                 what="a slump table file")
+    return out, work
 
 
 def run(args):
@@ -102,9 +136,7 @@ def run(args):
     spec = TableSpec(args.sf_from.text, args.sf_to.text, args.points, args.n, acc.dps,
                      args.certify, rtol=acc.rtol)
     spec.grid()  # bad grids fail here, before any file is touched
-    out = common.check_out_file(args.out)
-    work = out if args.format == "csv" else common.check_out_file(
-        out.with_name(out.name + ".partial.csv"), "--out (resume file)")
+    out, work = _outputs(args)
     if args.scheduler is not None:
         _check_scheduler(args.scheduler)
     client = executor = None
@@ -133,7 +165,7 @@ def run(args):
             # continuation runs in mpmath, whatever backend an rtol suggests
             block = records.accuracy_block(acc, certified=args.certify, backend="mpmath")
             if args.format == "json":
-                _write_json(args, block, summary, work)
+                _write_json(args, block, summary, out, work)
                 work.unlink()
     finally:
         if client is not None:
