@@ -176,3 +176,14 @@ def test_rel_error_uses_high_precision():
     with mpmath.workdps(1100):
         tiny = common.rel_error(mpmath.mpf(1) + mpmath.mpf(10) ** -1000, 1, dps=1100)
     assert common.fmt(tiny).endswith("e-1000")
+
+
+def test_the_report_says_not_measured_for_what_it_did_not_measure():
+    """``slump bench`` prints "not measured" (not MISSED) for a target without a
+    measurement (a --quick run, an optional package missing), met or MISSED otherwise."""
+    from slump.papers.bench.command import _verdict
+
+    assert _verdict(common.Target("t", None, "<= 1", False, "not measured: quick")) \
+        == "not measured"
+    assert _verdict(common.Target("t", 2.0, "<= 1", False, "missed by 2x")) == "MISSED"
+    assert _verdict(common.Target("t", 0.5, "<= 1", True, "")) == "met"

@@ -31,6 +31,14 @@ def _measured(value):
     return records.number(value)
 
 
+def _verdict(target):
+    """met, MISSED, or "not measured" for a target the run did not measure (a --quick run,
+    an optional package missing)."""
+    if target.measured is None:
+        return "not measured"
+    return "met" if target.met else "MISSED"
+
+
 def run(args):
     out = common.check_out_dir(args.out, NAME)
     from slump.papers.bench import suite  # heavy (matplotlib): only for this command
@@ -60,7 +68,6 @@ def run(args):
     width = max(len(t.target) for t in found)
     for t in found:
         measured = "-" if t.measured is None else f"{t.measured:.3g}"
-        print(f"{t.target.ljust(width)}  {measured:>9}  {t.goal:>7}  "
-              f"{'met' if t.met else 'MISSED'}  {t.note}")
+        print(f"{t.target.ljust(width)}  {measured:>9}  {t.goal:>7}  {_verdict(t)}  {t.note}")
     print(f"wrote {out}/targets.csv")
     return 0

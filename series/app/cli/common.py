@@ -26,6 +26,7 @@ import os
 import re
 import sys
 import threading
+from fractions import Fraction
 from pathlib import Path
 
 from slump.eigen.accuracy import DEFAULT_DPS, DPS_MAX, DPS_MIN, RTOL_MAX, Accuracy
@@ -123,26 +124,37 @@ def count(meaning, lo, hi):
 
 
 def real(meaning, lo=None, hi=None, *, lo_open=False, hi_open=False):
-    """A type reading a finite float in the interval [lo, hi] (ends open on request)."""
+    """A type reading a number in the interval [lo, hi] (ends open on request) as a float.
+
+    The interval is checked on the exact decimal given (``0.0100000000000000001`` is
+    above 1e-2 although its double is not), with the ends taken as the decimals they are
+    written as (``repr``); then its double must still lie inside (a value that underflows
+    to 0 does not lie in (0, 1])."""
     read_decimal = decimal(meaning)
     lo_text = "-inf" if lo is None else f"{lo:g}"
     hi_text = "inf" if hi is None else f"{hi:g}"
     interval = f"{'(' if lo_open or lo is None else '['}{lo_text}, {hi_text}" \
                f"{')' if hi_open or hi is None else ']'}"
 
+    def inside(value, compare):
+        ok = True
+        if lo is not None:
+            ok = compare(value, lo) > 0 if lo_open else compare(value, lo) >= 0
+        if ok and hi is not None:
+            ok = compare(value, hi) < 0 if hi_open else compare(value, hi) <= 0
+        return ok
+
     def read(text):
         value = read_decimal(text)
+        if not inside(value, lambda v, end: v.compare(Fraction(repr(end)))):
+            _refuse(f"{meaning} must be a finite number in {interval}, got {_short(text)}")
         try:
             x = float(value)
         except OverflowError:
             x = math.inf
-        ok = math.isfinite(x)
-        if ok and lo is not None:
-            ok = x > lo if lo_open else x >= lo
-        if ok and hi is not None:
-            ok = x < hi if hi_open else x <= hi
-        if not ok:
-            _refuse(f"{meaning} must be a finite number in {interval}, got {_short(text)}")
+        if not (math.isfinite(x) and inside(x, lambda v, end: (v > end) - (v < end))):
+            _refuse(f"{meaning} must be a finite number in {interval} in double precision, "
+                    f"got {_short(text)} (its double is {x!r})")
         return x
 
     return _clean(read)
