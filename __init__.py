@@ -12,14 +12,34 @@ paper's tables and figures, and the cost report).  The repository root is this
 package.
 """
 
-from importlib import metadata
-
-from slump.eigen.accuracy import Accuracy
-from slump.eigen.errors import CheckFailed, InputError, SlumpError
-from slump.eigen.estimate import Estimate
-from slump.series.app.api import avalanche, critical, roots, scene, table, verify
-
-__version__ = metadata.version("slump")
+#: where each name of the face lives; imported on first use (``import slump`` itself
+#: imports nothing, so that ``slump`` starts handling signals before the heavy imports).
+_NAMES = {
+    "Accuracy": "slump.eigen.accuracy", "CheckFailed": "slump.eigen.errors",
+    "InputError": "slump.eigen.errors", "SlumpError": "slump.eigen.errors",
+    "Estimate": "slump.eigen.estimate",
+    **{name: "slump.series.app.api"
+       for name in ("avalanche", "critical", "roots", "scene", "table", "verify")},
+}
 
 __all__ = ["Accuracy", "CheckFailed", "Estimate", "InputError", "SlumpError", "avalanche",
            "critical", "roots", "scene", "table", "verify", "__version__"]
+
+
+def __getattr__(name):
+    if name == "__version__":
+        from importlib import metadata
+
+        value = metadata.version("slump")
+    elif name in _NAMES:
+        from importlib import import_module
+
+        value = getattr(import_module(_NAMES[name]), name)
+    else:
+        raise AttributeError(f"module 'slump' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted({*globals(), *__all__})
