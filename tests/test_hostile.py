@@ -36,7 +36,7 @@ def _forbid(monkeypatch):
     import slump.series.app.cli.direct_options as options
     import slump.series.app.cli.table as table_cmd
     from slump.papers.bench import suite
-    from slump.series.app import api
+    from slump.series.app import api, scheduler
     from slump.series.physical import history, scenes
 
     def boom(*args, **kwargs):
@@ -46,7 +46,7 @@ def _forbid(monkeypatch):
                          (api, "table"), (table_cmd, "sweep"), (options, "solve_levels"),
                          (compare_cmd, "compare_table"), (compare_cmd, "solve_ladder"),
                          (scenes, "run"), (history, "analyse"), (suite, "run"),
-                         (table_cmd, "_client")):
+                         (scheduler, "connect")):
         monkeypatch.setattr(module, name, boom)
 
 

@@ -4,7 +4,7 @@ with ``--scheduler``); see :mod:`slump.series.app.table` for the file and its gu
 
 import re
 
-from slump.eigen.errors import InputError
+from slump.series.app import scheduler
 from slump.series.app.cli import common
 from slump.series.app.files import atomic_text, sibling
 from slump.series.app.table import (
@@ -19,11 +19,8 @@ from slump.series.quantities import records
 
 NAME = "table"
 HELP = "root table λ_n, C_n, C'_n on a grid of S_f* (continuation; resumable, parallel)"
-_SCHEDULER = re.compile(r"(tcp|tls)://[A-Za-z0-9.\-\[\]:]+:(\d{1,5})", re.ASCII)
 #: the start of a JSON table (the envelope's first members, as records.envelope orders them).
 _JSON_HEAD = re.compile(r'\{\s*"format": "slump-output",[^{]*"command": "table"')
-#: seconds allowed to connect to a dask scheduler.
-CONNECT_TIMEOUT = 10
 
 
 def add_arguments(parser):
@@ -59,26 +56,6 @@ def add_arguments(parser):
                              "local processes (needs the 'distributed' extra)")
     common.add_json(parser, "a summary")
     common.add_quiet(parser)
-
-
-def _check_scheduler(address):
-    match = _SCHEDULER.fullmatch(address)
-    if match is None or not 1 <= int(match.group(2)) <= 65535:
-        raise InputError(f"--scheduler must look like tcp://HOST:PORT (port 1..65535), "
-                         f"got {common._short(address)!r}")
-
-
-def _client(address):
-    """A dask client of ``address``; InputError if dask is missing or unreachable."""
-    try:
-        import distributed
-    except ImportError:
-        raise InputError("--scheduler needs dask.distributed: pip install "
-                         "'slump[distributed]'") from None
-    try:
-        return distributed.Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
-    except (OSError, TimeoutError) as exc:
-        raise InputError(f"--scheduler {address}: cannot connect ({exc})") from None
 
 
 def json_row(row):
@@ -138,11 +115,15 @@ def run(args):
     spec.grid()  # bad grids fail here, before any file is touched
     out, work = _outputs(args)
     if args.scheduler is not None:
-        _check_scheduler(args.scheduler)
+        scheduler.check_address(args.scheduler)
     client = executor = None
     try:
         if args.scheduler is not None:
-            client = _client(args.scheduler)
+            try:
+                client = scheduler.connect(args.scheduler)
+            except KeyboardInterrupt:
+                raise common.Interrupted("table: stopped while connecting to the scheduler; "
+                                         "nothing was computed") from None
             executor = client.get_executor()
         with TableFile(spec, work) as table:
             resumed = len(table.done)
