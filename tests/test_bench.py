@@ -9,6 +9,7 @@ helpers are tested on manufactured data; the run without cxroots by hiding it.
 
 import csv
 import importlib
+import os
 import sys
 
 import mpmath
@@ -187,3 +188,37 @@ def test_the_report_says_not_measured_for_what_it_did_not_measure():
         == "not measured"
     assert _verdict(common.Target("t", 2.0, "<= 1", False, "missed by 2x")) == "MISSED"
     assert _verdict(common.Target("t", 0.5, "<= 1", True, "")) == "met"
+
+
+def test_a_stopped_startup_run_leaves_no_zombie(monkeypatch):
+    """Ctrl-C (here: KeyboardInterrupt from a timer) while the start-up study runs a child:
+    the child is killed and reaped before the interrupt goes on (no zombie is left while
+    the suite winds down)."""
+    import signal
+    import subprocess
+
+    from slump.papers.bench import startup
+
+    started = []
+    popen = subprocess.Popen
+
+    def recording(*args, **kwargs):
+        started.append(popen(*args, **kwargs))
+        return started[-1]
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(subprocess, "Popen", recording)
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.5)
+        with pytest.raises(KeyboardInterrupt):
+            startup._run(["-c", "import time; time.sleep(60)"])
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    (child,) = started
+    assert child.returncode is not None  # waited for: its exit status was collected
+    with pytest.raises(ChildProcessError):
+        os.waitpid(child.pid, os.WNOHANG)

@@ -30,21 +30,36 @@ COLUMNS = ("command", "seconds", "runs", "ratio")
 IMPORT_COLUMNS = ("module", "cumulative_us", "in_bare")
 
 
+def _run(args):
+    """Run ``python ARGS``; returns its stderr.  The child is reaped whatever happens (on
+    Ctrl-C ``subprocess.run`` kills it but may return before it is waited for, leaving a
+    zombie while the suite winds down)."""
+    proc = subprocess.Popen([sys.executable, *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        _, err = proc.communicate()
+    except BaseException:
+        proc.kill()
+        proc.wait()
+        raise
+    if proc.returncode:
+        raise subprocess.CalledProcessError(proc.returncode, proc.args, stderr=err)
+    return err
+
+
 def _seconds(args, repeat):
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, *args], check=True, capture_output=True)
+        _run(args)
         times.append(time.perf_counter() - t0)
     return min(times)
 
 
 def import_times(args):
     """{module: cumulative µs} from -X importtime, for modules of ≤ 2 dotted parts."""
-    proc = subprocess.run([sys.executable, "-X", "importtime", *args], check=True,
-                          capture_output=True, text=True)
     totals = {}
-    for line in proc.stderr.splitlines():
+    for line in _run(["-X", "importtime", *args]).splitlines():
         if not line.startswith("import time:") or "|" not in line:
             continue
         _, cumulative, name = line.split("|")

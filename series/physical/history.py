@@ -32,6 +32,9 @@ WINDOW, ORDER = 7, 3
 THRESHOLD = 10
 #: the fit space of the paper's correlations (5.3), (5.5).
 DEFAULT_SPACE = "angle"
+#: accepted median sampling interval of a history (s): the filter's derivative divides by
+#: it, so a step like 1e-320 s (subnormal) would overflow.
+STEP_RANGE = (1e-9, 1e6)
 
 
 @dataclass(frozen=True)
@@ -75,6 +78,19 @@ class Analysis:
 
 
 # --- segmentation --------------------------------------------------------------------
+def check_sampling(t):
+    """InputError unless the times ``t`` (s) increase and their median step lies in
+    :data:`STEP_RANGE`."""
+    steps = np.diff(np.asarray(t, dtype=float))
+    if steps.size == 0 or not np.all(steps > 0):
+        raise InputError("times must be strictly increasing")
+    dt = float(np.median(steps))
+    if not STEP_RANGE[0] <= dt <= STEP_RANGE[1]:
+        raise InputError(f"the median sampling interval is {dt:.3g} s; a history is "
+                         f"sampled every {STEP_RANGE[0]:g} to {STEP_RANGE[1]:g} s")
+
+
+
 def smooth(t, theta, window=WINDOW):
     """Smoothed θ and dθ/dt (deg/s) by a Savitzky–Golay filter of ``window`` samples."""
     if window % 2 == 0 or window <= ORDER or window > t.size:
@@ -167,7 +183,14 @@ def arrest_fit(events, space=DEFAULT_SPACE):
     fwd, inv, dfwd = _space(space)
     f = fwd(np.radians([e.theta_f for e in events]))
     a = fwd(np.radians([e.theta_a for e in events]))
+    if np.ptp(f) == 0:
+        raise InputError(f"the {len(events)} events fail at the same angle theta_f (a "
+                         "perfectly periodic record): the arrest correlation (5.3) needs "
+                         "failure angles that differ")
     beta, se, s = _ols(f, a)
+    if not abs(1 - beta) > 1e-12:
+        raise InputError("the arrest correlation (5.3) has slope Theta_a = 1: theta_a - "
+                         "theta_f is constant, so there is no neutral angle (5.4)")
     tn = float(gen.neutral_angle(NUMPY_CTX, a.mean(), f.mean(), beta))
     dtn = (a.mean() - f.mean()) / (1 - beta) ** 2
     tn_err = math.hypot(dtn * se, s / math.sqrt(f.size) / (1 - beta)) / dfwd(inv(tn))
@@ -180,6 +203,9 @@ def erosion_fit(events, theta_c, space=DEFAULT_SPACE):
     c = math.radians(theta_c.value)
     x = fwd(np.radians([e.theta_f for e in events])) - fwd(c)
     y = fwd(np.radians([e.theta_e for e in events])) - fwd(c)
+    if not float(x.mean()) != 0:
+        raise InputError("the failure angles theta_f average to theta_c: the erosion "
+                         "correlation (5.5) through theta_c cannot be fitted")
     beta = float(np.dot(x, y) / np.dot(x, x))
     res = y - beta * x
     se = math.sqrt(float(np.dot(res, res)) / (x.size - 1) / float(np.dot(x, x)))
@@ -224,13 +250,18 @@ def _master_Theta_e(master, theta_c, events):
     tau, tb = master.column("tau"), master.column("theta_bar")
     k = int(np.argmin(np.gradient(tb, tau)))
     tf_bar = float(np.mean([e.theta_f for e in events]))
+    if tf_bar == theta_c.value:
+        raise InputError("the mean failure angle equals theta_c: (5.6) has no value")
     v = float(gen.Theta_e_of_master(NUMPY_CTX, tb[k], tf_bar, theta_c.value))
     return Estimate(v, abs(v) * theta_c.error / (tf_bar - theta_c.value))
 
 
 def analyse(t, theta, window=WINDOW, space=DEFAULT_SPACE):
     """The full §5.1 processing of one history; returns an :class:`Analysis`.
-    ``space`` chooses the variable of the linear fits (see :data:`SPACES`)."""
+    ``space`` chooses the variable of the linear fits (see :data:`SPACES`).  InputError
+    for a sampling interval outside :data:`STEP_RANGE` and for records whose events
+    cannot be fitted (fewer than 3, or all alike)."""
+    check_sampling(t)
     events = segment(t, theta, window, space)
     Theta_a, theta_n = arrest_fit(events, space)
     Theta_e = erosion_fit(events, theta_n, space)

@@ -22,7 +22,7 @@ import threading
 
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.inputs import MAX_LENGTH
-from slump.series.app.cli.common import Interrupted, Parser, UsageError
+from slump.series.app.cli.common import Interrupted, Parser, UsageError, ascii_fallback
 from slump.series.quantities.records import version
 
 #: command name -> module, in the order ``slump --help`` lists them.
@@ -71,6 +71,7 @@ def main(argv=None, commands=None):
 def _main(argv, commands):
     commands = COMMANDS if commands is None else commands
     argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
+    ascii_fallback(sys.stdout, sys.stderr)
     # numbers of any length up to the accepted one (a 5000-digit S_c printed by
     # ``slump critical --dps 5000`` is read back): Python's int-from-string guard is set
     # to that length for this process

@@ -20,10 +20,12 @@ Limits (each refused with exit status 2 and one line naming the argument):
 """
 
 import argparse
+import codecs
 import contextlib
 import math
 import os
 import re
+import stat
 import sys
 import threading
 from fractions import Fraction
@@ -231,8 +233,10 @@ def add_quiet(parser):
 
 
 # --- files ------------------------------------------------------------------------------
-def input_file(meaning):
-    """A type checking an input file: exists, regular, readable, UTF-8, <= FILE_MAX bytes."""
+def input_file(meaning, limit=FILE_MAX):
+    """A type checking an input file: exists, regular, readable, UTF-8 text without NUL
+    bytes, at most ``limit`` bytes — counted as they are read, since the size the system
+    reports can be 0 (``/proc`` files)."""
 
     def read(text):
         path = Path(text)
@@ -240,25 +244,52 @@ def input_file(meaning):
             st = path.stat()
         except OSError as exc:
             _refuse(f"{meaning} {text!r}: cannot be read ({exc.strerror})")
-        import stat
-
         if stat.S_ISDIR(st.st_mode):
             _refuse(f"{meaning} {text!r} is a directory; give a file")
         if not stat.S_ISREG(st.st_mode):
             _refuse(f"{meaning} {text!r} is not a regular file")
-        if st.st_size > FILE_MAX:
-            _refuse(f"{meaning} {text!r} has {st.st_size} bytes; at most {FILE_MAX} are read")
+        if st.st_size > limit:
+            _refuse(f"{meaning} {text!r} has {st.st_size} bytes; at most {limit} are read")
         try:
-            with open(path, encoding="utf-8", newline="") as fh:
-                while fh.read(1 << 16):
-                    pass
+            _check_text(path, limit)
         except OSError as exc:
             _refuse(f"{meaning} {text!r}: cannot be read ({exc.strerror})")
         except UnicodeDecodeError as exc:
             _refuse(f"{meaning} {text!r} is not UTF-8 text (byte {exc.start} is invalid)")
+        except ValueError as exc:
+            _refuse(f"{meaning} {text!r} {exc}")
         return path
 
     return _clean(read)
+
+
+def _check_text(path, limit, chunk=1 << 16):
+    """Read ``path`` in chunks: UnicodeDecodeError for bytes that are not UTF-8 (``start``
+    counted from the file's start), ValueError for a NUL byte or more than ``limit``
+    bytes."""
+    decoder = codecs.getincrementaldecoder("utf-8")()
+    done = 0
+    with open(path, "rb") as fh:
+        while block := fh.read(chunk):
+            nul = block.find(b"\0")
+            if nul >= 0:
+                raise ValueError(f"is not UTF-8 text (byte {done + nul} is a NUL byte)")
+            _decode(decoder, block, done - len(decoder.getstate()[0]))
+            done += len(block)
+            if done > limit:
+                raise ValueError(f"has more than {limit} bytes (counted as read); at most "
+                                 f"{limit} are read")
+        _decode(decoder, b"", done - len(decoder.getstate()[0]), final=True)
+
+
+def _decode(decoder, block, offset, final=False):
+    """Feed ``block`` to ``decoder``; an error's position counted from the file's start
+    (``offset``: where the decoder's pending bytes begin)."""
+    try:
+        decoder.decode(block, final=final)
+    except UnicodeDecodeError as exc:
+        raise UnicodeDecodeError(exc.encoding, exc.object, offset + exc.start,
+                                 offset + exc.end, exc.reason) from None
 
 
 def _writable_directory(directory):
@@ -474,6 +505,43 @@ def progress(args, total=None, desc="", unit="step"):
 
 
 # --- output ----------------------------------------------------------------------------
+#: ASCII spellings of the characters the text output uses, for a terminal or pipe whose
+#: encoding lacks them (PYTHONIOENCODING=ascii, a C locale).
+ASCII = {"±": "+/-", "λ": "lambda", "θ": "theta", "Θ": "Theta", "φ": "phi", "ψ": "psi",
+         "τ": "tau", "σ": "sigma", "η": "eta", "γ": "gamma", "δ": "delta", "Δ": "Delta",
+         "ε": "eps", "π": "pi", "χ": "chi", "Ω": "Omega", "ω": "omega", "μ": "u",
+         "×": "x", "·": "*", "−": "-", "–": "-", "—": "--", "≤": "<=", "≥": ">=",
+         "≈": "~", "∞": "inf", "…": "...", "′": "'", "²": "^2", "³": "^3", "°": "deg",
+         "→": "->", "√": "sqrt", "∫": "int", "∂": "d", "Σ": "Sum"}
+_ERRORS = "slump-ascii"
+
+
+def _spell(exc):
+    """The codecs error handler: the ASCII spelling of a character that cannot be
+    encoded, or its escape (``\\uff13``: an input echoed in a message stays distinct)."""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    text = exc.object[exc.start:exc.end]
+    return "".join(ASCII.get(ch) or ch.encode("ascii", "backslashreplace").decode("ascii")
+                   for ch in text), exc.end
+
+
+codecs.register_error(_ERRORS, _spell)
+
+
+def ascii_fallback(*streams):
+    """Make the text streams whose encoding cannot write "±" spell it (and the other
+    characters of :data:`ASCII`) in ASCII instead of raising UnicodeEncodeError."""
+    for stream in streams:
+        encoding = getattr(stream, "encoding", None) or "utf-8"
+        try:
+            "±λθ−".encode(encoding)
+        except (UnicodeEncodeError, LookupError):
+            reconfigure = getattr(stream, "reconfigure", None)
+            if reconfigure is not None:
+                reconfigure(errors=_ERRORS)
+
+
 def emit(args, command, accuracy_block, result):
     """Print the JSON envelope of ``result`` (it validates against the shipped schema)."""
     print(records.dumps(records.envelope(command, args.inputs, accuracy_block, result)))

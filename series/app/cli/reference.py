@@ -38,7 +38,8 @@ PROFILES_MAX = 100
 
 def add_arguments(parser):
     add_solver_arguments(parser, sf_required=False)
-    parser.add_argument("--scene", type=common.input_file("--scene FILE"), metavar="FILE",
+    parser.add_argument("--scene", type=common.input_file("--scene FILE", scenes.SCENE_MAX),
+                        metavar="FILE",
                         default=None, help="scene (TOML) giving S_f* and the physical "
                                            "parameters: also write the data in physical units")
     parser.add_argument("--variant", metavar="NAME", default=None,

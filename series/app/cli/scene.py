@@ -16,7 +16,8 @@ HELP = "compute the outputs of a TOML scene (drum, grains, angles) in physical u
 
 
 def add_arguments(parser):
-    parser.add_argument("file", type=common.input_file("scene FILE"), metavar="FILE",
+    parser.add_argument("file", type=common.input_file("scene FILE", scenes.SCENE_MAX),
+                        metavar="FILE",
                         help="scene file (TOML, UTF-8)")
     parser.add_argument("--variant", metavar="NAME", help="use [variants.NAME] of the file")
     parser.add_argument("--out", metavar="DIR",

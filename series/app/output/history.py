@@ -38,8 +38,10 @@ def read_csv(path):
     if t.size < 2 * history.WINDOW:
         raise InputError(f"{path}: {t.size} samples; a history needs at least "
                          f"{2 * history.WINDOW}")
-    if np.any(np.diff(t) <= 0):
-        raise InputError(f"{path}: times must be strictly increasing")
+    try:
+        history.check_sampling(t)
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None
     if np.any(theta <= 0) or np.any(theta >= 90):
         raise InputError(f"{path}: inclinations theta must lie in (0, 90) deg")
     return t, theta

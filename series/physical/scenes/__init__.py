@@ -28,7 +28,7 @@ outputs use the mean failure angle of a distribution (as Table 3 does).  Limits:
 """
 
 from slump.series.physical.scenes.io import SceneResult, Table, tables
-from slump.series.physical.scenes.model import Brittleness, Failure, Scene, load
+from slump.series.physical.scenes.model import SCENE_MAX, Brittleness, Failure, Scene, load
 from slump.series.physical.scenes.outputs import (
     ALIASES,
     NUMPY_CTX,
@@ -40,6 +40,7 @@ from slump.series.physical.scenes.outputs import (
 )
 from slump.series.physical.scenes.schema import SECTIONS, UNITS
 
-__all__ = ["ALIASES", "Brittleness", "Failure", "NUMPY_CTX", "OUTPUTS", "SECTIONS", "Scene",
+__all__ = ["ALIASES", "Brittleness", "Failure", "NUMPY_CTX", "OUTPUTS", "SCENE_MAX", "SECTIONS",
+           "Scene",
            "SceneResult", "Table", "UNITS", "brittleness_and_scales", "curve", "load", "run",
            "run_file", "tables"]

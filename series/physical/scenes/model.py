@@ -19,6 +19,8 @@ AVALANCHES_MAX = 10_000
 CURVE_SAMPLES = (9, 2001)
 #: samples of a θ(t) history or of the peak profile.
 HISTORY_SAMPLES = (3, 2001)
+#: largest scene file read (bytes, counted as read: a /proc file reports size 0).
+SCENE_MAX = 1 << 24
 
 
 @dataclass(frozen=True)
@@ -195,9 +197,11 @@ def _select(path, data, variant):
 def _parse(path):
     try:
         with open(path, "rb") as fh:
-            raw = fh.read()
+            raw = fh.read(SCENE_MAX + 1)
     except OSError as exc:
         raise InputError(f"{path}: cannot read scene file ({exc.strerror})") from exc
+    if len(raw) > SCENE_MAX:
+        raise InputError(f"{path}: a scene file has at most {SCENE_MAX} bytes")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
