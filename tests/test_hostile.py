@@ -3,19 +3,31 @@ argument, before anything is computed.
 
 ``tests/data/hostile/cases.jsonl`` holds one case per line: the argument list (``{data}``
 stands for ``tests/data/hostile/files``, ``{tmp}`` for a fresh directory into which the
-files listed under ``copy`` are copied first), the expected exit status, a fragment of the
-expected message and a note.  The cases cover every command: numbers that are not plain
-ASCII decimals, S_f* beyond the method's range, counts, times and tolerances out of their
-documented limits, duplicate and unknown flags, missing arguments, unreadable, binary,
-non-UTF-8 and malformed input files, scenes with unphysical values, and ``--out`` targets
-that are missing, read-only, of the wrong kind, foreign, damaged or computed with other
-settings.  Every computing entry point is replaced by a function that fails the test, so
-a case that starts computing is caught; the whole corpus runs in seconds.
+files listed under ``copy`` are copied first; a file ``NAME.in`` is a template, copied as
+``NAME`` with its placeholders filled in: see :func:`_render`), the expected exit status,
+a fragment of the expected message and a note.  The cases cover every command: numbers
+that are not plain ASCII decimals, S_f* beyond the method's range, counts, times and
+tolerances out of their documented limits (checked on the exact decimal), duplicate and
+unknown flags, missing arguments, unreadable, binary, non-UTF-8, NUL-holding, endless
+(/proc) and malformed input files, cells over csv's field limit, scenes with unphysical
+values, scheduler addresses, reference sets whose sidecar is missing, incomplete or
+changed, table files to resume that hold edited, junk, duplicated or misplaced rows, and
+``--out`` targets that are missing, read-only, of the wrong kind, foreign (files and
+directories slump did not write), symbolic links, names too long, damaged or computed with
+other settings.  Every computing entry point is replaced by a function that fails the
+test, so a case that starts computing is caught; the whole corpus runs in seconds.  Two
+kinds of case are run apart: ``"computes": true`` (the refusal comes from the computation,
+e.g. a record whose events cannot be fitted) and cases with an ``"env"`` (an output
+encoding), run as ``python -m slump``; with ``"exit": 0`` the fragment is looked for on
+stdout.
 """
 
 import io
 import json
+import os
 import shutil
+import subprocess
+import sys
 from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
@@ -89,10 +101,12 @@ def _prepare(case, tmp):
 def test_corpus_is_large_and_well_formed():
     """At least 300 cases, each with an exit status, a message fragment and a note; every
     file a case names exists; no fragment is part of a path the case gives (a message that
-    only echoes the path would match it)."""
+    only echoes the path would match it); exit status 0 only for a case run in a process
+    of its own with an environment (its fragment is looked for on stdout)."""
     assert len(CASES) >= 300
     for case in CASES:
-        assert case["exit"] == 2 and case["message"] and case["note"], case
+        assert case["exit"] in ((0, 2) if "env" in case else (2,)), case
+        assert case["message"] and case["note"], case
         paths = [a for a in case["args"] if "/" in a] + case.get("copy", [])
         assert not any(case["message"].lower() in a.lower() for a in paths), case
         for arg in case["args"]:
@@ -103,38 +117,68 @@ def test_corpus_is_large_and_well_formed():
             assert (FILES / name.rstrip("/")).exists(), name
 
 
-def test_every_case_fails_before_computing(monkeypatch, tmp_path):
-    """Each case: exit status as listed, nothing on stdout, exactly one line on stderr that
-    starts with "slump:" and contains the listed fragment, no traceback, no computation."""
+def _problems(case, code, out, err):
+    """What is wrong with a case's outcome: the listed exit status; for a refusal nothing
+    on stdout and one line on stderr, "slump: ..." with the fragment; for a success the
+    fragment on stdout and nothing on stderr."""
+    lines, why = err.splitlines(), []
+    if code != case["exit"]:
+        why.append(f"exit {code}")
+    if case["exit"] == 0:
+        if err or case["message"] not in out:
+            why.append(f"stdout {out[:200]!r} stderr {err[:200]!r}")
+    elif out:
+        why.append("wrote to stdout")
+    elif len(lines) != 1 or not lines[0].startswith("slump:"):
+        why.append(f"stderr {err[:200]!r}")
+    elif case["message"].lower() not in lines[0].lower():
+        why.append(f"message {lines[0][:200]!r} lacks {case['message']!r}")
+    return [f"{case['note']}: {[a[:30] for a in case['args'][:6]]}: " + "; ".join(why)] \
+        if why else []
+
+
+def _in_process(case, tmp):
     from slump.__main__ import main
 
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        code = main(_prepare(case, tmp))
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_every_case_fails_before_computing(monkeypatch, tmp_path):
+    """Each case (but those that compute or need a process): exit status as listed,
+    nothing on stdout, exactly one line on stderr that starts with "slump:" and contains
+    the listed fragment, no traceback, no computation."""
     _forbid(monkeypatch)
     problems = []
-    for k, case in enumerate(CASES):
+    for k, case in enumerate(c for c in CASES if not c.get("computes") and "env" not in c):
         tmp = tmp_path / f"case{k}"
         tmp.mkdir()
-        argv = _prepare(case, tmp)
-        out, err = io.StringIO(), io.StringIO()
         try:
-            with redirect_stdout(out), redirect_stderr(err):
-                code = main(argv)
+            problems += _problems(case, *_in_process(case, tmp))
         except Computed:
             problems.append(f"{case['note']}: {case['args'][:4]}: started computing")
-            continue
-        lines = err.getvalue().splitlines()
-        why = []
-        if code != case["exit"]:
-            why.append(f"exit {code}")
-        if out.getvalue():
-            why.append("wrote to stdout")
-        if len(lines) != 1 or not lines[0].startswith("slump:"):
-            why.append(f"stderr {err.getvalue()[:200]!r}")
-        elif case["message"].lower() not in lines[0].lower():
-            why.append(f"message {lines[0][:200]!r} lacks {case['message']!r}")
-        if why:
-            problems.append(f"{case['note']}: {[a[:30] for a in case['args'][:6]]}: "
-                            + "; ".join(why))
     assert not problems, f"{len(problems)} of {len(CASES)} cases:\n" + "\n".join(problems)
+
+
+def test_cases_that_compute_or_need_a_process(tmp_path):
+    """The cases whose refusal comes from the computation itself (``"computes"``: a record
+    that turns out unfittable) run in process; those with an ``"env"`` (an output
+    encoding) run as ``python -m slump`` with it.  Each gives its exit status and line."""
+    problems = []
+    for k, case in enumerate(c for c in CASES if c.get("computes") or "env" in c):
+        tmp = tmp_path / f"case{k}"
+        tmp.mkdir()
+        if "env" in case:
+            run = subprocess.run([sys.executable, "-m", "slump", *_prepare(case, tmp)],
+                                 capture_output=True, text=True, timeout=240, cwd="/",
+                                 env={**os.environ, **case["env"]}, encoding="utf-8",
+                                 errors="backslashreplace")
+            problems += _problems(case, run.returncode, run.stdout, run.stderr)
+        else:
+            problems += _problems(case, *_in_process(case, tmp))
+    assert not problems, "\n".join(problems)
 
 
 @pytest.mark.parametrize("argv", [["--version"], []])
