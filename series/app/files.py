@@ -7,20 +7,23 @@
   written and the SHA-256 of the bytes, which a sidecar records;
 * :class:`Appender` — rows appended to an open file in one write per batch, flushed
   and synced, and cut back to the last whole row if a write fails (a full disk);
-* :func:`locked` — an exclusive ``flock`` on an output, refused at once (exit 2,
-  "in use") when another process holds it;
+* :func:`output_lock` / :func:`locked` — an exclusive lock on an output (``filelock``: a
+  hidden ``.NAME.lock`` sibling), refused at once (exit 2, "in use") when another
+  process holds it;
 * :func:`atomic_directory` — a directory built under a temporary name and renamed
-  into place.
+  into place;
+* :func:`mark` / :func:`marked_by` — the marker file by which an output directory is
+  known as slump's (an ``--out`` is replaced or written into only if slump wrote it);
+* :func:`sibling` — the temporary, old and lock files beside an output, named so that
+  they fit the file system's name limit whatever the output's name.
 
 Numbers are formatted by the callers (:mod:`slump.series.quantities.records` for the
-commands, :mod:`slump.eigen.enclose` for table rows); this module moves text.  It sits
-in ``eigen`` because the root tables (:mod:`slump.series.app.table`) are its lowest user.
+commands, :mod:`slump.eigen.enclose` for table rows); this module moves text.
 """
 
 import contextlib
 import csv
-import errno
-import fcntl
+import glob
 import hashlib
 import io
 import json
@@ -28,6 +31,7 @@ import os
 import shutil
 from pathlib import Path
 
+import filelock
 from slump.eigen.errors import InputError
 
 
@@ -43,8 +47,55 @@ class _Hashing(io.TextIOBase):
         return self.target.write(text)
 
 
+#: longest file name where the file system does not say (POSIX pathconf, Windows).
+NAME_MAX = 255
+#: room a sibling's suffix needs (".tmp-" or ".old-" and a process id, ".partial.csv").
+_SUFFIX_ROOM = 16
+
+
+def name_max(directory):
+    """The longest file name (bytes) the file system of ``directory`` allows."""
+    try:
+        return os.pathconf(directory, "PC_NAME_MAX")
+    except (AttributeError, OSError, ValueError):
+        return NAME_MAX
+
+
+def sibling(path, suffix, hidden=True):
+    """The file beside ``path`` named ``.NAME<suffix>`` (``NAME<suffix>`` unless
+    ``hidden``); for a name too long to take a suffix, NAME is replaced by 16 hex digits
+    of its SHA-256 (the same for every sibling of ``path``)."""
+    path = Path(path)
+    name = path.name
+    if len(os.fsencode(name)) + 1 + _SUFFIX_ROOM > name_max(path.parent):
+        name = hashlib.sha256(os.fsencode(name)).hexdigest()[:16]
+    return path.with_name(("." if hidden else "") + name + suffix)
+
+
 def _temporary(path):
-    return path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    return sibling(path, f".tmp-{os.getpid()}")
+
+
+#: the file that marks a directory as written by slump: JSON naming the command.
+MARKER = ".slump-output"
+
+
+def mark(directory, command):
+    """Mark ``directory`` as an output of the slump command ``command``."""
+    return write_json(Path(directory) / MARKER, {"format": "slump-output-directory",
+                                                 "command": command})
+
+
+def marked_by(directory):
+    """The command whose output ``directory`` is by its marker, or None."""
+    try:
+        with open(Path(directory) / MARKER, "rb") as fh:
+            meta = json.loads(fh.read(4096).decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None
+    if isinstance(meta, dict) and meta.get("format") == "slump-output-directory":
+        return meta.get("command")
+    return None
 
 
 @contextlib.contextmanager
@@ -129,53 +180,61 @@ class Appender:
             raise
 
 
-@contextlib.contextmanager
-def locked(path, what="--out"):
-    """Hold an exclusive lock on ``path`` (a regular file, created if missing, opened
-    read-write); yields its descriptor.  Another holder makes this raise InputError
-    ("in use") at once.  The lock is released when the block ends."""
-    path = Path(path)
-    while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as exc:
-            os.close(fd)
-            if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
-                raise InputError(f"{what} {path}: in use by another slump process "
-                                 "(wait for it to finish or choose another --out)") from None
-            raise
-        try:
-            same = os.path.samestat(os.fstat(fd), os.stat(path))
-        except FileNotFoundError:
-            same = False
-        if same:
-            break
-        os.close(fd)  # the file was replaced while we waited for it: lock the new one
-    try:
-        yield fd
-    finally:
-        os.close(fd)
+def lock_path(target):
+    """The lock file guarding the output ``target`` (a file or a directory): a hidden
+    sibling ``.NAME.lock``."""
+    return sibling(target, ".lock")
 
 
-def lock_path(directory):
-    """The lock file guarding the output directory ``directory`` (a hidden sibling)."""
-    directory = Path(directory)
-    return directory.with_name(f".{directory.name}.lock")
+#: attempts to take a lock whose file another process removed meanwhile.
+_LOCK_ATTEMPTS = 10
 
 
 @contextlib.contextmanager
-def directory_lock(target, what="--out"):
-    """Hold the lock of the output directory ``target`` for the whole block (a second
-    process writing ``target`` meanwhile gets InputError, "in use"); the lock file is
-    removed at the end."""
+def output_lock(target, what="--out"):
+    """Hold the lock of the output ``target`` for the whole block: a second process (or
+    thread) writing ``target`` meanwhile gets InputError ("in use") at once.  The lock
+    is a ``filelock.FileLock`` on :func:`lock_path` (``flock`` on POSIX, ``msvcrt``
+    locking on Windows); its file is removed at the end, while still held, and a lock
+    taken on a file that was removed meanwhile is given up and taken again."""
     guard = lock_path(target)
-    with locked(guard, what):
+    for _ in range(_LOCK_ATTEMPTS):
+        lock = filelock.FileLock(str(guard), timeout=0)
         try:
-            yield
-        finally:
+            lock.acquire()
+        except filelock.Timeout:
+            raise InputError(f"{what} {target}: in use by another slump process (wait for it "
+                             "to finish or choose another --out)") from None
+        if guard.exists():
+            break
+        lock.release()  # the holder before us removed the file we locked
+    else:
+        raise InputError(f"{what} {target}: its lock file {guard.name} keeps disappearing; "
+                         "choose another --out")
+    try:
+        yield
+    finally:
+        try:
             with contextlib.suppress(FileNotFoundError):
                 guard.unlink()
+        finally:
+            lock.release()
+
+
+#: the lock of an output directory (the same lock as a file's).
+directory_lock = output_lock
+
+
+@contextlib.contextmanager
+def locked(path, what="--out"):
+    """Hold :func:`output_lock` of the regular file ``path`` and open it (created if
+    missing) for reading and appending; yields its descriptor, closed at the end."""
+    with output_lock(path, what):
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        try:
+            yield fd
+        finally:
+            os.close(fd)
 
 
 def _stale(path):
@@ -207,8 +266,8 @@ def atomic_directory(target):
     Hold :func:`directory_lock` around it when other processes may write ``target``.
     """
     target = Path(target)
-    for prefix in (f".{target.name}.tmp-", f".{target.name}.old-"):
-        for left in target.parent.glob(prefix + "*"):
+    for prefix in (sibling(target, ".tmp-"), sibling(target, ".old-")):
+        for left in target.parent.glob(glob.escape(prefix.name) + "*"):
             if _stale(left):
                 shutil.rmtree(left, ignore_errors=True)
     tmp = _temporary(target)
@@ -217,7 +276,7 @@ def atomic_directory(target):
         yield tmp
         old = None
         if target.exists():
-            old = target.with_name(f".{target.name}.old-{os.getpid()}")
+            old = sibling(target, f".old-{os.getpid()}")
             os.replace(target, old)
         os.replace(tmp, target)
         if old is not None:

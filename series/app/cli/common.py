@@ -13,23 +13,29 @@ Limits (each refused with exit status 2 and one line naming the argument):
 * ``--n`` (roots) in [1, :data:`ROOTS_MAX`]; times t* finite, in [0, :data:`TIME_MAX`],
   at most :data:`TIMES_MAX` of them;
 * input files exist, are regular, readable, UTF-8 text of at most :data:`FILE_MAX`
-  bytes; an ``--out`` FILE or DIR must have an existing writable parent, be of the
-  right kind if it exists, and not be written by another slump process meanwhile.
+  bytes; an ``--out`` FILE or DIR must have an existing writable parent, a name the
+  file system allows, be of the right kind if it exists and written by slump (a file
+  slump recognises as its own, a directory with slump's marker or empty), and not be
+  written by another slump process meanwhile; a symbolic link is followed.
 """
 
 import argparse
+import codecs
 import contextlib
 import math
 import os
 import re
+import stat
 import sys
 import threading
+from fractions import Fraction
 from pathlib import Path
 
 from slump.eigen.accuracy import DEFAULT_DPS, DPS_MAX, DPS_MIN, RTOL_MAX, Accuracy
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import parse_decimal
 from slump.eigen.validate import N_MAX
+from slump.series.app import files
 from slump.series.model.text_table import table_text
 from slump.series.quantities import records
 
@@ -120,26 +126,37 @@ def count(meaning, lo, hi):
 
 
 def real(meaning, lo=None, hi=None, *, lo_open=False, hi_open=False):
-    """A type reading a finite float in the interval [lo, hi] (ends open on request)."""
+    """A type reading a number in the interval [lo, hi] (ends open on request) as a float.
+
+    The interval is checked on the exact decimal given (``0.0100000000000000001`` is
+    above 1e-2 although its double is not), with the ends taken as the decimals they are
+    written as (``repr``); then its double must still lie inside (a value that underflows
+    to 0 does not lie in (0, 1])."""
     read_decimal = decimal(meaning)
     lo_text = "-inf" if lo is None else f"{lo:g}"
     hi_text = "inf" if hi is None else f"{hi:g}"
     interval = f"{'(' if lo_open or lo is None else '['}{lo_text}, {hi_text}" \
                f"{')' if hi_open or hi is None else ']'}"
 
+    def inside(value, compare):
+        ok = True
+        if lo is not None:
+            ok = compare(value, lo) > 0 if lo_open else compare(value, lo) >= 0
+        if ok and hi is not None:
+            ok = compare(value, hi) < 0 if hi_open else compare(value, hi) <= 0
+        return ok
+
     def read(text):
         value = read_decimal(text)
+        if not inside(value, lambda v, end: v.compare(Fraction(repr(end)))):
+            _refuse(f"{meaning} must be a finite number in {interval}, got {_short(text)}")
         try:
             x = float(value)
         except OverflowError:
             x = math.inf
-        ok = math.isfinite(x)
-        if ok and lo is not None:
-            ok = x > lo if lo_open else x >= lo
-        if ok and hi is not None:
-            ok = x < hi if hi_open else x <= hi
-        if not ok:
-            _refuse(f"{meaning} must be a finite number in {interval}, got {_short(text)}")
+        if not (math.isfinite(x) and inside(x, lambda v, end: (v > end) - (v < end))):
+            _refuse(f"{meaning} must be a finite number in {interval} in double precision, "
+                    f"got {_short(text)} (its double is {x!r})")
         return x
 
     return _clean(read)
@@ -216,8 +233,10 @@ def add_quiet(parser):
 
 
 # --- files ------------------------------------------------------------------------------
-def input_file(meaning):
-    """A type checking an input file: exists, regular, readable, UTF-8, <= FILE_MAX bytes."""
+def input_file(meaning, limit=FILE_MAX):
+    """A type checking an input file: exists, regular, readable, UTF-8 text without NUL
+    bytes, at most ``limit`` bytes — counted as they are read, since the size the system
+    reports can be 0 (``/proc`` files)."""
 
     def read(text):
         path = Path(text)
@@ -225,25 +244,52 @@ def input_file(meaning):
             st = path.stat()
         except OSError as exc:
             _refuse(f"{meaning} {text!r}: cannot be read ({exc.strerror})")
-        import stat
-
         if stat.S_ISDIR(st.st_mode):
             _refuse(f"{meaning} {text!r} is a directory; give a file")
         if not stat.S_ISREG(st.st_mode):
             _refuse(f"{meaning} {text!r} is not a regular file")
-        if st.st_size > FILE_MAX:
-            _refuse(f"{meaning} {text!r} has {st.st_size} bytes; at most {FILE_MAX} are read")
+        if st.st_size > limit:
+            _refuse(f"{meaning} {text!r} has {st.st_size} bytes; at most {limit} are read")
         try:
-            with open(path, encoding="utf-8", newline="") as fh:
-                while fh.read(1 << 16):
-                    pass
+            _check_text(path, limit)
         except OSError as exc:
             _refuse(f"{meaning} {text!r}: cannot be read ({exc.strerror})")
         except UnicodeDecodeError as exc:
             _refuse(f"{meaning} {text!r} is not UTF-8 text (byte {exc.start} is invalid)")
+        except ValueError as exc:
+            _refuse(f"{meaning} {text!r} {exc}")
         return path
 
     return _clean(read)
+
+
+def _check_text(path, limit, chunk=1 << 16):
+    """Read ``path`` in chunks: UnicodeDecodeError for bytes that are not UTF-8 (``start``
+    counted from the file's start), ValueError for a NUL byte or more than ``limit``
+    bytes."""
+    decoder = codecs.getincrementaldecoder("utf-8")()
+    done = 0
+    with open(path, "rb") as fh:
+        while block := fh.read(chunk):
+            nul = block.find(b"\0")
+            if nul >= 0:
+                raise ValueError(f"is not UTF-8 text (byte {done + nul} is a NUL byte)")
+            _decode(decoder, block, done - len(decoder.getstate()[0]))
+            done += len(block)
+            if done > limit:
+                raise ValueError(f"has more than {limit} bytes (counted as read); at most "
+                                 f"{limit} are read")
+        _decode(decoder, b"", done - len(decoder.getstate()[0]), final=True)
+
+
+def _decode(decoder, block, offset, final=False):
+    """Feed ``block`` to ``decoder``; an error's position counted from the file's start
+    (``offset``: where the decoder's pending bytes begin)."""
+    try:
+        decoder.decode(block, final=final)
+    except UnicodeDecodeError as exc:
+        raise UnicodeDecodeError(exc.encoding, exc.object, offset + exc.start,
+                                 offset + exc.end, exc.reason) from None
 
 
 def _writable_directory(directory):
@@ -268,11 +314,45 @@ def _parent_writable(path, flag):
                          "writable")
 
 
-def check_out_file(path, flag="--out"):
-    """``path`` may be written as a file: its directory exists and is writable, and if it
-    exists it is a writable regular file.  Returns the Path."""
+def _resolved(path, flag):
+    """``path`` itself, or the target of a symbolic link (which is written, the link
+    kept); a dangling link, a name longer than the file system allows and a path too
+    long are refused."""
     path = Path(path)
-    if path.exists() or path.is_symlink():
+    try:
+        _check_name(path, flag)
+        if path.is_symlink():
+            target = Path(os.path.realpath(path))
+            if not target.exists():
+                raise InputError(f"{flag} {_short(path, 60)!r} is a symbolic link to "
+                                 f"{_short(target, 60)!r}, which does not exist")
+            path = target
+            _check_name(path, flag)
+        path.exists()  # a path too long for the system raises here
+    except OSError as exc:
+        raise InputError(f"{flag} {_short(path, 60)!r}: {exc.strerror or exc}") from None
+    return path
+
+
+def _check_name(path, flag):
+    limit = files.name_max(path.parent if path.parent.is_dir() else ".")
+    size = len(os.fsencode(path.name))
+    if size > limit:
+        raise InputError(f"{flag}: the name {_short(path.name, 30)!r} has {size} bytes; the "
+                         f"file system allows at most {limit}")
+
+
+def _not_ours(flag, path, what, kind):
+    return InputError(f"{flag} {_short(path, 60)!r} exists and is not {what}; choose another "
+                      f"{kind} (slump replaces or adds to only what it wrote)")
+
+
+def check_out_file(path, flag="--out", owned=None, what="a file slump wrote"):
+    """``path`` may be written as a file: its directory exists and is writable, and if it
+    exists it is a writable regular file for which ``owned(path)`` is true (slump wrote
+    it).  A symbolic link is followed (its target is written).  Returns the Path."""
+    path = _resolved(path, flag)
+    if path.exists():
         if path.is_dir():
             raise InputError(f"{flag} {str(path)!r} is a directory; {flag} names a FILE here")
         if not path.is_file():
@@ -280,102 +360,95 @@ def check_out_file(path, flag="--out"):
                              f"{flag} names a FILE here")
         if not os.access(path, os.W_OK):
             raise InputError(f"{flag} {str(path)!r} is not writable")
+        if owned is not None and not owned(path):
+            raise _not_ours(flag, path, what, "FILE")
     _parent_writable(path, flag)
     return path
 
 
-def check_out_dir(path, flag="--out"):
-    """``path`` may be written as a directory: if it exists it is a writable directory,
-    otherwise its parent is.  Returns the Path."""
-    path = Path(path)
+def check_out_dir(path, command, flag="--out", owned=None):
+    """``path`` may be written as the output directory of ``command``: if it exists it is
+    a writable directory that is empty or was written by ``command`` (its marker, see
+    :func:`slump.series.app.files.mark`, or ``owned(path)``), otherwise its parent is
+    writable.  A symbolic link is followed.  Returns the Path."""
+    path = _resolved(path, flag)
     if path.exists():
         if not path.is_dir():
             raise InputError(f"{flag} {str(path)!r} exists and is not a directory; {flag} "
                              "names a DIRECTORY here")
         if not _writable_directory(path):
             raise InputError(f"{flag} {str(path)!r} is not writable")
+        if any(path.iterdir()) and files.marked_by(path) != command and not (
+                owned is not None and owned(path)):
+            raise _not_ours(flag, path, f"an output directory of slump {command} (it holds "
+                            "files slump did not write there)", "DIRECTORY")
         return path
     _parent_writable(path, flag)
     return path
 
 
-# --- duplicates and the inputs record --------------------------------------------------
-def _option_actions(parser):
-    return {s: a for a in parser.registered for s in a.option_strings}
+# --- the parser: values as typed, each flag once ---------------------------------------
+#: a token starting with one "-" that is not a flag is a value (``--x -1e-9``, ``--sf -inf``):
+#: argparse's own pattern takes only plain negative numbers (``-1``, ``-.5``) for values.
+_VALUE = re.compile(r"-[^-]")
 
 
-def check_duplicates(parser, argv):
-    """Refuse a flag given twice (argparse would silently keep the last value)."""
-    seen = {}
-    options = _option_actions(parser)
-    for token in argv:
-        if token == "--":
-            break
-        flag = token.split("=", 1)[0]
-        if flag in options:
-            dest = options[flag].dest
-            if dest in seen:
-                raise UsageError(f"argument {flag}: given twice ({seen[dest]} and {token}); "
-                                 "give each flag once")
-            seen[dest] = token
+def _record(action, namespace, option_string, raw):
+    """Keep ``raw`` (the text as typed, True for a bare flag) in ``namespace.inputs`` under
+    the flag's name (a positional's: its dest); a flag given twice is refused."""
+    inputs = namespace.__dict__.setdefault("inputs", {})
+    key = option_string.lstrip("-") if option_string else action.dest
+    if key in inputs:
+        raise argparse.ArgumentError(action, "given twice; give each flag once")
+    inputs[key] = raw
 
 
-def attach_values(parser, argv):
-    """``--flag -1e-9`` as ``--flag=-1e-9``: argparse takes a value that starts with "-"
-    and is not a plain negative number for a flag, so negative values in scientific
-    notation (and "-inf", refused later with its reason) would be lost."""
-    options = _option_actions(parser)
-    out, k = [], 0
-    while k < len(argv):
-        token = argv[k]
-        action = options.get(token)
-        if (action is not None and action.nargs is None and k + 1 < len(argv)
-                and argv[k + 1].startswith("-") and argv[k + 1].split("=", 1)[0] not in options
-                and argv[k + 1] != "--"):
-            out.append(f"{token}={argv[k + 1]}")
-            k += 2
-            continue
-        if token == "--":
-            out += argv[k:]
-            break
-        out.append(token)
-        k += 1
-    return out
+class _Store(argparse.Action):
+    """Store one value, converted by ``type`` here so that the text as typed is kept too."""
+
+    def __init__(self, option_strings, dest, type=None, **kwargs):
+        super().__init__(option_strings, dest, **kwargs)
+        self.convert = type
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        _record(self, namespace, option_string, values)
+        if self.convert is not None:
+            try:
+                values = self.convert(values)
+            except argparse.ArgumentTypeError as exc:
+                raise argparse.ArgumentError(self, str(exc)) from None
+        setattr(namespace, self.dest, values)
 
 
-def inputs_of(parser, args, argv):
-    """The arguments given on the command line, as typed: {flag or name: text}; flags
-    without a value are true, and a flag with several values gives a list."""
-    options = _option_actions(parser)
-    given, positional, k = {}, [], 0
-    while k < len(argv):
-        token = argv[k]
-        k += 1
-        if token == "--":
-            positional += argv[k:]
-            break
-        flag, eq, value = token.partition("=")
-        action = options.get(flag)
-        if action is None:
-            positional.append(token)
-            continue
-        key = flag.lstrip("-")
-        if action.nargs == 0:
-            given[key] = True
-        elif eq:
-            given[key] = value
-        elif action.nargs in ("+", "*"):
-            values = []
-            while k < len(argv) and not argv[k].startswith("--"):
-                values.append(argv[k])
-                k += 1
-            given[key] = values
-        elif k < len(argv):
-            given[key] = argv[k]
-            k += 1
-    names = [a.dest for a in parser.registered if not a.option_strings]
-    given.update(zip(names, positional))
-    return given
+class _Flag(argparse.Action):
+    """A flag without a value: True when given (once)."""
+
+    def __init__(self, option_strings, dest, default=False, required=False, help=None):
+        super().__init__(option_strings, dest, nargs=0, default=default, required=required,
+                         help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        _record(self, namespace, option_string, True)
+        setattr(namespace, self.dest, True)
+
+
+class Parser(argparse.ArgumentParser):
+    """The parser of ``slump`` and its commands: errors raise :class:`UsageError` instead
+    of exiting; flags must be spelled out (no abbreviations); a flag given twice is
+    refused (argparse would keep the last value); values may start with "-"; the
+    arguments as typed end up in ``args.inputs`` ({flag or name: text}, True for a flag
+    without a value), which the JSON envelope records."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _Store)
+        self.register("action", "store", _Store)
+        self.register("action", "store_true", _Flag)
+        self._negative_number_matcher = _VALUE
+
+    def error(self, message):
+        raise UsageError(message)
 
 
 # --- progress --------------------------------------------------------------------------
@@ -388,20 +461,18 @@ class _Silent:
 
 
 class _Bar:
-    """A tqdm bar on stderr; with ``refresh`` a thread redraws it twice a second so that a
-    long single step shows its clock (not used where worker processes are forked: no
-    thread may hold the stderr lock at a fork)."""
+    """A tqdm bar on stderr; a thread redraws it twice a second so that a long single step
+    shows its clock."""
 
-    def __init__(self, total, desc, unit, refresh):
+    def __init__(self, total, desc, unit):
         import tqdm
 
         tqdm.tqdm.monitor_interval = 0  # no tqdm monitor thread either
         self.bar = tqdm.tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, leave=False,
                              dynamic_ncols=True)
         self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._tick, daemon=True) if refresh else None
-        if self._thread is not None:
-            self._thread.start()
+        self._thread = threading.Thread(target=self._tick, daemon=True)
+        self._thread.start()
 
     def _tick(self):
         while not self._stop.wait(0.5):
@@ -415,20 +486,18 @@ class _Bar:
 
     def close(self):
         self._stop.set()
-        if self._thread is not None:
-            self._thread.join()
+        self._thread.join()
         self.bar.close()
 
 
 @contextlib.contextmanager
-def progress(args, total=None, desc="", unit="step", refresh=True):
+def progress(args, total=None, desc="", unit="step"):
     """A progress bar on stderr if it is a terminal and ``--quiet`` was not given;
-    otherwise an object whose methods do nothing.  Yields it (``update``, ``describe``).
-    ``refresh=False`` draws only on updates (no thread; for commands that fork workers)."""
+    otherwise an object whose methods do nothing.  Yields it (``update``, ``describe``)."""
     if getattr(args, "quiet", False) or not sys.stderr.isatty():
         yield _Silent()
         return
-    bar = _Bar(total, desc, unit, refresh)
+    bar = _Bar(total, desc, unit)
     try:
         yield bar
     finally:
@@ -436,6 +505,43 @@ def progress(args, total=None, desc="", unit="step", refresh=True):
 
 
 # --- output ----------------------------------------------------------------------------
+#: ASCII spellings of the characters the text output uses, for a terminal or pipe whose
+#: encoding lacks them (PYTHONIOENCODING=ascii, a C locale).
+ASCII = {"±": "+/-", "λ": "lambda", "θ": "theta", "Θ": "Theta", "φ": "phi", "ψ": "psi",
+         "τ": "tau", "σ": "sigma", "η": "eta", "γ": "gamma", "δ": "delta", "Δ": "Delta",
+         "ε": "eps", "π": "pi", "χ": "chi", "Ω": "Omega", "ω": "omega", "μ": "u",
+         "×": "x", "·": "*", "−": "-", "–": "-", "—": "--", "≤": "<=", "≥": ">=",
+         "≈": "~", "∞": "inf", "…": "...", "′": "'", "²": "^2", "³": "^3", "°": "deg",
+         "→": "->", "√": "sqrt", "∫": "int", "∂": "d", "Σ": "Sum"}
+_ERRORS = "slump-ascii"
+
+
+def _spell(exc):
+    """The codecs error handler: the ASCII spelling of a character that cannot be
+    encoded, or its escape (``\\uff13``: an input echoed in a message stays distinct)."""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    text = exc.object[exc.start:exc.end]
+    return "".join(ASCII.get(ch) or ch.encode("ascii", "backslashreplace").decode("ascii")
+                   for ch in text), exc.end
+
+
+codecs.register_error(_ERRORS, _spell)
+
+
+def ascii_fallback(*streams):
+    """Make the text streams whose encoding cannot write "±" spell it (and the other
+    characters of :data:`ASCII`) in ASCII instead of raising UnicodeEncodeError."""
+    for stream in streams:
+        encoding = getattr(stream, "encoding", None) or "utf-8"
+        try:
+            "±λθ−".encode(encoding)
+        except (UnicodeEncodeError, LookupError):
+            reconfigure = getattr(stream, "reconfigure", None)
+            if reconfigure is not None:
+                reconfigure(errors=_ERRORS)
+
+
 def emit(args, command, accuracy_block, result):
     """Print the JSON envelope of ``result`` (it validates against the shipped schema)."""
     print(records.dumps(records.envelope(command, args.inputs, accuracy_block, result)))
