@@ -21,7 +21,7 @@ def _sqrt(x):
 
 def _findroot(f, bracket, solver=None, **_):
     """Bracketed root (Brent) for a ``(a, b)`` bracket; mirrors mpmath.findroot's call."""
-    import scipy.optimize as so
+    import scipy.optimize as so  # SciPy on first use: it takes most of a second to import
 
     a, b = (float(v) for v in bracket)
     return so.brentq(lambda x: float(np.real(f(x))), a, b, xtol=1e-300,
@@ -34,20 +34,23 @@ def _nstr(x, n=6, **_):
     return f"{float(x):.{n}g}"
 
 
-#: the SciPy special functions, imported on first use (SciPy takes most of a second to
-#: import, and a command that never evaluates them should not pay for it).
-_SPECIAL = {"gamma": "gamma", "hyp0f1": "hyp0f1", "hyp2f1": "hyp2f1", "besselj": "jv"}
+#: mpmath names -> the NumPy and SciPy functions of the same meaning.
+_NUMPY = dict(exp="exp", log="log", atan="arctan", re="real", im="imag", conj="conj",
+              sign="sign", isfinite="isfinite")
+_SCIPY = dict(gamma="gamma", hyp0f1="hyp0f1", hyp2f1="hyp2f1", besselj="jv")
 
 
 class _Float64(SimpleNamespace):
-    """The float64 context: NumPy names at once, SciPy's special functions on first use."""
+    """The float64 context: NumPy names at once, SciPy's special functions on first use
+    (SciPy takes most of a second to import; a command that never evaluates them should
+    not pay for it)."""
 
     def __getattr__(self, name):
-        if name not in _SPECIAL:
+        if name not in _SCIPY:
             raise AttributeError(name)
         import scipy.special as sc
 
-        value = getattr(sc, _SPECIAL[name])
+        value = getattr(sc, _SCIPY[name])
         setattr(self, name, value)
         return value
 
@@ -61,15 +64,8 @@ FLOAT64 = _Float64(
     eps=np.finfo(float).eps,
     dps=15,
     sqrt=_sqrt,
-    exp=np.exp,
-    log=np.log,
-    atan=np.arctan,
-    re=np.real,
-    im=np.imag,
-    conj=np.conj,
-    sign=np.sign,
-    isfinite=np.isfinite,
     findroot=_findroot,
     nstr=_nstr,
     workdps=lambda dps: nullcontext(),
+    **{name: getattr(np, f) for name, f in _NUMPY.items()},
 )

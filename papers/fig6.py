@@ -17,17 +17,18 @@ S_f* = 3 is always sampled.  Source: ``slump.avalanche(sf).te, .td, .ta``.
 Command: ``python -m slump.papers.fig6 --out DIR [--quick]``; writes fig6.csv, fig6.png, fig6.pdf.
 Runtime: about 40 s (``--quick``: about 5 s) on one core.
 
-fig6.csv columns (names of slump.series.quantities.names):
-  sf        S_f*
-  te        t_e* (3.16)
-  td        t_d* (empty when S_f* ≤ S_c: no detrainment)
-  ta        t_a* (inf when S_f* ≤ S_c: arrest only as t* → ∞)
-  sf_crit   S_f,crit* (the same on every row)
+fig6.csv columns (units and long names in its provenance line, see :mod:`papers.figdata`):
+  sf       S_f*
+  te       t_e* (3.16)
+  td       t_d* (empty when S_f* ≤ S_c: no detrainment)
+  ta       t_a* (inf when S_f* ≤ S_c: arrest only as t* → ∞)
+  sf_crit  S_f,crit* = S_c (the same on every row)
 """
 
 import numpy as np
 
 from . import figdata as fd
+from . import plotting as pl
 
 COLUMNS = ("sf", "te", "td", "ta", "sf_crit")
 SF_MAX = 5
@@ -88,23 +89,23 @@ def refine(points):
     return points
 
 
-def compute(out, quick):
+def compute(run):
     sc = fd.critical_slope()
-    closed, full = grid(quick, sc)
+    closed, full = grid(run.quick, sc)
     rows = [{"sf": sf, "te": fd.value(fd.avalanche(sf).te), "td": None, "ta": float("inf"),
              "sf_crit": sc} for sf in closed]
     points = {sf: times_at(sf) for sf in full}
-    if not quick:
+    if not run.quick:
         points = refine(points)
     rows += [{"sf": sf, "te": te, "td": td, "ta": ta, "sf_crit": sc}
              for sf, (te, td, ta) in points.items()]
     rows.sort(key=lambda r: float(r["sf"]))
-    return fd.write_csv(out / "fig6.csv", rows, COLUMNS)
+    return run.write_csv("fig6", rows, COLUMNS)
 
 
 def plot(out):
     rows = fd.read_csv(out / "fig6.csv")
-    plt = fd.pyplot()
+    plt = pl.pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 5))
     sf = fd.column(rows, "sf")
     ax.plot(sf, fd.column(rows, "te"), color="tab:blue", label=r"$t_e^*$ (entrainment ends)")
@@ -119,21 +120,13 @@ def plot(out):
     ax.text(sc, 9.3, rf" $S_{{f,crit}}^* \approx {sc:.4f}$", fontsize=8, va="top")
     ax.set_xlim(0, SF_MAX)
     ax.set_ylim(0, T_MAX)
-    ax.set_xlabel(fd.LABELS["sf"])
-    ax.set_ylabel(fd.LABELS["t"])
+    ax.set_xlabel(pl.LABELS["sf"])
+    ax.set_ylabel(pl.LABELS["t"])
     ax.legend(fontsize=8)
-    fd.title(fig, "Fig. 6: characteristic times against slope brittleness")
-    return fd.save(fig, out, "fig6")
+    return pl.finish(fig, out, "fig6", "Fig. 6: characteristic times against slope brittleness")
 
 
-def main(argv=None):
-    return fd.figure_main("Fig. 6", compute, plot, argv)
-
-
-def status(out):
-    """The one-line summary of the main job."""
-    return fd.figure_status("fig6")
-
+main, status = pl.commands("fig6", "Fig. 6", compute, plot)
 
 if __name__ == "__main__":
     raise SystemExit(main())

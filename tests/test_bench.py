@@ -9,6 +9,7 @@ helpers are tested on manufactured data; the run without cxroots by hiding it.
 
 import csv
 import importlib
+import os
 import sys
 
 import mpmath
@@ -85,9 +86,9 @@ def test_targets_well_formed(out):
 def test_honesty_table(out):
     """Every claimed error covers the true one (ratio ≤ 1, against a run 20 digits higher)
     and is tight: no claim exceeds the accuracy asked for while the truth is 100 times
-    below it (issue 17; the mpmath t_d*, S_d*, q_d*, ψ, t_a*, S_a* of S_f* = 3 at dps 15
-    used to claim ~1e-15 with true errors of 1e-22 to 1e-27), and the integrator's own
-    claims from exact inputs are at most the accuracy asked for."""
+    below it (docs/cost.md, the tightness target; the mpmath t_d*, S_d*, q_d*, ψ, t_a*,
+    S_a* of S_f* = 3 at dps 15 used to claim ~1e-15 with true errors of 1e-22 to 1e-27),
+    and the integrator's own claims from exact inputs are at most the accuracy asked for."""
     rows = _read(out / "honesty.csv")
     assert {r["backend"] for r in rows} == {"float64", "mpmath"}
     for r in rows:
@@ -130,7 +131,7 @@ def test_without_cxroots(monkeypatch, tmp_path):
     logged = []
     monkeypatch.setattr(suite, "STUDIES", {})
     monkeypatch.setattr(suite.plots, "write_all", lambda out: [])
-    monkeypatch.setattr(suite.targets, "evaluate", lambda results, quick: [])
+    monkeypatch.setattr(suite.targets, "evaluate", lambda results, quick, before: [])
     monkeypatch.setattr(suite.targets, "write", lambda out, found: None)
     suite.run(tmp_path, quick=True, log=logged.append)
     assert message in logged
@@ -176,3 +177,48 @@ def test_rel_error_uses_high_precision():
     with mpmath.workdps(1100):
         tiny = common.rel_error(mpmath.mpf(1) + mpmath.mpf(10) ** -1000, 1, dps=1100)
     assert common.fmt(tiny).endswith("e-1000")
+
+
+def test_the_report_says_not_measured_for_what_it_did_not_measure():
+    """``slump bench`` prints "not measured" (not MISSED) for a target without a
+    measurement (a --quick run, an optional package missing), met or MISSED otherwise."""
+    from slump.papers.bench.command import _verdict
+
+    assert _verdict(common.Target("t", None, "<= 1", False, "not measured: quick")) \
+        == "not measured"
+    assert _verdict(common.Target("t", 2.0, "<= 1", False, "missed by 2x")) == "MISSED"
+    assert _verdict(common.Target("t", 0.5, "<= 1", True, "")) == "met"
+
+
+def test_a_stopped_startup_run_leaves_no_zombie(monkeypatch):
+    """Ctrl-C (here: KeyboardInterrupt from a timer) while the start-up study runs a child:
+    the child is killed and reaped before the interrupt goes on (no zombie is left while
+    the suite winds down)."""
+    import signal
+    import subprocess
+
+    from slump.papers.bench import startup
+
+    started = []
+    popen = subprocess.Popen
+
+    def recording(*args, **kwargs):
+        started.append(popen(*args, **kwargs))
+        return started[-1]
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(subprocess, "Popen", recording)
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.5)
+        with pytest.raises(KeyboardInterrupt):
+            startup._run(["-c", "import time; time.sleep(60)"])
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    (child,) = started
+    assert child.returncode is not None  # waited for: its exit status was collected
+    with pytest.raises(ChildProcessError):
+        os.waitpid(child.pid, os.WNOHANG)

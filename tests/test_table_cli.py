@@ -16,6 +16,7 @@ from slump.series.app.cli import main
 from slump.series.app.table import (
     COLUMNS,
     SETTINGS_MARK,
+    TableFile,
     TableSpec,
     build_table,
     compute_chunk,
@@ -59,11 +60,9 @@ def test_resume_computes_only_missing_points(tmp_path, one_piece):
     """A file holding two points (the last and the first: an interrupted run whose chunks
     finished out of order) is completed, not recomputed, and ends in grid order."""
     out = tmp_path / "t.csv"
-    with out.open("w", encoding="utf-8") as f:
-        f.write(SETTINGS_MARK + json.dumps(SPEC.settings()) + "\n")
-        f.write(",".join(COLUMNS) + "\n")
-        for row in one_piece[-2:] + one_piece[:2]:
-            f.write(",".join(row[c] for c in COLUMNS) + "\n")
+    with TableFile(SPEC, out) as table:
+        table.append(one_piece[-2:] + one_piece[:2])
+    assert out.read_text(encoding="utf-8").startswith(SETTINGS_MARK)
     with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
         result = build_table(SPEC, out, executor=pool, chunk_size=5, progress=None)
     rows, evaluations = result.rows, result.evaluations

@@ -7,6 +7,7 @@ import sys
 
 from slump.eigen.errors import InputError
 from slump.series.app.cli import common
+from slump.series.app.files import mark
 from slump.series.quantities import records
 
 NAME = "bench"
@@ -15,7 +16,8 @@ HELP = "benchmark suite: error against cost, side-by-side comparisons, targets (
 
 def add_arguments(parser):
     parser.add_argument("--out", required=True, metavar="DIR",
-                        help="output DIRECTORY for the CSV files and plots (created)")
+                        help="output DIRECTORY for the CSV files and plots (created; an "
+                             "existing one must be empty or written by slump bench)")
     parser.add_argument("--quick", action="store_true",
                         help="small grids (well under a minute) instead of the full run "
                              "(about 15 min)")
@@ -29,10 +31,20 @@ def _measured(value):
     return records.number(value)
 
 
+def _verdict(target):
+    """met, MISSED, or "not measured" for a target the run did not measure (a --quick run,
+    an optional package missing)."""
+    if target.measured is None:
+        return "not measured"
+    return "met" if target.met else "MISSED"
+
+
 def run(args):
-    out = common.check_out_dir(args.out)
+    out = common.check_out_dir(args.out, NAME)
     from slump.papers.bench import suite  # heavy (matplotlib): only for this command
 
+    out.mkdir(exist_ok=True)
+    mark(out, NAME)
     try:
         with common.progress(args, total=len(suite.STUDIES), desc="slump bench",
                              unit="study") as bar:
@@ -56,7 +68,6 @@ def run(args):
     width = max(len(t.target) for t in found)
     for t in found:
         measured = "-" if t.measured is None else f"{t.measured:.3g}"
-        verdict = "not measured" if t.measured is None else ("met" if t.met else "MISSED")
-        print(f"{t.target.ljust(width)}  {measured:>9}  {t.goal:>7}  {verdict}  {t.note}")
+        print(f"{t.target.ljust(width)}  {measured:>9}  {t.goal:>7}  {_verdict(t)}  {t.note}")
     print(f"wrote {out}/targets.csv")
     return 0

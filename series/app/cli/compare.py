@@ -48,8 +48,9 @@ def add_arguments(parser):
 
 
 def run(args):
+    from slump.series.app.output.reference import read_series
+    from slump.series.app.output.sidecar import sidecar_check
     from slump.series.direct.compare import compare_table
-    from slump.series.direct.reference import read_series, sidecar_check
 
     sf = check_sf(args.sf)
     resolutions_from(args)  # checked before anything is read or solved

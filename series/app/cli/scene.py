@@ -9,6 +9,7 @@ missing; nothing is written on error).
 """
 
 from slump.series.app.cli import common
+from slump.series.app.files import mark
 from slump.series.quantities import records
 
 NAME = "scene"
@@ -17,10 +18,13 @@ HELP = "compute the outputs of a TOML scene (drum, grains, angles) in physical u
 
 def scene_file(text):
     """A shipped scene's file by its name, or a scene file checked by
-    :func:`~slump.series.app.cli.common.input_file`."""
-    from slump.series.physical.scenes import find, shipped
+    :func:`~slump.series.app.cli.common.input_file` (None when none is given: --list)."""
+    from slump.series.physical.scenes import SCENE_MAX, find, shipped
 
-    return find(text) if text in shipped() else common.input_file("scene FILE")(text)
+    if text is None:
+        return None
+    return find(text) if text in shipped() else common.input_file("scene FILE",
+                                                                   SCENE_MAX)(text)
 
 
 def add_arguments(parser):
@@ -31,7 +35,8 @@ def add_arguments(parser):
     parser.add_argument("--scene-variant", metavar="NAME",
                         help="use [variants.NAME] of the scene")
     parser.add_argument("--out", metavar="DIR",
-                        help="output DIRECTORY for <stem>.json and the CSV tables")
+                        help="output DIRECTORY for <stem>.json and the CSV tables (created; "
+                             "an existing one must be empty or written by slump scene)")
     common.add_json(parser)
     common.add_quiet(parser)
 
@@ -65,7 +70,7 @@ def run(args):
     if args.file is None:
         raise common.UsageError("give a scene NAME or FILE (or --list for the shipped ones)")
     scene = scenes.load(args.file, args.scene_variant)
-    out = common.check_out_dir(args.out) if args.out else None
+    out = common.check_out_dir(args.out, NAME) if args.out else None
     with common.progress(args, total=len(scene.outputs), desc="slump scene",
                          unit="output") as bar:
         result = scenes.run(scene, args.scene_variant)
@@ -75,6 +80,7 @@ def run(args):
     env = records.envelope(NAME, args.inputs, block, record)
     if out is not None:
         out.mkdir(exist_ok=True)
+        mark(out, NAME)
         record["written"] = [str(p) for p in write_scene(result, out, env)]
     if args.json:
         common.emit(args, NAME, block, record)

@@ -31,7 +31,7 @@ outputs use the mean failure angle of a distribution (as Table 3 does).  Limits:
 
 from slump.series.physical.scenes.catalogue import find, shipped
 from slump.series.physical.scenes.io import SceneResult, Table, tables
-from slump.series.physical.scenes.model import Brittleness, Failure, Scene, load
+from slump.series.physical.scenes.model import SCENE_MAX, Brittleness, Failure, Scene, load
 from slump.series.physical.scenes.outputs import (
     ALIASES,
     NUMPY_CTX,
@@ -43,6 +43,6 @@ from slump.series.physical.scenes.outputs import (
 )
 from slump.series.physical.scenes.schema import SECTIONS, UNITS
 
-__all__ = ["ALIASES", "Brittleness", "Failure", "NUMPY_CTX", "OUTPUTS", "SECTIONS", "Scene",
-           "SceneResult", "Table", "UNITS", "brittleness_and_scales", "curve", "find", "load",
-           "run", "run_file", "shipped", "tables"]
+__all__ = ["ALIASES", "Brittleness", "Failure", "NUMPY_CTX", "OUTPUTS", "SCENE_MAX", "SECTIONS",
+           "Scene", "SceneResult", "Table", "UNITS", "brittleness_and_scales", "curve", "find",
+           "load", "run", "run_file", "shipped", "tables"]
