@@ -39,8 +39,10 @@ def data_frame(columns):
 
 
 def _attrs(name):
+    """The CF attributes of ``name`` (no empty ``units``: a label such as the stage has
+    none); none for a name outside the vocabulary."""
     try:
-        return dict(names.attrs(name))
+        return {k: v for k, v in names.attrs(name).items() if v}
     except KeyError:
         return {}
 

@@ -32,6 +32,8 @@ T, Y, ETA, N, STAGE = "t", "y", "eta", "n", "stage"
 REGIME, VARIANT = "regime", "variant"
 # the state of the layer
 S, H, Q, GAMMA_B, U_S, U = "S", "h", "q", "gamma_b", "u_s", "u"
+#: the inclination θ (deg) of the free surface in physical units (the column a scene's or a
+#: figure's tables name with its own unit; not a quantity of the dimensionless vocabulary).
 THETA = "theta"
 # milestones of one avalanche
 HE, TE, QE, TD, SD, QD, PHI, PSI, TA, SA = (
@@ -58,9 +60,8 @@ class Quantity:
     equation: str = ""
 
     def attrs(self):
-        """CF attributes: ``units`` (none for a label such as the stage) and ``long_name``."""
-        return {"units": self.units, "long_name": self.long_name} if self.units else \
-            {"long_name": self.long_name}
+        """CF attributes: ``units`` (empty for a label such as the stage) and ``long_name``."""
+        return {"units": self.units, "long_name": self.long_name}
 
 
 def _table(*quantities):
@@ -83,7 +84,6 @@ QUANTITIES = _table(
     Quantity(GAMMA_B, "basal shear rate γ_b* = −∂u*/∂y* at y* = h*", equation="(2.36)"),
     Quantity(U_S, "surface velocity u_s* = u*(0, t*)", equation="(2.34)"),
     Quantity(U, "velocity u*(y*, t*)", equation="(2.34)"),
-    Quantity(THETA, "inclination θ of the free surface", "deg", "(2.22)"),
     # milestones of one avalanche
     Quantity(HE, "thickness at the end of entrainment h_e*", equation="(3.7)"),
     Quantity(TE, "end of entrainment t_e*", equation="(3.16)"),
