@@ -31,8 +31,9 @@ Algorithm (:func:`track`), on a grid of S_f* values that the steps land on exact
   the digits already correct (precision doubling generalised), capped at
   ``dps + GUARD`` + log10(1/|ε|)/2 near S_c (the conditioning of the nearly double
   root), and only an iteration at that full precision whose bound is below
-  10^{3−digits}·max(1, |λ|) ends it.  The digits of the prediction are estimated
-  from the predictor error of the previous step; they only choose the first
+  10^{3−digits}·|λ| ends it (relative, however small λ_1 ∝ (S_f* − 1)^{5/4} gets).  The
+  digits of the prediction are estimated from the predictor error of the previous step;
+  they only choose the first
   precision, never the stopping rule.  Labels above max(N, 2), which only place
   the guard circle, are corrected by Newton in float64 (:func:`_correct_float`).
 * *Guard* (every step, unless ``guard=False``): each corrector converged; each
@@ -71,7 +72,7 @@ from .accuracy import GUARD, check_dps, in_context, is_complex
 from .critical import find_critical
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
-from .kfunc import KFunction
+from .kfunc import KFunction, thickness
 from .roots import Root, find_roots
 from .validate import check_count, check_sf
 
@@ -89,6 +90,7 @@ CRITICAL_DPS = 40
 PREDICT_DPS = 40
 #: grid points closer than this to S_c are not used for a cold start.
 _COLD_MARGIN = 0.01
+#: smallest step, relative to min(1, S_f* − 1) (steps near S_f* = 1 are that small).
 _MIN_STEP = 1e-12
 
 
@@ -96,13 +98,15 @@ _MIN_STEP = 1e-12
 class PathPoint:
     """The first N roots at one grid value (duck-compatible with RootSet for
     :func:`eigen.projection.project`: ``sf``, ``h``, ``dps``, ``roots``, ``ctx``, the
-    private context of the numbers)."""
+    private context of the numbers; ``check_h``, h_e* from the exact S_f* read again at
+    the checks' precision)."""
 
     sf: object
     h: object
     dps: int
     roots: tuple
     ctx: object = None
+    check_h: object = None
 
     def values(self):
         return [r.value for r in self.roots]
@@ -211,23 +215,29 @@ def _predict(cp, history, sf):
     """Predicted values of all tracked roots at ``sf``, and the predictor order.
 
     Evaluated at :data:`PREDICT_DPS` digits at most: the prediction is only the
-    starting point of the corrector, accurate to ~10^-10."""
+    starting point of the corrector, accurate to ~10^-10.  Near S_f* = 1, where λ_1
+    (∝ (S_f* − 1)^{5/4}) is below 10^{-PREDICT_DPS/2} λ_c, the pair's rule in τ would
+    cancel λ_c + μ(τ) ≈ λ_c down to λ_1, more than half its digits: there λ_1 and λ_2,
+    real and simple, are extrapolated in ℓ like the other roots."""
     ctx = cp.ctx
     with ctx.workdps(min(ctx.dps, PREDICT_DPS)):
         recent = history[-(MAX_ORDER + 1):]
         nodes = [s for s, _ in recent]
         weights = [_weight(ctx, s) for s in nodes]
         w = _weight(ctx, sf)
-        pair, tau = _pair_interpolant(cp, history), tau_of(cp, sf)
-        if cp.sf_crit - sf >= 0:
-            lams = [ctx.re(pair(tau, w)), ctx.re(pair(-tau, w))]
-        else:
-            lam1 = pair(tau, w)
-            lams = [lam1, ctx.conj(lam1)]
+        weak = abs(history[-1][1][0]) < ctx.mpf(10) ** (-PREDICT_DPS // 2) * abs(cp.lambda_crit)
+        lams = []
+        if not weak:
+            pair, tau = _pair_interpolant(cp, history), tau_of(cp, sf)
+            if cp.sf_crit - sf >= 0:
+                lams = [ctx.re(pair(tau, w)), ctx.re(pair(-tau, w))]
+            else:
+                lam1 = pair(tau, w)
+                lams = [lam1, ctx.conj(lam1)]
         basis = _basis(nodes, sf)
         lams += [sum(b * wi * values[k] for b, wi, (_, values) in
                      zip(basis, weights, recent, strict=True)) / w
-                 for k in range(2, len(history[-1][1]))]
+                 for k in range(len(lams), len(history[-1][1]))]
     return lams, len(recent) - 1
 
 
@@ -307,14 +317,15 @@ def _correct(ctx, h, z, digits, accuracy, cost):
     (K = :data:`TAYLOR_DEGREE`): each iteration runs at (K + 1) times the digits
     already correct (estimated from the last bound), capped at ``digits``; only an
     iteration carried out at ``digits`` may end it, when its bound is below
-    10^{3−digits}·max(1, |z|).  ``accuracy`` is the estimated number of correct digits
+    10^{3−digits}·|z|.  ``accuracy`` is the estimated number of correct digits
     of ``z``.  Works in ``ctx``.  Returns (root, iterations, bound) or
     (None, iterations, inf).
     """
     try:
         s = newton.solve(_taylor_step(ctx, h, cost), z, ctx, ctx.mpf(10) ** (3 - digits),
                          order=TAYLOR_DEGREE + 1, target=digits, good=max(1, accuracy),
-                         max_steps=_MAX_CORRECTOR, what="the Taylor–Newton corrector")
+                         max_steps=_MAX_CORRECTOR, relative=True,
+                         what="the Taylor–Newton corrector")
     except newton.NotConverged as exc:
         return None, exc.steps, ctx.inf
     return +s.z, s.steps, s.error  # at the caller's precision, like λ_2 = conj λ_1
@@ -447,13 +458,14 @@ def _guard(ctx, sf, predicted, corrected, cost):
     return ""
 
 
-def _checked_root(cp, sf, n, z, dps, its, bound, cost):
+def _checked_root(cp, sf, check_h, n, z, dps, its, bound, cost):
     """Root ``n`` with its second-precision error estimate: |E/E'| with the generated
     E and dE/dλ (not the corrector's Taylor recurrence) at ``dps + 2·GUARD`` digits,
-    and at least the corrector's own bound."""
+    with h_e* ``check_h`` read again from the exact S_f* at that precision, and at least
+    the corrector's own bound."""
     ctx = cp.ctx
     with ctx.workdps(dps + 2 * GUARD + _extra_digits(cp, sf)):
-        kf = KFunction(gen.he(ctx, sf), ctx)
+        kf = KFunction(check_h, ctx)
         e, slope, scale = kf.checked(z)
         err = max(abs(e / slope), bound)
         residual = abs(e) / scale
@@ -464,10 +476,13 @@ def _checked_root(cp, sf, n, z, dps, its, bound, cost):
     return Root(n=n, value=z, error=err, residual=residual, newton_steps=its)
 
 
-def _grid_point(cp, sf, lams, its, bounds, n, dps, cost):
-    roots = tuple(_checked_root(cp, sf, k + 1, lams[k], dps, its[k], bounds[k], cost)
+def _grid_point(cp, exact, sf, lams, its, bounds, n, dps, cost):
+    """The checked roots at the grid value ``sf`` (the exact value ``exact``)."""
+    check_h = thickness(exact, dps + 3 * GUARD + _extra_digits(cp, sf), cp.ctx)
+    roots = tuple(_checked_root(cp, sf, check_h, k + 1, lams[k], dps, its[k], bounds[k], cost)
                   for k in range(n))
-    return PathPoint(sf=sf, h=gen.he(cp.ctx, sf), dps=dps, roots=roots, ctx=cp.ctx)
+    return PathPoint(sf=sf, h=thickness(exact, dps + 2 * GUARD, cp.ctx), dps=dps,
+                     roots=roots, ctx=cp.ctx, check_h=check_h)
 
 
 def _cold_start(cp, sf, m, dps, cost):
@@ -527,9 +542,9 @@ class _Stepper:
         self.log.append(StepRecord(self.sf, new, not reason, reason, its, error))
         if reason:
             self.step /= 2
-            if self.step < _MIN_STEP:
-                raise CheckFailed(f"continuation step fell below {_MIN_STEP} at S_f* = "
-                                  f"{ctx.nstr(self.sf, 12)}: {reason}")
+            if self.step < _MIN_STEP * min(1, self.sf - 1):
+                raise CheckFailed(f"continuation step fell below {_MIN_STEP}·min(1, S_f* − 1) "
+                                  f"at S_f* = {ctx.nstr(self.sf, 12)}: {reason}")
             return None
         if not self.guard and any(z is None for z in corrected):
             corrected = [p if z is None else z for z, p in zip(corrected, predicted, strict=True)]
@@ -549,13 +564,13 @@ class _Stepper:
         return its
 
 
-def _parse_grid(ctx, sf_values, dps):
-    grid = [check_sf(s, dps, ctx) for s in sf_values]
+def _parse_grid(sf_values):
+    """The grid as exact values (:func:`eigen.validate.check_sf`), each above 1 and
+    strictly monotone (compared exactly)."""
+    grid = [check_sf(s, "every S_f* of the grid") for s in sf_values]
     if not grid:
         raise InputError("the S_f* grid is empty")
-    if any(s <= 1 for s in grid):
-        raise InputError("every S_f* of the grid must exceed 1 (no bypass stage otherwise)")
-    diffs = [b - a for a, b in zip(grid, grid[1:], strict=False)]
+    diffs = [b.fraction - a.fraction for a, b in zip(grid, grid[1:], strict=False)]
     if not (all(d > 0 for d in diffs) or all(d < 0 for d in diffs)):
         raise InputError("the S_f* grid must be strictly monotone")
     return grid
@@ -576,6 +591,10 @@ def _critical(ctx, grid, dps):
 def track(sf_values, n, dps=30, *, first_step=None, guard=True, ctx=None):
     """λ_1 … λ_n at every S_f* of the monotone grid ``sf_values``, by continuation.
 
+    The grid values are read exactly (every digit given, :func:`eigen.validate.check_sf`);
+    the steps in S_f* are taken with the digits that S_f* − 1 cancels on top of the
+    working precision, so a grid at S_f* = 1 + 1e-40 keeps all of them.
+
     ``first_step`` is the initial step in S_f* (default: the first grid spacing, or
     1/20); ``guard=False`` disables the guard (for demonstrations only).
     Labels follow :mod:`eigen.roots` at every point, continued through S_c.
@@ -589,8 +608,10 @@ def track(sf_values, n, dps=30, *, first_step=None, guard=True, ctx=None):
 
 
 def _track(sf_values, n, dps, first_step, guard, ctx):
-    with ctx.workdps(dps + GUARD):
-        grid = _parse_grid(ctx, sf_values, dps)
+    exact = _parse_grid(sf_values)
+    # S_f* arithmetic (the steps) keeps dps + GUARD digits of S_f* − 1 however close to 1
+    with ctx.workdps(dps + GUARD + max(e.cancelled_digits() for e in exact)):
+        grid = [ctx.convert(e.at(dps + 2 * GUARD)) for e in exact]
         cp = _critical(ctx, grid, dps)
         cost = _Cost(evaluations=cp.evaluations)
         m = max(n, 3) + 1
@@ -601,9 +622,9 @@ def _track(sf_values, n, dps, first_step, guard, ctx):
             raise InputError(f"first_step must be positive, got {first_step}")
         stepper = _Stepper(cp, history, dps, n, step, guard, cost)
         points = []
-        for sf in grid:
+        for e, sf in zip(exact, grid, strict=True):
             its = stepper.advance(sf) if sf != start else (0,) * m
-            points.append(_grid_point(cp, sf, stepper.history[-1][1], its, stepper.bounds,
+            points.append(_grid_point(cp, e, sf, stepper.history[-1][1], its, stepper.bounds,
                                       n, dps, cost))
         return Path(dps=dps, n=n, points=tuple(points), steps=tuple(stepper.log),
                     evaluations=cost.evaluations,

@@ -70,15 +70,32 @@ class ExactReal:
         return (self.exponent + _decimal_length(abs(self.numerator))
                 - _decimal_length(self.denominator))
 
+    @property
+    def fraction(self):
+        """The exact value as a :class:`fractions.Fraction`."""
+        return Fraction(self.numerator, self.denominator) * Fraction(10) ** self.exponent
+
+    def cancelled_digits(self, other=1):
+        """Decimal digits that the difference x − ``other`` cancels (0 when it cancels
+        none): x = 1 + 1e-26 minus 1 loses 26.  At most one too many, never too few."""
+        difference = self.fraction - other
+        if difference == 0:
+            return 0
+        scale = max(_magnitude(self.fraction), _magnitude(Fraction(other)), 0)
+        return max(0, scale - _magnitude(difference) + 1)
+
     def reading_dps(self, dps):
         """Digits at which the value is read for a computation at ``dps`` digits: ``dps``
         plus all the digits given.  A difference such as S_f* − 1 or S_f* − S_c loses at
         most that many digits to cancellation (a decimal with k significant digits differs
-        from 1 by a multiple of its last digit), so it keeps ``dps`` of them."""
-        return dps + (self.digits or 0)
+        from 1 by a multiple of its last digit), so it keeps ``dps`` of them.  A value
+        given exactly (an int, a Fraction, an mpf: no digit count) is read with ``dps``
+        plus the digits S_f* − 1 cancels, so that S_f* − 1 keeps ``dps`` as well."""
+        return dps + (self.cancelled_digits() if self.digits is None else self.digits)
 
     def at(self, dps):
-        """The value as an mpf carrying :meth:`reading_dps` digits (correctly rounded).
+        """The value as an mpf carrying :meth:`reading_dps` digits (correctly rounded), or
+        exactly when it is a binary fraction (an int or an mpf) that needs more bits.
 
         The number is made in a private context, so its precision is its own: arithmetic
         with it in any other context keeps the digits it carries until the result is
@@ -86,19 +103,27 @@ class ExactReal:
         """
         ctx = mpmath.MPContext()
         ctx.dps = self.reading_dps(dps)
+        if self.exponent == 0 and self.denominator & (self.denominator - 1) == 0:
+            ctx.prec = max(ctx.prec, abs(self.numerator).bit_length())
+            return ctx.mpf(self.numerator) / self.denominator  # exact: a power of 2
         value = ctx.mpf(self.numerator) / self.denominator
         if self.exponent:
             value = value * ctx.mpf(10) ** self.exponent
         return value
 
     def __float__(self):
-        return float(Fraction(self.numerator, self.denominator) * Fraction(10) ** self.exponent)
+        return float(self.fraction)
 
     def compare(self, other):
         """-1, 0 or 1 as this value is below, equal to or above the int ``other``."""
         lhs = Fraction(self.numerator, self.denominator)
         rhs = Fraction(other) / Fraction(10) ** self.exponent
         return (lhs > rhs) - (lhs < rhs)
+
+
+def _magnitude(x):
+    """floor(log10 |x|) within one, for a nonzero Fraction ``x``."""
+    return _decimal_length(abs(x.numerator)) - _decimal_length(x.denominator)
 
 
 def _decimal_length(n):

@@ -49,6 +49,15 @@ class KFunction:
         return inertia - slope, dE, abs(inertia) + abs(slope)
 
 
+def thickness(sf, dps, ctx):
+    """h_e* (3.7) at ``dps`` digits, a number of the mpmath context ``ctx``, from the exact
+    S_f* ``sf`` (an :class:`~slump.eigen.inputs.ExactReal`) read again at ``dps`` digits
+    (:meth:`~slump.eigen.inputs.ExactReal.at`: with every digit given, so S_f* − 1, which
+    h_e* ∝ (S_f* − 1)^{1/2} rests on, keeps ``dps`` digits however close S_f* is to 1)."""
+    with ctx.workdps(dps):
+        return +gen.he(ctx, ctx.convert(sf.at(dps)))
+
+
 @functools.lru_cache(maxsize=4096)
 def float_root_check(lam, h, dps):
     """:func:`symbolic.generated.E_terms` — E's two terms, dE/dλ, C_n, C'_n — at a

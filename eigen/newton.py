@@ -39,6 +39,9 @@ class NotConverged(CheckFailed):
         super().__init__(message)
         self.steps = steps
 
+    def __reduce__(self):  # picklable, so that it reaches the parent from a worker process
+        return type(self), (self.args[0], self.steps)
+
 
 @dataclass(frozen=True)
 class Solution:
@@ -49,21 +52,24 @@ class Solution:
     steps: int
 
 
-def _scale(z):
+def _scale(z, relative=False):
     if isinstance(z, tuple):
         return max(1, *(abs(c) for c in z))
-    return max(1, abs(z))
+    return abs(z) if relative and z != 0 else max(1, abs(z))
 
 
 def solve(step, z, ctx, tol, *, order=2, target=None, good=10, max_steps=60,
-          stall=False, what="Newton's method"):
+          stall=False, relative=False, what="Newton's method"):
     """Iterate ``step`` from ``z`` in context ``ctx`` until converged (module docstring).
 
     ``target``: digits of the last iterations (``None``: the current precision of
     ``ctx`` throughout); ``good``: correct digits of the start.  ``stall=True`` (for
     float64, where no precision can be added) ends the iteration at the best iterate as
     soon as a step stops shrinking or is not finite, and at ``max_steps`` instead of
-    raising.  Returns a :class:`Solution`; raises :class:`NotConverged` otherwise.
+    raising.  ``relative=True`` (for a root that is never 0, such as those of E, however
+    small: λ_1 ∝ (S_f* − 1)^{5/4} as S_f* → 1) measures errors and correct digits relative
+    to |z| instead of max(1, |z|).  Returns a :class:`Solution`; raises
+    :class:`NotConverged` otherwise.
     """
     best, last = Solution(z, math.inf, 0), math.inf
     for steps in range(1, max_steps + 1):
@@ -78,13 +84,13 @@ def solve(step, z, ctx, tol, *, order=2, target=None, good=10, max_steps=60,
         if stall and (not _finite(size) or size >= last):
             return best
         z, last = new, size
-        scale = _scale(z)
+        scale = _scale(z, relative)
         error = own[0] if own else size**order / scale ** (order - 1)
         best = Solution(z, error, steps)
         if (target is None or digits == target) and error <= tol * scale:
             return best
         if target is not None:
-            floor = max(error, ctx.mpf(10) ** (-digits))
+            floor = max(error, ctx.mpf(10) ** (-digits) * scale)
             good = max(1, min(int(-ctx.log10(floor / scale)) - 1, digits - 2))
     if stall:
         return best

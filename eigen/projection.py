@@ -65,17 +65,18 @@ def coefficients(ctx, lam, h):
 FLOAT64_STEP = 1e-9
 
 
-def _checked(ctx, check, root, h, dps, check_h=None):
+def _checked(ctx, check, root, h, dps, check_h):
     """Coefficients of one root with errors from a second evaluation (in the mpmath
-    context ``check`` at ``dps`` digits; for a float64 root the values of its own check
-    at the exact h ``check_h``, :func:`eigen.kfunc.float_root_check`) and from λ's
-    error: |dC/dλ| by a difference (in ``check`` over a step of half its digits; in
-    doubles on the float64 path)."""
+    context ``check`` at ``dps`` digits, with h_e* ``check_h`` read again from S_f* at a
+    second precision, so the rounding of h counts; for a float64 root the values of its
+    own check, :func:`eigen.kfunc.float_root_check`) and from λ's error: |dC/dλ| by a
+    difference (in ``check`` over a step of half its digits; in doubles on the float64
+    path)."""
     C, P = coefficients(ctx, root.value, h)
     B = gen.norm_root(ctx, root.value, h)
     with check.workdps(dps):
-        lam, hm = check.convert(root.value), check.convert(h)
-        if check_h is not None:
+        lam, hm = check.convert(root.value), check.convert(check_h)
+        if ctx is FLOAT64:
             Cx, Px = (check.convert(v) for v in float_root_check(root.value, check_h, dps)[3:])
         else:
             Cx, Px = coefficients(check, lam, hm)
@@ -119,7 +120,8 @@ def project(rootset, *, ctx=None):
 
 def _project(rootset, ctx, check, second):
     rows = []
-    check_h = getattr(rootset, "check_h", None) if ctx is FLOAT64 else None
+    check_h = getattr(rootset, "check_h", None)
+    check_h = rootset.h if check_h is None else check_h
     for root in rootset.roots:
         with ctx.workdps(rootset.dps + GUARD):
             rows.append(_checked(ctx, check, root, rootset.h, second, check_h))

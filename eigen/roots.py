@@ -39,7 +39,7 @@ from . import newton
 from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex, private_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
-from .kfunc import KFunction, float_root_check
+from .kfunc import KFunction, float_root_check, thickness
 from .validate import check_count, check_sf
 
 _MAX_NEWTON = 60
@@ -90,8 +90,12 @@ class RootSet:
     ``dps`` digits, or at the caller's precision when the caller passed it), or
     :data:`eigen.float64.FLOAT64` for the fast path.
     With ``pair`` set (a :class:`PairRegion`) the colliding pair was not resolved
-    and ``roots`` starts at n = 3.  ``check_h`` is the exact h_e* of the float64 path's
-    mpmath checks (None on the mpmath path).
+    and ``roots`` starts at n = 3.  ``sf`` is S_f* with every digit given (an mpf,
+    :meth:`~slump.eigen.inputs.ExactReal.at`); ``h`` is h_e* (3.7) of the roots (a float
+    on the float64 path), ``check_h`` h_e* from S_f* read again at a second, higher
+    precision — what every check (of the roots, of C_n and C'_n) evaluates with — and
+    ``h_error`` the error estimate of ``h``: its difference to ``check_h`` plus the
+    rounding of ``check_h``.
     """
 
     sf: object
@@ -108,6 +112,7 @@ class RootSet:
     ctx: object = None
     pair: object = None
     check_h: object = None
+    h_error: object = None
 
     def values(self):
         return [r.value for r in self.roots]
@@ -232,7 +237,8 @@ def _newton(kf, z, tol):
     """Newton on E at the precision of ``kf.ctx``, raised from a float64-accurate seed
     by the schedule of :func:`eigen.newton.solve` (about 24, 48, 96, ... digits, so only
     the last steps cost the working precision); a full-precision step of relative size
-    below sqrt(tol) leaves an error of order step² (quadratic convergence), which the
+    below sqrt(tol) (relative to |λ|, however small: λ_1 → 0 as S_f* → 1) leaves an error
+    of order step² (quadratic convergence), which the
     caller confirms at a second precision.  In float64: until the step stops shrinking
     or reaches rounding level.  Returns (root, error estimate, steps)."""
     step = newton.plain(kf.E, kf.dE)
@@ -241,6 +247,7 @@ def _newton(kf, z, tol):
         s = newton.solve(step, z, FLOAT64, 4 * FLOAT64.eps, order=1, max_steps=12, stall=True)
     else:
         s = newton.solve(step, z, kf.ctx, tol, target=kf.ctx.dps, max_steps=_MAX_NEWTON,
+                         relative=True,
                          what="Newton's method on K(λ) (raise dps or report the case)")
     return s.z, s.error, s.steps
 
@@ -398,11 +405,12 @@ def _newton_at(kf, z, tol):
     return s.z, s.steps
 
 
-def _resolve_pair(ctx, sf, centre, radius, dps):
+def _resolve_pair(ctx, exact, centre, radius, dps):
     """λ_1, λ_2 near critical damping, individually, as two :class:`Root` (step 4).
 
     The roots of (3.25) move like |λ_1 - λ_2|^-1 times a change of E or S_f*, so the
-    work is at w = 2(dps + GUARD) digits, with S_f* read again at w digits: a gap down
+    work is at w = 2(dps + GUARD) digits, with the exact S_f* ``exact`` read again at w
+    digits (:func:`eigen.kfunc.thickness`): a gap down
     to 10^-dps |λ| keeps more than dps + GUARD correct digits.  c ± δ from
     :func:`pair_moments` is polished by Newton at w digits and rounded to dps + GUARD;
     the error estimate is 2|E/E'| at w + GUARD digits (S_f* read at that precision), a
@@ -415,7 +423,7 @@ def _resolve_pair(ctx, sf, centre, radius, dps):
     """
     w = 2 * (dps + GUARD)
     with ctx.workdps(w):
-        kf = KFunction(gen.he(ctx, ctx.convert(sf)), ctx)
+        kf = KFunction(thickness(exact, w, ctx), ctx)
         m = pair_moments(kf, ctx.mpf(centre), ctx.mpf(radius))
         c, delta2, change = m.centre, m.delta2, m.change
         delta = ctx.sqrt(abs(delta2))
@@ -432,7 +440,7 @@ def _resolve_pair(ctx, sf, centre, radius, dps):
             z, steps = _newton_at(kf, ctx.mpc(c, delta), tol)
             pair = [(z, steps), (ctx.conj(z), steps)]
     with ctx.workdps(w + GUARD):
-        check, roots = KFunction(gen.he(ctx, ctx.convert(sf)), ctx), []
+        check, roots = KFunction(thickness(exact, w + GUARD, ctx), ctx), []
         for n, (z, steps) in enumerate(pair, start=1):
             with ctx.workdps(dps + GUARD):
                 z = +z
@@ -477,12 +485,11 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False, *, ctx=None):
 
 
 def _find_roots(sf, n, dps, path, exclude_pair, ctx):
+    exact = check_sf(sf)
     with ctx.workdps(dps + GUARD):
-        sf_in, sf = sf, check_sf(sf, dps, ctx)
-        if sf <= 1:
-            raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
-        with ctx.workdps(dps + 2 * GUARD):  # h exact to the check's precision
-            h = gen.he(ctx, sf)
+        sf = ctx.convert(exact.at(dps + 2 * GUARD))  # every digit given, never rounded here
+        h = thickness(exact, dps + 2 * GUARD, ctx)  # h exact to the check's precision
+        check_h = thickness(exact, dps + 3 * GUARD, ctx)  # S_f* read again, for the checks
         layout = _Layout(h)
         k_core = _core_size(layout, n)
         seeds, radius, count = _core_seeds(layout, k_core)
@@ -503,7 +510,7 @@ def _find_roots(sf, n, dps, path, exclude_pair, ctx):
             pair, core = _pair_region(layout, core)
         elif path == "mpmath" and (disc := _close_pair(core)):
             *circle, core = disc
-            close, counts = _resolve_pair(ctx, sf_in, *circle, dps)
+            close, counts = _resolve_pair(ctx, exact, *circle, dps)
             kf.evaluations += counts[0]
             kf.derivative_evaluations += counts[1]
         found = sorted(_polish(kf, core, tol) + _polish(kf, seeds[core_seeds:], tol),
@@ -515,10 +522,12 @@ def _find_roots(sf, n, dps, path, exclude_pair, ctx):
         wanted = max(n - skipped, 0)
         if len(found) < wanted:
             raise CheckFailed(f"found {len(found)} roots, {wanted} requested")
-        roots = checked(kf, found[:wanted], dps, h, ctx, first=3 if skipped else 1)
+        roots = checked(kf, found[:wanted], dps, check_h, ctx, first=3 if skipped else 1)
         roots = _distinct_roots(close[:n] + roots)
+        with ctx.workdps(dps + 3 * GUARD):
+            h_error = abs(kf.h - check_h) + abs(check_h) * ctx.mpf(10) ** (2 - ctx.dps)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
-                       check_h=h if path == "float64" else None,
+                       check_h=check_h, h_error=ctx.mpf(h_error),
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
                        derivative_evaluations=kf.derivative_evaluations,
@@ -530,45 +539,48 @@ def _order(item):
     return (z.real, -z.imag)
 
 
-def _error_estimate(kf, z, dps):
+def _error_estimate(check, z, dps):
     """2|E/E'| at a second, higher precision: a bound on the distance to the root.
 
     The Newton correction E/E' is the distance to a simple root to first order;
     the factor 2 covers a root next to another one (at a double root the distance
-    is twice the correction).
+    is twice the correction).  ``check`` evaluates E with h_e* read again at the
+    second precision (``RootSet.check_h``), so the rounding of h counts too.
     """
-    with kf.ctx.workdps(dps + 2 * GUARD):
-        value, slope, scale = kf.checked(z)
+    with check.ctx.workdps(dps + 2 * GUARD):
+        value, slope, scale = check.checked(z)
         return 2 * abs(value / slope), abs(value) / scale
 
 
-def _checked_roots(kf, found, dps, h, ctx, first=1):
-    roots = []
+def _checked_roots(kf, found, dps, check_h, ctx, first=1):
+    check, roots = KFunction(check_h, ctx), []
     for i, (z, step, steps) in enumerate(found, start=first):
-        err, residual = _error_estimate(kf, z, dps)
+        err, residual = _error_estimate(check, z, dps)
         err = max(err, step)
         if err > ctx.mpf(10) ** (-dps) * abs(z):
             raise CheckFailed(f"root {i} failed its second-precision check: error {err} "
                               f"exceeds 1e-{dps}·|λ|; raise dps")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
+    kf.evaluations += check.evaluations
+    kf.derivative_evaluations += check.derivative_evaluations
     return _distinct_roots(roots)
 
 
-def _checked_float(kf, found, dps, h, ctx, limit=1e-9, first=1):
+def _checked_float(kf, found, dps, check_h, ctx, limit=1e-9, first=1):
     """Float64 roots, each checked by one Newton correction at CHECK_DPS digits.
 
     SciPy's 0F1 loses relative accuracy near its zeros, which is where the roots
     lie, so a float64 residual cannot bound the error; 2|E/E'| evaluated in mpmath
     at the float64 root can (see :func:`_error_estimate`; plus the float64 rounding
     of λ itself).  A root whose
-    estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h,
-    so the float64 rounding of h (which moves near-double roots a lot) is counted
-    (:func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check
+    estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h
+    (``check_h``), so the float64 rounding of h (which moves near-double roots a lot) is
+    counted (:func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check
     reuses).
     """
     roots = []
     for i, (z, _, steps) in enumerate(found, start=first):
-        inertia, slope, dE, _, _ = float_root_check(z, h, CHECK_DPS)
+        inertia, slope, dE, _, _ = float_root_check(z, check_h, CHECK_DPS)
         correction = (inertia - slope) / dE
         residual = float(abs(inertia - slope) / (abs(inertia) + abs(slope)))
         err = 2 * float(abs(correction)) + FLOAT64.eps * abs(z)

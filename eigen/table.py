@@ -40,7 +40,6 @@ import os
 import signal
 import threading
 from dataclasses import dataclass
-from fractions import Fraction
 from pathlib import Path
 
 import mpmath
@@ -91,7 +90,9 @@ class TableSpec:
     rtol: float | None = None
 
     def grid(self):
-        """The grid values as decimal strings with ``dps + 10`` significant digits."""
+        """The grid values as decimal strings with ``dps + 10`` significant digits, plus the
+        digits that S_f* − 1 cancels at the end nearer 1 (so that every grid value keeps
+        ``dps + 10`` digits of S_f* − 1: 1 + 1e-300 stays above 1)."""
         if isinstance(self.dps, bool) or not isinstance(self.dps, int) or not (
                 DPS_MIN <= self.dps <= DPS_MAX):
             raise InputError(f"dps must be an integer from {DPS_MIN} to {DPS_MAX}, "
@@ -107,13 +108,14 @@ class TableSpec:
         if a.compare(1) <= 0 or b.compare(1) <= 0:
             raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
                              "stage otherwise)")
-        if self.points > 1 and _exact(a) == _exact(b):
+        if self.points > 1 and a.fraction == b.fraction:
             raise InputError("--sf-from and --sf-to must differ for more than one point")
+        digits = self.dps + GRID_GUARD + max(a.cancelled_digits(), b.cancelled_digits())
         ctx = mpmath.MPContext()
-        ctx.dps = self.dps + GRID_GUARD + max(a.digits or 0, b.digits or 0)
-        lo, hi = a.at(self.dps + GRID_GUARD), b.at(self.dps + GRID_GUARD)
+        ctx.dps = digits + max(a.digits or 0, b.digits or 0)
+        lo, hi = a.at(digits), b.at(digits)
         step = (ctx.mpf(hi) - lo) / max(1, self.points - 1)
-        return [ctx.nstr(lo + k * step, self.dps + GRID_GUARD) for k in range(self.points)]
+        return [ctx.nstr(lo + k * step, digits) for k in range(self.points)]
 
     def settings(self):
         """What a table file records about how it was computed."""
@@ -122,11 +124,6 @@ class TableSpec:
                 "points": self.points, "n": self.n, "dps": self.dps,
                 "rtol": None if self.rtol is None else repr(float(self.rtol)),
                 "certify": bool(self.certify), "variant": None}
-
-
-def _exact(x):
-    """The exact rational value of an ExactReal."""
-    return Fraction(x.numerator, x.denominator) * Fraction(10) ** x.exponent
 
 
 # --- computing one chunk -----------------------------------------------------------------

@@ -1,9 +1,7 @@
 """Checks of user-facing arguments, shared by the API and the CLI."""
 
-import math
-
-from .accuracy import is_complex, private_context
 from .errors import InputError
+from .inputs import read_real
 
 #: largest number of modes / roots a call may ask for (cost grows like N·dps²).
 N_MAX = 400
@@ -18,24 +16,13 @@ def check_count(n, name="n"):
     return n
 
 
-def check_sf(sf, dps, ctx=None):
-    """Return S_f* as a number of ``ctx`` read at ``dps + 20`` digits (strings keep
-    their digits up to that precision; mpmath numbers and floats are taken exactly), or
-    raise InputError.  ``ctx=None``: a new private context at ``dps + 20`` digits."""
-    if isinstance(sf, bool):
-        raise InputError(f"S_f* must be a real number, got {sf!r}")
-    if is_complex(sf):
-        raise InputError(f"S_f* must be real, got complex {sf!r}")
-    if isinstance(sf, float) and not math.isfinite(sf):
-        raise InputError(f"S_f* must be finite, got {sf!r}")
-    ctx = private_context(dps + 20) if ctx is None else ctx
-    try:
-        with ctx.workdps(dps + 20):
-            value = ctx.convert(sf)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"S_f* must be a real number, got {sf!r}") from exc
-    if is_complex(value):
-        raise InputError(f"S_f* must be real, got complex {sf!r}")
-    if not ctx.isfinite(value):
-        raise InputError(f"S_f* must be finite, got {sf!r}")
-    return value
+def check_sf(sf, name="S_f*"):
+    """S_f* read exactly (an :class:`~slump.eigen.inputs.ExactReal`, every digit given,
+    :func:`~slump.eigen.inputs.read_real`), or InputError: not a real number, or not above
+    1 (no avalanche, so no bypass stage and no roots).  Decided on the exact value, so
+    1 + 1e-300 is accepted at any precision."""
+    exact = read_real(sf, name)
+    if exact.compare(1) <= 0:
+        raise InputError(f"{name} must exceed 1, got {exact} (S_f* <= 1 has no avalanche and "
+                         "no bypass stage)")
+    return exact

@@ -148,12 +148,12 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
     if certify:
         check_certify(rtol, n)
         # starting points only: two roots more, so that the list ends past a pair
-        start = find_roots(value.text, n + 2, dps=_START_DPS)
+        start = find_roots(value, n + 2, dps=_START_DPS)
         return _certified_roots(value, accuracy, start, n)
     if rtol is not None:
-        rs = roots_to_tolerance(value.text, n, rtol)
+        rs = roots_to_tolerance(value, n, rtol)
     else:
-        rs = find_roots(value.text, n, dps=accuracy.dps)
+        rs = find_roots(value, n, dps=accuracy.dps)
     if rs.ctx is not FLOAT64:  # what computed the roots: rtol may have moved to mpmath
         accuracy = replace(accuracy, backend="mpmath", dps=rs.dps)
     modes = project(rs)
@@ -161,9 +161,8 @@ def roots(sf, n, *, dps=None, rtol=None, certify=False):
                      C=Estimate(C, eC), Cprime=Estimate(P, eP))
                 for root, C, eC, P, eP in zip(rs.roots, modes.C, modes.C_error,
                                               modes.Cprime, modes.Cprime_error))
-    # h_e* (3.7) in doubles: a few ulps, and the rounding of S_f* to a double
-    he_error = abs(rs.h) * (8 * FLOAT64.eps if rs.ctx is FLOAT64 else 10.0 ** -(rs.dps + 10))
-    return RootsResult(sf=value, accuracy=accuracy, he=Estimate(rs.h, he_error), modes=out,
+    # h_e* (3.7): its difference to h_e* from S_f* read again at a second precision
+    return RootsResult(sf=value, accuracy=accuracy, he=Estimate(rs.h, rs.h_error), modes=out,
                        count=rs.count, centre=rs.centre, contour_radius=rs.radius,
                        evaluations=rs.evaluations)
 
