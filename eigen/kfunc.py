@@ -39,6 +39,13 @@ class KFunction:
         self.derivative_evaluations += 1
         return gen.dE(self.ctx, lam, self.h)
 
+    def both(self, lam):
+        """(E, dE/dλ) at λ, their 0F1 values evaluated once (counted as one E and one
+        dE/dλ): the evaluation of a Newton step."""
+        self.evaluations += 1
+        self.derivative_evaluations += 1
+        return gen.E_and_dE(self.ctx, lam, self.h)
+
     def checked(self, lam):
         """(E, dE/dλ, scale) at λ, the 0F1 values they share evaluated once (counted as
         one E and one dE/dλ); scale, the size of E's two terms, is the yardstick of a
@@ -60,10 +67,10 @@ def thickness(sf, dps, ctx):
 
 @functools.lru_cache(maxsize=4096)
 def float_root_check(lam, h, dps):
-    """:func:`symbolic.generated.E_terms` — E's two terms, dE/dλ, C_n, C'_n — at a
-    float64 root ``lam`` for the exact thickness ``h`` (an mpf), in mpmath at ``dps``
-    digits (a private context of its own): the second-precision values that the float64
-    checks of a root (:mod:`eigen.roots`) and of its coefficients
+    """:func:`symbolic.generated.E_terms` — E's two terms, dE/dλ, C_n, C'_n — at a root
+    ``lam`` (a float64 one, or an mpf) for the exact thickness ``h`` (an mpf), in mpmath
+    at ``dps`` digits (a private context of its own): the second-precision values that
+    the checks of a root (:mod:`eigen.roots`) and of its coefficients
     (:mod:`eigen.projection`) share.  Cached, so the second check costs nothing."""
     ctx = _check_context(dps)
     return gen.E_terms(ctx, ctx.convert(lam), ctx.convert(h))

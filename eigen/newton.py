@@ -7,7 +7,7 @@ of the step and ``error`` the step's own estimate of the error of ``new_z`` (def
 of order ``order`` when the step is the current error).  ``None`` means the step is
 undefined (a zero derivative).  The steps are
 
-* :func:`plain` — Newton on one function, ``z - f/f'``;
+* :func:`plain` — Newton on one function, ``z - f/f'`` (f and f' from one evaluation, or two);
 * :func:`deflated` — Newton on ``f(z)/(z - r)`` for a root next to a known one ``r``;
 * :func:`system` — Newton on a 2×2 (or n×n) system, ``z - J⁻¹F`` (``z`` a tuple);
 * the Taylor corrector of :mod:`eigen.continuation` (order K + 1, its own error bound).
@@ -108,10 +108,12 @@ def _show(ctx, z):
     return ctx.nstr(z, 8)
 
 
-def plain(f, df):
-    """The Newton step z - f(z)/f'(z)."""
+def plain(f, df=None):
+    """The Newton step z - f(z)/f'(z); without ``df``, ``f(z)`` returns (f(z), f'(z))
+    (one evaluation sharing what the two have in common)."""
     def step(z, digits):
-        correction = f(z) / df(z)
+        value, slope = (f(z), df(z)) if df is not None else f(z)
+        correction = value / slope
         return z - correction, abs(correction)
     return step
 

@@ -9,10 +9,12 @@ the form exact at a root (``C_coef_root``) that stays accurate for high modes; t
 basal shear-rate coefficients are ``C'_n = C_n (h^{1/2} + λ_n²/(8h^{1/2}))``, which
 equals (3.28) at a root.  Quadrature is kept for the tests only.
 
-Errors: on the mpmath path the coefficients are recomputed at a second precision;
-on the float64 path they come from the mpmath check of the root at ``CHECK_DPS`` digits
-(the same 0F1 values, :func:`eigen.kfunc.float_root_check`).  Both add the propagated
-root error (|dC/dλ| times the root's error).
+Errors: the coefficients are recomputed at a second precision with h_e* read again
+from S_f* there (``check_h``): the values of the root's own check (the same 0F1 values,
+:func:`eigen.kfunc.float_root_check`, at ``dps + 2·GUARD`` digits on the mpmath path, at
+``CHECK_DPS`` on the float64 path).  Both add the propagated root error (|dC/dλ| times
+the root's error).  C_n, C'_n and B(φ_n, φ_n) share their 0F1 values
+(:func:`symbolic.generated.mode_terms`).
 """
 
 from dataclasses import dataclass, replace
@@ -55,8 +57,7 @@ class Modes:
 
 def coefficients(ctx, lam, h):
     """(C_n, C'_n) at a root λ_n in context ``ctx``."""
-    C = gen.C_coef_root(ctx, lam, h)
-    return C, C * gen.Cprime_ratio(ctx, lam, h)
+    return gen.mode_terms(ctx, lam, h)[:2]
 
 
 #: relative step of the difference quotient dC/dλ in doubles: rounding then costs about
@@ -66,20 +67,15 @@ FLOAT64_STEP = 1e-9
 
 
 def _checked(ctx, check, root, h, dps, check_h):
-    """Coefficients of one root with errors from a second evaluation (in the mpmath
-    context ``check`` at ``dps`` digits, with h_e* ``check_h`` read again from S_f* at a
-    second precision, so the rounding of h counts; for a float64 root the values of its
-    own check, :func:`eigen.kfunc.float_root_check`) and from λ's error: |dC/dλ| by a
-    difference (in ``check`` over a step of half its digits; in doubles on the float64
-    path)."""
-    C, P = coefficients(ctx, root.value, h)
-    B = gen.norm_root(ctx, root.value, h)
+    """Coefficients of one root with errors from a second evaluation (at ``dps`` digits
+    with h_e* ``check_h`` read again from S_f* at a second precision, so the rounding of h
+    counts: the values of the root's own check, :func:`eigen.kfunc.float_root_check`) and
+    from λ's error: |dC/dλ| by a difference (in the mpmath context ``check`` over a step
+    of half its digits; in doubles on the float64 path)."""
+    C, P, B = gen.mode_terms(ctx, root.value, h)
     with check.workdps(dps):
         lam, hm = check.convert(root.value), check.convert(check_h)
-        if ctx is FLOAT64:
-            Cx, Px = (check.convert(v) for v in float_root_check(root.value, check_h, dps)[3:])
-        else:
-            Cx, Px = coefficients(check, lam, hm)
+        Cx, Px = (check.convert(v) for v in float_root_check(root.value, check_h, dps)[3:])
         error = check.convert(root.error)
         if ctx is FLOAT64:
             step = max(root.error, abs(root.value) * FLOAT64_STEP)
@@ -112,10 +108,10 @@ def project(rootset, *, ctx=None):
         return _project(rootset, FLOAT64, private_context(CHECK_DPS), CHECK_DPS)
     if ctx is None and rctx is GLOBAL:
         work = private_context(dps)
-        return hand_over(_project(hand_over(rootset, work), work, work, dps + 3 * GUARD),
+        return hand_over(_project(hand_over(rootset, work), work, work, dps + 2 * GUARD),
                          GLOBAL)
     work = rctx if ctx is None else ctx
-    return _project(hand_over(rootset, work), work, work, dps + 3 * GUARD)
+    return _project(hand_over(rootset, work), work, work, dps + 2 * GUARD)
 
 
 def _project(rootset, ctx, check, second):

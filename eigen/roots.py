@@ -28,6 +28,7 @@ to the inertia term; there the ratio decays like (10/9)μ/z², z = aλ, μ = (8/
    :func:`_resolve_pair`.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,7 @@ import scipy.special as sc
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex, private_context
+from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
 from .kfunc import KFunction, float_root_check, thickness
@@ -157,20 +158,20 @@ class _Layout:
     def ratio(self, radius):
         """max |slope term| / |inertia term| of E on |λ| = radius.
 
-        Float64 samples; where 0F1 overflows float64 (|aλ| ≳ 1.2e5) the samples are
-        taken in mpmath at 15 digits instead.
+        Float64 samples of 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)) (:mod:`symbolic.bypass`) from
+        SciPy's exponentially scaled Bessel functions, whose common factor e^{-|Im κ|}
+        cancels: finite at every radius, where the 0F1 of the two terms overflow doubles
+        beyond |aλ| ≈ 1.2e5 (about the 220th root).
         """
         lam = self.circle(radius)
         self.samples += lam.size
+        kappa = gen.bessel_kappa(FLOAT64, lam, self.h)
         with np.errstate(all="ignore"):
-            r = np.abs(gen.E_slope(FLOAT64, lam, self.h)) / np.abs(gen.E_inertia(FLOAT64, lam,
-                                                                                 self.h))
-        if np.all(np.isfinite(r)):
-            return float(np.max(r))
-        ctx = private_context(15)
-        h = ctx.mpf(self.h)
-        return float(max(abs(gen.E_slope(ctx, ctx.mpc(z), h))
-                         / abs(gen.E_inertia(ctx, ctx.mpc(z), h)) for z in lam))
+            r = np.abs(gen.slope_ratio_of_values(FLOAT64, lam, self.h, sc.jve(5 / 3, kappa),
+                                                 sc.jve(-1 / 3, kappa)))
+        if not np.all(np.isfinite(r)):
+            raise CheckFailed(f"the ratio of the terms of E is not finite on |λ| = {radius:.6g}")
+        return float(np.max(r))
 
 
 def _core_size(layout, n):
@@ -241,7 +242,7 @@ def _newton(kf, z, tol):
     of order step² (quadratic convergence), which the
     caller confirms at a second precision.  In float64: until the step stops shrinking
     or reaches rounding level.  Returns (root, error estimate, steps)."""
-    step = newton.plain(kf.E, kf.dE)
+    step = newton.plain(kf.both)
     if kf.ctx is FLOAT64:
         z = complex(z) if is_complex(z) else float(z)
         s = newton.solve(step, z, FLOAT64, 4 * FLOAT64.eps, order=1, max_steps=12, stall=True)
@@ -320,10 +321,16 @@ def _polish(kf, seeds, tol):
 
 
 def _distinct(kf, start, found, tol):
-    """A real root from ``start`` that is not already in ``found``."""
+    """A real root from ``start`` that is not already in ``found`` (within sqrt(tol),
+    relative; compared in doubles first, exactly only where the doubles are close or not
+    finite, so that n roots cost n² float comparisons, not n² mpmath ones)."""
     root = _newton(kf, start, tol)
+    near, guess = kf.ctx.sqrt(tol), complex(root[0])
     for known, _, _ in found:
-        if abs(root[0] - known) <= kf.ctx.sqrt(tol) * max(1, abs(known)):
+        k = complex(known)
+        close = abs(guess - k) <= 1e-6 * max(1.0, abs(k))
+        if (close or not math.isfinite(abs(k))) and abs(root[0] - known) <= near * max(
+                1, abs(known)):
             offset = max(abs(start - known), abs(known) * 1e-8)
             return _deflated_newton(kf, known + offset, known, tol)
     return root
@@ -539,30 +546,34 @@ def _order(item):
     return (z.real, -z.imag)
 
 
-def _error_estimate(check, z, dps):
-    """2|E/E'| at a second, higher precision: a bound on the distance to the root.
+def _error_estimate(z, check_h, dps, ctx):
+    """2|E/E'| at a second, higher precision (``dps + 2·GUARD`` digits): a bound on the
+    distance to the root, and the relative residual; numbers of ``ctx``.
 
     The Newton correction E/E' is the distance to a simple root to first order;
     the factor 2 covers a root next to another one (at a double root the distance
-    is twice the correction).  ``check`` evaluates E with h_e* read again at the
-    second precision (``RootSet.check_h``), so the rounding of h counts too.
+    is twice the correction).  E is evaluated with h_e* ``check_h`` read again at the
+    second precision, so the rounding of h counts too, by
+    :func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check reuses.
     """
-    with check.ctx.workdps(dps + 2 * GUARD):
-        value, slope, scale = check.checked(z)
-        return 2 * abs(value / slope), abs(value) / scale
+    inertia, slope, dE, _, _ = float_root_check(z, check_h, dps + 2 * GUARD)
+    with ctx.workdps(dps + 2 * GUARD):
+        value = ctx.convert(inertia) - ctx.convert(slope)
+        return (2 * abs(value / ctx.convert(dE)),
+                abs(value) / (abs(ctx.convert(inertia)) + abs(ctx.convert(slope))))
 
 
 def _checked_roots(kf, found, dps, check_h, ctx, first=1):
-    check, roots = KFunction(check_h, ctx), []
+    roots = []
     for i, (z, step, steps) in enumerate(found, start=first):
-        err, residual = _error_estimate(check, z, dps)
+        err, residual = _error_estimate(z, check_h, dps, ctx)
         err = max(err, step)
         if err > ctx.mpf(10) ** (-dps) * abs(z):
             raise CheckFailed(f"root {i} failed its second-precision check: error {err} "
                               f"exceeds 1e-{dps}·|λ|; raise dps")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
-    kf.evaluations += check.evaluations
-    kf.derivative_evaluations += check.derivative_evaluations
+    kf.evaluations += len(found)  # the checks, one E and one dE/dλ each
+    kf.derivative_evaluations += len(found)
     return _distinct_roots(roots)
 
 

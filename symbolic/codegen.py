@@ -56,6 +56,11 @@ FUNCTIONS = [
     ("E_inertia", (lam, h), bypass.E_inertia, "first term λF_{2/3}(-aλ) of E"),
     ("E_slope", (lam, h), bypass.E_slope, "second term (16/5)h^{5/2}F_{8/3}(-aλ) of E"),
     ("K_bessel", (lam, h), bypass.K_bessel, "(3.25) as printed"),
+    ("bessel_kappa", (lam, h), bypass.kappa, "κ = (4/3)λ^{1/2}h^{3/4}, the Bessel argument"),
+    ("slope_ratio_bessel", (lam, h), bypass.slope_ratio_bessel,
+     "E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ))"),
+    ("slope_ratio_of_values", (lam, h) + bypass.J_values, bypass.slope_ratio_of_values,
+     "E_slope/E_inertia from J_{5/3}(κ), J_{-1/3}(κ) (scaled alike)"),
     ("K_factor", (h,), bypass.K_factor, "c(h) in λ^{1/6}K = cλE"),
     ("f_mode", (eta, lam, h), bypass.f_mode, "(3.24) eigenfunction, entire form"),
     ("df_mode", (eta, lam, h), bypass.df_mode, "df/dη of (3.24)"),
@@ -159,6 +164,12 @@ SYSTEMS = [
      "the two terms λF_{2/3}(-aλ), (16/5)h^{5/2}F_{8/3}(-aλ) of E, dE/dλ, and C_n, C'_n in "
      "the forms exact at a root: the second-precision check of a root and of its "
      "coefficients, their 0F1 values computed once", ()),
+    ("E_and_dE", (lam, h), (bypass.E, bypass.dE),
+     "E and dE/dλ, their 0F1 values computed once (a Newton step on E)", ()),
+    ("mode_terms", (lam, h), (bypass.C_coef_root, bypass.C_coef_root * bypass.Cprime_ratio,
+                              bypass.norm_root),
+     "C_n, C'_n (3.28) and B(φ_n, φ_n) in the forms exact at a root, their 0F1 values "
+     "computed once", ()),
     ("arrest_newton_rates", (S, _dn.v, _dn.U, _dn.Q0, phi, psi), _dn.newton_rhs[1:],
      "Q = 1/D refined from Q0, and d/ds of (S, v = w^{1/3})", _Q),
     ("arrest_newton_time_rate", (S, _dn.v, ub, _dn.Q0, phi, psi), _dn.newton_rhs[:1],

@@ -129,6 +129,21 @@ def K_bessel(ctx, lam, h):
     return -8*h**(ctx.mpf(1)/ctx.mpf(4))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))/ctx.sqrt(lam) + (8*h + lam**2)*ctx.besselj(ctx.mpf(-1)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))
 
 
+def bessel_kappa(ctx, lam, h):
+    """κ = (4/3)λ^{1/2}h^{3/4}, the Bessel argument."""
+    return (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam)
+
+
+def slope_ratio_bessel(ctx, lam, h):
+    """E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ))."""
+    return 8*h*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))/(lam**2*ctx.besselj(ctx.mpf(-1)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam)))
+
+
+def slope_ratio_of_values(ctx, lam, h, J53, Jm13):
+    """E_slope/E_inertia from J_{5/3}(κ), J_{-1/3}(κ) (scaled alike)."""
+    return 8*J53*h/(Jm13*lam**2)
+
+
 def K_factor(ctx, h):
     """c(h) in λ^{1/6}K = cλE."""
     return (ctx.mpf(1)/ctx.mpf(2))*2**(ctx.mpf(2)/ctx.mpf(3))*3**(ctx.mpf(1)/ctx.mpf(3))/(h**(ctx.mpf(1)/ctx.mpf(4))*ctx.gamma(ctx.mpf(2)/ctx.mpf(3)))
@@ -493,6 +508,31 @@ def E_terms(ctx, lam, h):
     x5 = (ctx.mpf(256)/ctx.mpf(25))*h_5*x3*lam**(-2)*1/x4
     x6 = ctx.sqrt(h)
     return lam*x2, (ctx.mpf(16)/ctx.mpf(5))*x3*h**(ctx.mpf(5)/ctx.mpf(2)), x4, x5, x5*((ctx.mpf(1)/ctx.mpf(8))*lam_2*1/x6 + x6),
+
+
+def E_and_dE(ctx, lam, h):
+    """E and dE/dλ, their 0F1 values computed once (a Newton step on E)."""
+    h_2 = h*h
+    h_4 = h_2*h_2
+    x0 = h**(ctx.mpf(3)/ctx.mpf(2))*lam
+    x1 = (ctx.mpf(-4)/ctx.mpf(9))*x0
+    x2 = ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), x1)
+    return (ctx.mpf(-16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1) + lam*x2, (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + x2,
+
+
+def mode_terms(ctx, lam, h):
+    """C_n, C'_n (3.28) and B(φ_n, φ_n) in the forms exact at a root, their 0F1 values computed once."""
+    h_2 = h*h
+    h_4 = h_2*h_2
+    h_5 = h*h_4
+    lam_2 = lam*lam
+    x0 = h**(ctx.mpf(3)/ctx.mpf(2))*lam
+    x1 = (ctx.mpf(-4)/ctx.mpf(9))*x0
+    x2 = ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1)
+    x3 = (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), x1)
+    x4 = (ctx.mpf(256)/ctx.mpf(25))*h_5*x2*lam**(-2)*1/x3
+    x5 = ctx.sqrt(h)
+    return x4, x4*((ctx.mpf(1)/ctx.mpf(8))*lam_2*1/x5 + x5), (ctx.mpf(-5)/ctx.mpf(128))*lam*x3*1/x2*h**(ctx.mpf(-7)/ctx.mpf(2)),
 
 
 def arrest_newton_rates(ctx, S, v, U, Q0, phi, psi):

@@ -127,3 +127,43 @@ def test_cprime_ratio_poly_differs_off_root():
     lam, h = mpmath.mpc(1, 1), mpmath.mpf("0.8")
     poly = gen.Cprime_ratio(CTX, lam, h)
     assert abs(poly - gen.Cprime_ratio_bessel(CTX, lam, h)) > 1e-3 * abs(poly)
+
+
+def test_slope_ratio_in_bessel_form():
+    """E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)) (symbolic.bypass) at 40 random
+    complex λ of every argument (the ratio has no branch cut) and h ∈ [1e-3, 1.6]: the
+    Bessel form (besselj) against the 0F1 form, tolerance 1e-35 relative at dps 45."""
+    rng = random.Random(53)
+    with mpmath.workdps(45):
+        for _ in range(40):
+            lam = mpmath.mpf(rng.uniform(0.05, 80)) * mpmath.expjpi(rng.uniform(-1, 1))
+            h = mpmath.mpf(rng.uniform(1e-3, 1.6))
+            ratio = gen.E_slope(CTX, lam, h) / gen.E_inertia(CTX, lam, h)
+            assert abs(gen.slope_ratio_bessel(CTX, lam, h) - ratio) <= 1e-35 * abs(ratio)
+
+
+@pytest.mark.parametrize("k", [250, 400])
+def test_float64_slope_ratio_beyond_overflow(k):
+    """The root finder's Rouché ratio in float64 (eigen.roots._Layout.ratio, from SciPy's
+    exponentially scaled jve) on the midpoint circle k = 250 and 400 at S_f* = 2.2, where
+    the 0F1 of E's terms overflow doubles (|aλ| ≈ 1.5e5, 4e5): at 64 points of the circle
+    each value agrees with the mpmath 0F1 form at 30 digits to 1e-11 relative."""
+    import numpy as np
+    import scipy.special as sc
+    from slump.eigen.float64 import FLOAT64
+    from slump.eigen.roots import _Layout
+
+    h = float(gen.he(CTX, mpmath.mpf("2.2")))
+    layout = _Layout(h)
+    radius = layout.midpoint(k)
+    lam = layout.circle(radius, 64)
+    kappa = gen.bessel_kappa(FLOAT64, lam, h)
+    fast = gen.slope_ratio_of_values(FLOAT64, lam, h, sc.jve(5 / 3, kappa), sc.jve(-1 / 3, kappa))
+    with np.errstate(all="ignore"):  # doubles overflow here
+        assert not np.all(np.isfinite(gen.E_slope(FLOAT64, lam, h)))
+    with mpmath.workdps(30):
+        for z, r in zip(lam, fast):
+            z, hm = mpmath.mpc(z), mpmath.mpf(h)
+            ratio = gen.E_slope(CTX, z, hm) / gen.E_inertia(CTX, z, hm)
+            assert abs(complex(ratio) - r) <= 1e-11 * abs(ratio)
+    assert layout.ratio(radius) < 0.5
