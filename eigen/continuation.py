@@ -485,13 +485,13 @@ def _grid_point(cp, exact, sf, lams, its, bounds, n, dps, cost):
                      roots=roots, ctx=cp.ctx, check_h=check_h)
 
 
-def _cold_start(cp, sf, m, dps, cost):
-    """History [(s, roots)] from find_roots at ``sf``, or at S_c ∓ 2·margin if ``sf``
-    is too close to the double root for a fresh root search."""
-    start = sf
+def _cold_start(cp, sf, exact, m, dps, cost):
+    """History [(s, roots)] from find_roots at ``sf`` (the exact value ``exact``), or at
+    S_c ∓ 2·margin if ``sf`` is too close to the double root for a fresh root search."""
+    start, given = sf, exact
     if abs(cp.sf_crit - sf) < _COLD_MARGIN:
-        start = cp.sf_crit + (2 if sf > cp.sf_crit else -2) * _COLD_MARGIN
-    rs = find_roots(start, m, dps, ctx=cp.ctx)
+        start = given = cp.sf_crit + (2 if sf > cp.sf_crit else -2) * _COLD_MARGIN
+    rs = find_roots(given, m, dps, ctx=cp.ctx)
     cost.evaluations += rs.evaluations
     cost.derivative_evaluations += rs.derivative_evaluations
     cost.float_evaluations += rs.float_evaluations
@@ -615,7 +615,7 @@ def _track(sf_values, n, dps, first_step, guard, ctx):
         cp = _critical(ctx, grid, dps)
         cost = _Cost(evaluations=cp.evaluations)
         m = max(n, 3) + 1
-        start, history, cold = _cold_start(cp, grid[0], m, dps, cost)
+        start, history, cold = _cold_start(cp, grid[0], exact[0], m, dps, cost)
         spacing = abs(grid[1] - grid[0]) if len(grid) > 1 else ctx.mpf(1) / 20
         step = ctx.mpf(first_step) if first_step is not None else spacing
         if step <= 0:

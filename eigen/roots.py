@@ -158,16 +158,17 @@ class _Layout:
     def ratio(self, radius):
         """max |slope term| / |inertia term| of E on |λ| = radius.
 
-        Float64 samples of 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)) (:mod:`symbolic.bypass`) from
-        SciPy's exponentially scaled Bessel functions, whose common factor e^{-|Im κ|}
-        cancels: finite at every radius, where the 0F1 of the two terms overflow doubles
-        beyond |aλ| ≈ 1.2e5 (about the 220th root).
+        Float64 samples of 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)), written in κ
+        (:mod:`symbolic.bypass`), from SciPy's exponentially scaled Bessel functions, whose
+        common factor e^{-|Im κ|} cancels: finite at every radius, where the 0F1 of the two
+        terms overflow doubles beyond |aλ| ≈ 1.2e5 (about the 220th root), and at every
+        h (λ² would overflow as h → 0).
         """
         lam = self.circle(radius)
         self.samples += lam.size
         kappa = gen.bessel_kappa(FLOAT64, lam, self.h)
         with np.errstate(all="ignore"):
-            r = np.abs(gen.slope_ratio_of_values(FLOAT64, lam, self.h, sc.jve(5 / 3, kappa),
+            r = np.abs(gen.slope_ratio_of_values(FLOAT64, kappa, self.h, sc.jve(5 / 3, kappa),
                                                  sc.jve(-1 / 3, kappa)))
         if not np.all(np.isfinite(r)):
             raise CheckFailed(f"the ratio of the terms of E is not finite on |λ| = {radius:.6g}")

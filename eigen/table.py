@@ -53,7 +53,7 @@ from .estimate import Estimate
 from .files import Appender, locked
 from .inputs import read_real
 from .projection import project
-from .validate import check_count
+from .validate import check_count, check_excess
 
 COLUMNS = ("sf", "n", "lambda_re", "lambda_im", "lambda_error", "C_re", "C_im", "C_error",
            "Cprime_re", "Cprime_im", "Cprime_error", "radius", "proven", "iterations")
@@ -108,6 +108,8 @@ class TableSpec:
         if a.compare(1) <= 0 or b.compare(1) <= 0:
             raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
                              "stage otherwise)")
+        check_excess(a)
+        check_excess(b)
         if self.points > 1 and a.fraction == b.fraction:
             raise InputError("--sf-from and --sf-to must differ for more than one point")
         digits = self.dps + GRID_GUARD + max(a.cancelled_digits(), b.cancelled_digits())

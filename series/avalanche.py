@@ -30,6 +30,7 @@ from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.estimate import Estimate
 from slump.eigen.float64 import FLOAT64
 from slump.eigen.inputs import read_real
+from slump.eigen.validate import check_excess
 from slump.symbolic import generated as gen
 
 from .bypass_stage import Bypass
@@ -80,6 +81,7 @@ class Avalanche:
         if variant not in VARIANTS:
             raise InputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
         self.exact = read_real(sf, "S_f*")
+        check_excess(self.exact)  # the bypass stage finds roots: S_f* - 1 ≥ 1e-300
         self.accuracy = choose_accuracy(self.exact, dps, rtol)
         self.ctx = self.accuracy.context()
         #: S_f* with all the digits given on top of the working precision (an mpf).

@@ -88,6 +88,9 @@ class DetrainmentStart:
 
 def check_start(start):
     """The arrest analysis needs S_d* < 0, ū_d* > 0 and 5/4 < φ < 2."""
+    if abs(start.Sd.value) <= start.Sd.error or abs(start.ubd.value) <= start.ubd.error:
+        raise CheckFailed("S_d* or q_d* at the onset of detrainment is within its error of 0 "
+                          "(its sign is undecided at these digits): raise dps")
     if not (start.Sd.value < 0 and start.ubd.value > 0):
         raise CheckFailed("detrainment starts with S_d* >= 0 or q_d* <= 0: no finite arrest")
     if not 1.25 < float(start.phi.value) < 2:

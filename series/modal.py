@@ -32,14 +32,13 @@ class Evaluators:
     """Root sets, modal series and the Laplace inversion of one bypass stage.
 
     ``sf`` is the exact S_f* (an :class:`eigen.inputs.ExactReal` or any input it reads):
-    the roots take it at the working digits plus all digits given, the confluent pair at
-    the digits it works at.  ``entrainment`` is the stage that gives h_e*, ``regime``
-    the :class:`series.regime.Regime`, ``ran`` the record of stages run.
+    the roots and the confluent pair read it at the digits they work at.  ``entrainment``
+    is the stage that gives h_e*, ``regime`` the :class:`series.regime.Regime`, ``ran`` the
+    record of stages run.
     """
 
     def __init__(self, sf, entrainment, accuracy, ctx, regime, ran):
         self.exact = read_real(sf, "S_f*")
-        self.sf = self.exact.at(accuracy.working_dps)
         self.entrainment, self.accuracy, self.ctx = entrainment, accuracy, ctx
         self.regime, self._ran = regime, ran
         self._rootsets, self._projections, self._pairs = {}, {}, {}
@@ -76,9 +75,9 @@ class Evaluators:
             self._mark("roots")
             size = n if self.regime.confluent else n + ROOTS_AHEAD
             if self.float64:
-                rs = find_roots(self.sf, size, path="float64")
+                rs = find_roots(self.exact, size, path="float64")
             else:
-                rs = find_roots(self.sf, size, dps=dps, exclude_pair=self.regime.confluent)
+                rs = find_roots(self.exact, size, dps=dps, exclude_pair=self.regime.confluent)
             self._rootsets[dps] = rs
         return rs
 

@@ -113,12 +113,16 @@ def _pair_alone(series, tau):
 
 
 def _pair_zero(series, tau):
-    """First zero after τ of the pair bracket m_0 cos βτ - m_1 sin(βτ)/β (δ² = -β² < 0)."""
+    """First zero after τ of the pair bracket m_0 cos βτ - m_1 sin(βτ)/β (δ² = -β² < 0).
+    (When βτ is below the rounding of the phase, near π for m_1 < 0, the ceiling can land
+    one period early, on a zero ≤ τ: the next one is taken.)"""
     ctx, pair = series.ctx, series.pair
     m0, m1 = (ctx.re(v) for v in pair.moments(pair_numerator(pair, "gamma", 0)))
     beta = ctx.sqrt(-pair.delta2)
     phase = ctx.atan2(m0 * beta, m1)  # zero where tan(βτ) = m0 β / m1
     k = ctx.ceil((beta * tau - phase) / ctx.pi)
+    if phase + k * ctx.pi <= beta * tau:
+        k += 1
     return (phase + k * ctx.pi) / beta
 
 

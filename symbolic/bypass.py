@@ -59,13 +59,15 @@ K_bessel = (lam**2 + 8 * h) * sp.besselj(R(-1, 3), kappa) - 8 * h ** R(1, 4) * s
 
 #: the ratio of the slope to the inertia term of E in Bessel form: with
 #: F_b(-x) = Γ(b) x^{(1-b)/2} J_{b-1}(2√x), 2√(aλ) = κ and Γ(8/3)/Γ(2/3) = 10/9,
-#: E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)).  In ``slope_ratio_of_values`` the two
-#: Bessel values are arguments, so that exponentially scaled ones (the same factor
-#: e^{-|Im κ|} on both) give it where J itself overflows a double.
+#: E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)).  ``slope_ratio_of_values`` is the same
+#: in κ (λ = (3κ/4)² h^{-3/2}) with the two Bessel values as arguments, so that
+#: exponentially scaled ones (the same factor e^{-|Im κ|} on both) give it where J itself
+#: overflows a double, and no power of λ overflows either (λ ∝ h^{-3/2} as S_f* → 1).
 slope_ratio_bessel = 8 * h * sp.besselj(R(5, 3), kappa) / (lam**2 * sp.besselj(R(-1, 3), kappa))
+kappa_symbol = sp.Symbol("kappa", positive=True)
 J_values = sp.symbols("J53 Jm13")
-slope_ratio_of_values = slope_ratio_bessel.subs(
-    {sp.besselj(R(5, 3), kappa): J_values[0], sp.besselj(R(-1, 3), kappa): J_values[1]})
+slope_ratio_of_values = (8 * h * J_values[0] / (lam**2 * J_values[1])).subs(
+    lam, (3 * kappa_symbol / 4) ** 2 * h ** R(-3, 2))
 
 #: the constant c(h) in λ^{1/6} K(λ) = c λ E(λ).
 K_factor = R(2, 3) ** R(-1, 3) * h ** R(-1, 4) / sp.gamma(R(2, 3))

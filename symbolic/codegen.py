@@ -24,7 +24,7 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.pycode import MpmathPrinter
 
-from . import bypass, detrainment, entrainment, scaling
+from . import bypass, detrainment, entrainment, scaling, weak
 from .symbols import S, Sf, eta, h, lam, phi, psi, ub, w, x
 
 TARGET = Path(__file__).with_name("generated.py")
@@ -59,8 +59,9 @@ FUNCTIONS = [
     ("bessel_kappa", (lam, h), bypass.kappa, "κ = (4/3)λ^{1/2}h^{3/4}, the Bessel argument"),
     ("slope_ratio_bessel", (lam, h), bypass.slope_ratio_bessel,
      "E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ))"),
-    ("slope_ratio_of_values", (lam, h) + bypass.J_values, bypass.slope_ratio_of_values,
-     "E_slope/E_inertia from J_{5/3}(κ), J_{-1/3}(κ) (scaled alike)"),
+    ("slope_ratio_of_values", (bypass.kappa_symbol, h) + bypass.J_values,
+     bypass.slope_ratio_of_values, "E_slope/E_inertia from κ, J_{5/3}(κ), J_{-1/3}(κ) "
+     "(the J scaled alike)"),
     ("K_factor", (h,), bypass.K_factor, "c(h) in λ^{1/6}K = cλE"),
     ("f_mode", (eta, lam, h), bypass.f_mode, "(3.24) eigenfunction, entire form"),
     ("df_mode", (eta, lam, h), bypass.df_mode, "df/dη of (3.24)"),
@@ -113,6 +114,7 @@ FUNCTIONS += [(f"initial_{kind}", (h,), expr, f"(3.21) {kind} at the start of by
               for kind, expr in bypass.transform_initial.items()]
 FUNCTIONS += [(f"E_sf_{i}{j}", (lam, Sf), expr, f"∂^{i}/∂λ^{i} ∂^{j}/∂S_f^{j} of E(λ; h_e*(S_f*))")
               for (i, j), expr in bypass.E_sf_derivatives.items()]
+FUNCTIONS += weak.FORMS
 _sc = scaling
 _SCALE_ARGS = (_sc.L, _sc.D, _sc.chi, _sc.g, _sc.theta_c)
 FUNCTIONS += [

@@ -139,9 +139,9 @@ def slope_ratio_bessel(ctx, lam, h):
     return 8*h*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))/(lam**2*ctx.besselj(ctx.mpf(-1)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam)))
 
 
-def slope_ratio_of_values(ctx, lam, h, J53, Jm13):
-    """E_slope/E_inertia from J_{5/3}(κ), J_{-1/3}(κ) (scaled alike)."""
-    return 8*J53*h/(Jm13*lam**2)
+def slope_ratio_of_values(ctx, kappa, h, J53, Jm13):
+    """E_slope/E_inertia from κ, J_{5/3}(κ), J_{-1/3}(κ) (the J scaled alike)."""
+    return (ctx.mpf(2048)/ctx.mpf(81))*J53*h**4/(Jm13*kappa**4)
 
 
 def K_factor(ctx, h):
@@ -412,6 +412,36 @@ def E_sf_21(ctx, lam, Sf):
 def E_sf_02(ctx, lam, Sf):
     """∂^0/∂λ^0 ∂^2/∂S_f^2 of E(λ; h_e*(S_f*))."""
     return (ctx.mpf(1)/ctx.mpf(1760))*(22*10**(ctx.mpf(3)/ctx.mpf(4))*lam**3*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/ctx.sqrt(Sf - 1) - 10*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam**2*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))*ctx.hyp0f1(ctx.mpf(14)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))) + 55*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam**2*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/(Sf - 1)**(ctx.mpf(5)/ctx.mpf(4)) + 990*lam*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))) - 440*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))
+
+
+def weak_lambda_first(ctx, epsilon):
+    """λ_1 as S_f* → 1, relative error O(ε⁶), ε = S_f* − 1."""
+    return (ctx.mpf(4)/ctx.mpf(5))*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*epsilon**(ctx.mpf(5)/ctx.mpf(4))*((ctx.mpf(111)/ctx.mpf(55))*epsilon**4 + epsilon**2 + 1)
+
+
+def weak_C_first(ctx, epsilon):
+    """C_1 as S_f* → 1, relative error O(ε⁴)."""
+    return 1
+
+
+def weak_Cprime_first(ctx, epsilon):
+    """C'_1 as S_f* → 1, relative error O(ε⁴)."""
+    return (ctx.mpf(1)/ctx.mpf(2))*2**(ctx.mpf(5)/ctx.mpf(8))*5**(ctx.mpf(1)/ctx.mpf(8))*epsilon**(ctx.mpf(1)/ctx.mpf(4))*((ctx.mpf(4)/ctx.mpf(5))*epsilon**2*((ctx.mpf(111)/ctx.mpf(55))*epsilon**4 + epsilon**2 + 1)**2 + 1)
+
+
+def weak_lambda(ctx, zeta, epsilon):
+    """λ_n, n ≥ 2, as S_f* → 1 from the zero ζ of F_{2/3}(−ζ), relative error O(ε⁶)."""
+    return (ctx.mpf(9)/ctx.mpf(10))*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*((ctx.mpf(3200)/ctx.mpf(243))*epsilon**4*((ctx.mpf(4)/ctx.mpf(3))*zeta**(ctx.mpf(31)/ctx.mpf(6))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 - 2*zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 + (ctx.mpf(10)/ctx.mpf(3))*zeta**(ctx.mpf(14)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(23)/ctx.mpf(3))*(3*ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - 5*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta)))**3) - ctx.mpf(80)/ctx.mpf(81)*epsilon**2*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) + zeta)/epsilon**(ctx.mpf(3)/ctx.mpf(4))
+
+
+def weak_C(ctx, zeta, epsilon):
+    """C_n, n ≥ 2, as S_f* → 1, relative error O(ε⁴)."""
+    return (ctx.mpf(64)/ctx.mpf(81))*epsilon**4*((ctx.mpf(8)/ctx.mpf(9))*epsilon**2*((ctx.mpf(4)/ctx.mpf(9))*(-ctx.mpf(3)/ctx.mpf(8)*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta) + ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) - ctx.mpf(10)/ctx.mpf(3)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**4*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)**2) - ctx.mpf(5)/ctx.mpf(18)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(9)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)) - ctx.mpf(40)/ctx.mpf(27)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(11)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta))) - ctx.mpf(2)/ctx.mpf(3)*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**3*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)))
+
+
+def weak_Cprime(ctx, zeta, epsilon):
+    """C'_n, n ≥ 2, as S_f* → 1, relative error O(ε⁴)."""
+    return (ctx.mpf(32)/ctx.mpf(81))*2**(ctx.mpf(5)/ctx.mpf(8))*5**(ctx.mpf(1)/ctx.mpf(8))*epsilon**(ctx.mpf(17)/ctx.mpf(4))*(1 + (ctx.mpf(81)/ctx.mpf(80))*((ctx.mpf(3200)/ctx.mpf(243))*epsilon**4*((ctx.mpf(4)/ctx.mpf(3))*zeta**(ctx.mpf(31)/ctx.mpf(6))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 - 2*zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 + (ctx.mpf(10)/ctx.mpf(3))*zeta**(ctx.mpf(14)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(23)/ctx.mpf(3))*(3*ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - 5*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta)))**3) - ctx.mpf(80)/ctx.mpf(81)*epsilon**2*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) + zeta)**2/epsilon**2)*((ctx.mpf(8)/ctx.mpf(9))*epsilon**2*((ctx.mpf(4)/ctx.mpf(9))*(-ctx.mpf(3)/ctx.mpf(8)*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta) + ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) - ctx.mpf(10)/ctx.mpf(3)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**4*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)**2) - ctx.mpf(5)/ctx.mpf(18)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(9)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)) - ctx.mpf(40)/ctx.mpf(27)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(11)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta))) - ctx.mpf(2)/ctx.mpf(3)*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**3*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)))
 
 
 def slope_length(ctx, R_drum, l_fill):

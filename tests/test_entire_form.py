@@ -158,7 +158,8 @@ def test_float64_slope_ratio_beyond_overflow(k):
     radius = layout.midpoint(k)
     lam = layout.circle(radius, 64)
     kappa = gen.bessel_kappa(FLOAT64, lam, h)
-    fast = gen.slope_ratio_of_values(FLOAT64, lam, h, sc.jve(5 / 3, kappa), sc.jve(-1 / 3, kappa))
+    fast = gen.slope_ratio_of_values(FLOAT64, kappa, h, sc.jve(5 / 3, kappa),
+                                     sc.jve(-1 / 3, kappa))
     with np.errstate(all="ignore"):  # doubles overflow here
         assert not np.all(np.isfinite(gen.E_slope(FLOAT64, lam, h)))
     with mpmath.workdps(30):

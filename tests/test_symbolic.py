@@ -12,10 +12,10 @@ import random
 import mpmath
 import pytest
 import sympy as sp
-from slump.symbolic import bypass, detrainment, entrainment
+from slump.symbolic import bypass, detrainment, entrainment, weak
 from slump.symbolic.symbols import eta, h, lam
 
-MODULES = (entrainment, bypass, detrainment)
+MODULES = (entrainment, bypass, detrainment, weak)
 
 #: the checks the derivation modules are expected to provide (a deleted check fails here).
 EXPECTED = {
@@ -29,6 +29,8 @@ EXPECTED = {
                         "check_transform_weights",
                         "check_projection_formula"},
     "slump.symbolic.detrainment": {"check_printed_forms", "check_energy_decay", "check_arrest"},
+    "slump.symbolic.weak": {"check_scaled_root_function", "check_mu", "check_coefficients_in_z",
+                            "check_first_root_series", "check_higher_root_series"},
 }
 
 NUMERIC = {"check_arcsine_derivative", "check_arcsine_near_one"}

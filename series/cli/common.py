@@ -29,7 +29,7 @@ from pathlib import Path
 from slump.eigen.accuracy import DEFAULT_DPS, DPS_MAX, DPS_MIN, RTOL_MAX, Accuracy
 from slump.eigen.errors import InputError
 from slump.eigen.inputs import parse_decimal
-from slump.eigen.validate import N_MAX
+from slump.eigen.validate import N_MAX, check_excess
 
 from ..output import records
 from ..text_table import table_text
@@ -100,6 +100,10 @@ def slope(above_one=False):
         if above_one and value.compare(1) <= 0:
             _refuse(f"S_f* must exceed 1 here, got {_short(text)} (S_f* <= 1 is the regime "
                     "'none': no avalanche, no bypass stage)")
+        try:
+            check_excess(value)
+        except InputError as exc:
+            _refuse(str(exc))
         return value
 
     return _clean(read)

@@ -6,7 +6,10 @@ the time after which a run gives up on arrest.  Limits: see :data:`GRID_MAX`, ..
 direct solver works in IEEE double, so it needs S_f* − 1 ≥ :data:`SF_EXCESS_MIN`.
 """
 
+from fractions import Fraction
+
 from slump.eigen.errors import InputError
+from slump.eigen.inputs import read_real
 
 from ..cli import common
 from .solver import Controls, Resolution
@@ -46,8 +49,9 @@ def add_solver_arguments(parser, sf_required=True, levels=DEFAULT_LEVELS):
 
 
 def check_sf(sf):
-    """S_f* as a float for the direct solver; InputError when S_f* − 1 is too small."""
-    if float(sf) - 1 < SF_EXCESS_MIN:
+    """S_f* as a float for the direct solver; InputError when S_f* − 1 is too small
+    (decided on the exact value: 1.000001 is accepted)."""
+    if read_real(sf, "S_f*").fraction - 1 < Fraction(repr(SF_EXCESS_MIN)):
         raise InputError(f"--sf: the direct solver works in IEEE double and needs "
                          f"S_f* - 1 >= {SF_EXCESS_MIN:g}, got S_f* = {sf}")
     return float(sf)
