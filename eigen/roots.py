@@ -592,6 +592,8 @@ def _checked_float(kf, found, dps, check_h, ctx, limit=1e-9, first=1):
     """
     roots = []
     for i, (z, _, steps) in enumerate(found, start=first):
+        if not 2.3e-308 < abs(z) < 1.8e308:  # λ_1 ∝ (S_f* − 1)^{5/4} underflows doubles
+            raise CheckFailed(f"root {i} is not a normal double ({z!r}); use the mpmath path")
         inertia, slope, dE, _, _ = float_root_check(z, check_h, CHECK_DPS)
         correction = (inertia - slope) / dE
         residual = float(abs(inertia - slope) / (abs(inertia) + abs(slope)))

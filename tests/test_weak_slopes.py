@@ -155,6 +155,21 @@ def test_one_plus_1e_300_at_5_digits():
     assert printed_encloses(rs.he, ref["he"])
 
 
+@pytest.mark.parametrize("eps", ["1e-26", EXTREME])
+def test_roots_to_a_tolerance(eps):
+    """slump.roots with rtol = 1e-8 (the float64 path where it can: h_e* is a double at
+    1 + 1e-26; at 1 + 1e-300 λ_1 ≈ 2.4e-375 is not, and the mpmath path takes over): every
+    printed λ_n, C_n, C'_n and h_e* contains the closed form and meets the tolerance."""
+    ref, rs = closed_forms(eps), slump.roots(weak(eps), N, rtol=1e-8)
+    assert rs.accuracy.backend == ("float64" if eps == "1e-26" else "mpmath")
+    assert printed_encloses(rs.he, ref["he"])
+    for mode in rs.modes:
+        for name in ("lam", "C", "Cprime"):
+            est = getattr(mode, name)
+            assert printed_encloses(est, ref[name][mode.n - 1]), (mode.n, name, est)
+            assert est.error <= 1e-8 * abs(est.value)
+
+
 def test_below_the_limit_is_refused_with_its_reason():
     """S_f* − 1 < 1e-300 (eigen.validate.SF_EXCESS_MIN, where the roots leave the double
     range of the layout near 1e-390) is InputError from roots, table and avalanche, saying
