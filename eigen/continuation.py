@@ -33,9 +33,9 @@ Algorithm (:func:`track`), on a grid of S_f* values that the steps land on exact
   root), and only an iteration at that full precision whose bound is below
   10^{3−digits}·|λ| ends it (relative, however small λ_1 ∝ (S_f* − 1)^{5/4} gets).  The
   digits of the prediction are estimated from the predictor error of the previous step;
-  they only choose the first
-  precision, never the stopping rule.  Labels above max(N, 2), which only place
-  the guard circle, are corrected by Newton in float64 (:func:`_correct_float`).
+  they only choose the first precision, never the stopping rule.  Labels above
+  max(N, 2), which only place the guard circle, are corrected by Newton in float64
+  (:func:`_correct_float`).
 * *Guard* (every step, unless ``guard=False``): each corrector converged; each
   root moved from its prediction by less than a quarter of its distance to the
   nearest other prediction; the roots are in label order (real roots cannot pass

@@ -95,8 +95,8 @@ class RootSet:
     :meth:`~slump.eigen.inputs.ExactReal.at`); ``h`` is h_e* (3.7) of the roots (a float
     on the float64 path), ``check_h`` h_e* from S_f* read again at a second, higher
     precision — what every check (of the roots, of C_n and C'_n) evaluates with — and
-    ``h_error`` the error estimate of ``h``: its difference to ``check_h`` plus the
-    rounding of ``check_h``.
+    ``h_error`` the error estimate of ``h``: twice its difference to ``check_h`` (a margin
+    for the rounding of any later comparison) plus the rounding of ``check_h``.
     """
 
     sf: object
@@ -467,8 +467,10 @@ def _resolve_pair(ctx, exact, centre, radius, dps):
 def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False, *, ctx=None):
     """The first ``n`` roots λ_n of K(λ) = 0 for failure slope ``sf`` > 1.
 
-    Roots are ordered by real part, a conjugate pair as (α + iβ, α - iβ).  Each
-    carries an absolute error estimate from a second-precision Newton
+    ``sf`` is read exactly (every digit given, :func:`eigen.validate.check_sf`; a float by
+    its shortest repr), so S_f* − 1 and h_e* keep their digits however close S_f* is to 1
+    (down to S_f* − 1 = 1e-300).  Roots are ordered by real part, a conjugate pair as
+    (α + iβ, α - iβ).  Each carries an absolute error estimate from a second-precision Newton
     correction (``path="mpmath"``, ``dps`` digits) or from the float64 residual and
     rounding level (``path="float64"``, the fast path); the returned
     :class:`RootSet` records the argument-principle count and the Rouché margin
@@ -533,7 +535,7 @@ def _find_roots(sf, n, dps, path, exclude_pair, ctx):
         roots = checked(kf, found[:wanted], dps, check_h, ctx, first=3 if skipped else 1)
         roots = _distinct_roots(close[:n] + roots)
         with ctx.workdps(dps + 3 * GUARD):
-            h_error = abs(kf.h - check_h) + abs(check_h) * ctx.mpf(10) ** (2 - ctx.dps)
+            h_error = 2 * abs(kf.h - check_h) + abs(check_h) * ctx.mpf(10) ** (2 - ctx.dps)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
                        check_h=check_h, h_error=ctx.mpf(h_error),
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,

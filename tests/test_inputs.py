@@ -35,6 +35,24 @@ def test_digits_set_the_reading_precision():
     assert abs(excess / value.context.mpf("1e-26") - 1) < 1e-20
 
 
+def test_exact_inputs_keep_the_digits_s_minus_1_cancels():
+    """A Fraction 1 + 10^-40 (no digit count) is read with the 41 digits that S_f* − 1
+    cancels on top of dps, so S_f* − 1 keeps dps = 20 digits (reference: the exact 1e-40,
+    tolerance 1e-20 relative); an mpf 1 + 2^-300 is read exactly, bit for bit, at any dps;
+    cancelled_digits is never below the true count (here 40 and 90)."""
+    x = read_real(Fraction(10**40 + 1, 10**40))
+    assert x.digits is None and x.cancelled_digits() >= 40
+    value = x.at(20)
+    assert abs((value - 1) / value.context.mpf("1e-40") - 1) < 1e-20
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.prec = 400
+    y = read_real(1 + ctx.mpf(2) ** -300)
+    assert y.cancelled_digits() >= 90
+    assert y.at(5) - 1 == y.at(5).context.mpf(2) ** -300
+
+
 def test_too_long_is_refused_before_parsing():
     with pytest.raises(InputError, match="characters"):
         parse_decimal("1" * (MAX_LENGTH + 1))
