@@ -28,6 +28,7 @@ to the inertia term; there the ratio decays like (10/9)μ/z², z = aλ, μ = (8/
    :func:`_resolve_pair`.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,10 +37,10 @@ import scipy.special as sc
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex, private_context
+from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
-from .kfunc import KFunction, float_root_check
+from .kfunc import KFunction, float_root_check, thickness
 from .validate import check_count, check_sf
 
 _MAX_NEWTON = 60
@@ -90,8 +91,12 @@ class RootSet:
     ``dps`` digits, or at the caller's precision when the caller passed it), or
     :data:`eigen.float64.FLOAT64` for the fast path.
     With ``pair`` set (a :class:`PairRegion`) the colliding pair was not resolved
-    and ``roots`` starts at n = 3.  ``check_h`` is the exact h_e* of the float64 path's
-    mpmath checks (None on the mpmath path).
+    and ``roots`` starts at n = 3.  ``sf`` is S_f* with every digit given (an mpf,
+    :meth:`~slump.eigen.inputs.ExactReal.at`); ``h`` is h_e* (3.7) of the roots (a float
+    on the float64 path), ``check_h`` h_e* from S_f* read again at a second, higher
+    precision — what every check (of the roots, of C_n and C'_n) evaluates with — and
+    ``h_error`` the error estimate of ``h``: twice its difference to ``check_h`` (a margin
+    for the rounding of any later comparison) plus the rounding of ``check_h``.
     """
 
     sf: object
@@ -108,6 +113,7 @@ class RootSet:
     ctx: object = None
     pair: object = None
     check_h: object = None
+    h_error: object = None
 
     def values(self):
         return [r.value for r in self.roots]
@@ -152,20 +158,21 @@ class _Layout:
     def ratio(self, radius):
         """max |slope term| / |inertia term| of E on |λ| = radius.
 
-        Float64 samples; where 0F1 overflows float64 (|aλ| ≳ 1.2e5) the samples are
-        taken in mpmath at 15 digits instead.
+        Float64 samples of 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ)), written in κ
+        (:mod:`symbolic.bypass`), from SciPy's exponentially scaled Bessel functions, whose
+        common factor e^{-|Im κ|} cancels: finite at every radius, where the 0F1 of the two
+        terms overflow doubles beyond |aλ| ≈ 1.2e5 (about the 220th root), and at every
+        h (λ² would overflow as h → 0).
         """
         lam = self.circle(radius)
         self.samples += lam.size
+        kappa = gen.bessel_kappa(FLOAT64, lam, self.h)
         with np.errstate(all="ignore"):
-            r = np.abs(gen.E_slope(FLOAT64, lam, self.h)) / np.abs(gen.E_inertia(FLOAT64, lam,
-                                                                                 self.h))
-        if np.all(np.isfinite(r)):
-            return float(np.max(r))
-        ctx = private_context(15)
-        h = ctx.mpf(self.h)
-        return float(max(abs(gen.E_slope(ctx, ctx.mpc(z), h))
-                         / abs(gen.E_inertia(ctx, ctx.mpc(z), h)) for z in lam))
+            r = np.abs(gen.slope_ratio_of_values(FLOAT64, kappa, self.h, sc.jve(5 / 3, kappa),
+                                                 sc.jve(-1 / 3, kappa)))
+        if not np.all(np.isfinite(r)):
+            raise CheckFailed(f"the ratio of the terms of E is not finite on |λ| = {radius:.6g}")
+        return float(np.max(r))
 
 
 def _core_size(layout, n):
@@ -232,15 +239,17 @@ def _newton(kf, z, tol):
     """Newton on E at the precision of ``kf.ctx``, raised from a float64-accurate seed
     by the schedule of :func:`eigen.newton.solve` (about 24, 48, 96, ... digits, so only
     the last steps cost the working precision); a full-precision step of relative size
-    below sqrt(tol) leaves an error of order step² (quadratic convergence), which the
+    below sqrt(tol) (relative to |λ|, however small: λ_1 → 0 as S_f* → 1) leaves an error
+    of order step² (quadratic convergence), which the
     caller confirms at a second precision.  In float64: until the step stops shrinking
     or reaches rounding level.  Returns (root, error estimate, steps)."""
-    step = newton.plain(kf.E, kf.dE)
+    step = newton.plain(kf.both)
     if kf.ctx is FLOAT64:
         z = complex(z) if is_complex(z) else float(z)
         s = newton.solve(step, z, FLOAT64, 4 * FLOAT64.eps, order=1, max_steps=12, stall=True)
     else:
         s = newton.solve(step, z, kf.ctx, tol, target=kf.ctx.dps, max_steps=_MAX_NEWTON,
+                         relative=True,
                          what="Newton's method on K(λ) (raise dps or report the case)")
     return s.z, s.error, s.steps
 
@@ -313,10 +322,16 @@ def _polish(kf, seeds, tol):
 
 
 def _distinct(kf, start, found, tol):
-    """A real root from ``start`` that is not already in ``found``."""
+    """A real root from ``start`` that is not already in ``found`` (within sqrt(tol),
+    relative; compared in doubles first, exactly only where the doubles are close or not
+    finite, so that n roots cost n² float comparisons, not n² mpmath ones)."""
     root = _newton(kf, start, tol)
+    near, guess = kf.ctx.sqrt(tol), complex(root[0])
     for known, _, _ in found:
-        if abs(root[0] - known) <= kf.ctx.sqrt(tol) * max(1, abs(known)):
+        k = complex(known)
+        close = abs(guess - k) <= 1e-6 * max(1.0, abs(k))
+        if (close or not math.isfinite(abs(k))) and abs(root[0] - known) <= near * max(
+                1, abs(known)):
             offset = max(abs(start - known), abs(known) * 1e-8)
             return _deflated_newton(kf, known + offset, known, tol)
     return root
@@ -398,11 +413,12 @@ def _newton_at(kf, z, tol):
     return s.z, s.steps
 
 
-def _resolve_pair(ctx, sf, centre, radius, dps):
+def _resolve_pair(ctx, exact, centre, radius, dps):
     """λ_1, λ_2 near critical damping, individually, as two :class:`Root` (step 4).
 
     The roots of (3.25) move like |λ_1 - λ_2|^-1 times a change of E or S_f*, so the
-    work is at w = 2(dps + GUARD) digits, with S_f* read again at w digits: a gap down
+    work is at w = 2(dps + GUARD) digits, with the exact S_f* ``exact`` read again at w
+    digits (:func:`eigen.kfunc.thickness`): a gap down
     to 10^-dps |λ| keeps more than dps + GUARD correct digits.  c ± δ from
     :func:`pair_moments` is polished by Newton at w digits and rounded to dps + GUARD;
     the error estimate is 2|E/E'| at w + GUARD digits (S_f* read at that precision), a
@@ -415,7 +431,7 @@ def _resolve_pair(ctx, sf, centre, radius, dps):
     """
     w = 2 * (dps + GUARD)
     with ctx.workdps(w):
-        kf = KFunction(gen.he(ctx, ctx.convert(sf)), ctx)
+        kf = KFunction(thickness(exact, w, ctx), ctx)
         m = pair_moments(kf, ctx.mpf(centre), ctx.mpf(radius))
         c, delta2, change = m.centre, m.delta2, m.change
         delta = ctx.sqrt(abs(delta2))
@@ -432,7 +448,7 @@ def _resolve_pair(ctx, sf, centre, radius, dps):
             z, steps = _newton_at(kf, ctx.mpc(c, delta), tol)
             pair = [(z, steps), (ctx.conj(z), steps)]
     with ctx.workdps(w + GUARD):
-        check, roots = KFunction(gen.he(ctx, ctx.convert(sf)), ctx), []
+        check, roots = KFunction(thickness(exact, w + GUARD, ctx), ctx), []
         for n, (z, steps) in enumerate(pair, start=1):
             with ctx.workdps(dps + GUARD):
                 z = +z
@@ -451,8 +467,10 @@ def _resolve_pair(ctx, sf, centre, radius, dps):
 def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False, *, ctx=None):
     """The first ``n`` roots λ_n of K(λ) = 0 for failure slope ``sf`` > 1.
 
-    Roots are ordered by real part, a conjugate pair as (α + iβ, α - iβ).  Each
-    carries an absolute error estimate from a second-precision Newton
+    ``sf`` is read exactly (every digit given, :func:`eigen.validate.check_sf`; a float by
+    its shortest repr), so S_f* − 1 and h_e* keep their digits however close S_f* is to 1
+    (down to S_f* − 1 = 1e-300).  Roots are ordered by real part, a conjugate pair as
+    (α + iβ, α - iβ).  Each carries an absolute error estimate from a second-precision Newton
     correction (``path="mpmath"``, ``dps`` digits) or from the float64 residual and
     rounding level (``path="float64"``, the fast path); the returned
     :class:`RootSet` records the argument-principle count and the Rouché margin
@@ -477,12 +495,11 @@ def find_roots(sf, n, dps=30, path="mpmath", exclude_pair=False, *, ctx=None):
 
 
 def _find_roots(sf, n, dps, path, exclude_pair, ctx):
+    exact = check_sf(sf)
     with ctx.workdps(dps + GUARD):
-        sf_in, sf = sf, check_sf(sf, dps, ctx)
-        if sf <= 1:
-            raise CheckFailed(f"no bypass stage for S_f* = {sf} <= 1 (no avalanche)")
-        with ctx.workdps(dps + 2 * GUARD):  # h exact to the check's precision
-            h = gen.he(ctx, sf)
+        sf = ctx.convert(exact.at(dps + 2 * GUARD))  # every digit given, never rounded here
+        h = thickness(exact, dps + 2 * GUARD, ctx)  # h exact to the check's precision
+        check_h = thickness(exact, dps + 3 * GUARD, ctx)  # S_f* read again, for the checks
         layout = _Layout(h)
         k_core = _core_size(layout, n)
         seeds, radius, count = _core_seeds(layout, k_core)
@@ -503,7 +520,7 @@ def _find_roots(sf, n, dps, path, exclude_pair, ctx):
             pair, core = _pair_region(layout, core)
         elif path == "mpmath" and (disc := _close_pair(core)):
             *circle, core = disc
-            close, counts = _resolve_pair(ctx, sf_in, *circle, dps)
+            close, counts = _resolve_pair(ctx, exact, *circle, dps)
             kf.evaluations += counts[0]
             kf.derivative_evaluations += counts[1]
         found = sorted(_polish(kf, core, tol) + _polish(kf, seeds[core_seeds:], tol),
@@ -515,10 +532,12 @@ def _find_roots(sf, n, dps, path, exclude_pair, ctx):
         wanted = max(n - skipped, 0)
         if len(found) < wanted:
             raise CheckFailed(f"found {len(found)} roots, {wanted} requested")
-        roots = checked(kf, found[:wanted], dps, h, ctx, first=3 if skipped else 1)
+        roots = checked(kf, found[:wanted], dps, check_h, ctx, first=3 if skipped else 1)
         roots = _distinct_roots(close[:n] + roots)
+        with ctx.workdps(dps + 3 * GUARD):
+            h_error = 2 * abs(kf.h - check_h) + abs(check_h) * ctx.mpf(10) ** (2 - ctx.dps)
         return RootSet(sf=sf, h=kf.h, dps=dps, roots=tuple(roots), count=count,
-                       check_h=h if path == "float64" else None,
+                       check_h=check_h, h_error=ctx.mpf(h_error),
                        centre=kf.ctx.mpf(0), radius=kf.ctx.mpf(radius), rouche_ratio=ratio,
                        evaluations=kf.evaluations,
                        derivative_evaluations=kf.derivative_evaluations,
@@ -530,45 +549,54 @@ def _order(item):
     return (z.real, -z.imag)
 
 
-def _error_estimate(kf, z, dps):
-    """2|E/E'| at a second, higher precision: a bound on the distance to the root.
+def _error_estimate(z, check_h, dps, ctx):
+    """2|E/E'| at a second, higher precision (``dps + 2·GUARD`` digits): a bound on the
+    distance to the root, and the relative residual; numbers of ``ctx``.
 
     The Newton correction E/E' is the distance to a simple root to first order;
     the factor 2 covers a root next to another one (at a double root the distance
-    is twice the correction).
+    is twice the correction).  E is evaluated with h_e* ``check_h`` read again at the
+    second precision, so the rounding of h counts too, by
+    :func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check reuses.
     """
-    with kf.ctx.workdps(dps + 2 * GUARD):
-        value, slope, scale = kf.checked(z)
-        return 2 * abs(value / slope), abs(value) / scale
+    inertia, slope, dE, _, _ = float_root_check(z, check_h, dps + 2 * GUARD)
+    with ctx.workdps(dps + 2 * GUARD):
+        value = ctx.convert(inertia) - ctx.convert(slope)
+        return (2 * abs(value / ctx.convert(dE)),
+                abs(value) / (abs(ctx.convert(inertia)) + abs(ctx.convert(slope))))
 
 
-def _checked_roots(kf, found, dps, h, ctx, first=1):
+def _checked_roots(kf, found, dps, check_h, ctx, first=1):
     roots = []
     for i, (z, step, steps) in enumerate(found, start=first):
-        err, residual = _error_estimate(kf, z, dps)
+        err, residual = _error_estimate(z, check_h, dps, ctx)
         err = max(err, step)
         if err > ctx.mpf(10) ** (-dps) * abs(z):
             raise CheckFailed(f"root {i} failed its second-precision check: error {err} "
                               f"exceeds 1e-{dps}·|λ|; raise dps")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
+    kf.evaluations += len(found)  # the checks, one E and one dE/dλ each
+    kf.derivative_evaluations += len(found)
     return _distinct_roots(roots)
 
 
-def _checked_float(kf, found, dps, h, ctx, limit=1e-9, first=1):
+def _checked_float(kf, found, dps, check_h, ctx, limit=1e-9, first=1):
     """Float64 roots, each checked by one Newton correction at CHECK_DPS digits.
 
     SciPy's 0F1 loses relative accuracy near its zeros, which is where the roots
     lie, so a float64 residual cannot bound the error; 2|E/E'| evaluated in mpmath
     at the float64 root can (see :func:`_error_estimate`; plus the float64 rounding
     of λ itself).  A root whose
-    estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h,
-    so the float64 rounding of h (which moves near-double roots a lot) is counted
-    (:func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check
+    estimate exceeds ``limit``·|λ| raises CheckFailed.  The check uses the exact h
+    (``check_h``), so the float64 rounding of h (which moves near-double roots a lot) is
+    counted (:func:`eigen.kfunc.float_root_check`, whose C_n, C'_n the projection's check
     reuses).
     """
     roots = []
     for i, (z, _, steps) in enumerate(found, start=first):
-        inertia, slope, dE, _, _ = float_root_check(z, h, CHECK_DPS)
+        if not 2.3e-308 < abs(z) < 1.8e308:  # λ_1 ∝ (S_f* − 1)^{5/4} underflows doubles
+            raise CheckFailed(f"root {i} is not a normal double ({z!r}); use the mpmath path")
+        inertia, slope, dE, _, _ = float_root_check(z, check_h, CHECK_DPS)
         correction = (inertia - slope) / dE
         residual = float(abs(inertia - slope) / (abs(inertia) + abs(slope)))
         err = 2 * float(abs(correction)) + FLOAT64.eps * abs(z)

@@ -129,6 +129,21 @@ def K_bessel(ctx, lam, h):
     return -8*h**(ctx.mpf(1)/ctx.mpf(4))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))/ctx.sqrt(lam) + (8*h + lam**2)*ctx.besselj(ctx.mpf(-1)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))
 
 
+def bessel_kappa(ctx, lam, h):
+    """κ = (4/3)λ^{1/2}h^{3/4}, the Bessel argument."""
+    return (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam)
+
+
+def slope_ratio_bessel(ctx, lam, h):
+    """E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ))."""
+    return 8*h*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam))/(lam**2*ctx.besselj(ctx.mpf(-1)/ctx.mpf(3), (ctx.mpf(4)/ctx.mpf(3))*h**(ctx.mpf(3)/ctx.mpf(4))*ctx.sqrt(lam)))
+
+
+def slope_ratio_of_values(ctx, kappa, h, J53, Jm13):
+    """E_slope/E_inertia from κ, J_{5/3}(κ), J_{-1/3}(κ) (the J scaled alike)."""
+    return (ctx.mpf(2048)/ctx.mpf(81))*J53*h**4/(Jm13*kappa**4)
+
+
 def K_factor(ctx, h):
     """c(h) in λ^{1/6}K = cλE."""
     return (ctx.mpf(1)/ctx.mpf(2))*2**(ctx.mpf(2)/ctx.mpf(3))*3**(ctx.mpf(1)/ctx.mpf(3))/(h**(ctx.mpf(1)/ctx.mpf(4))*ctx.gamma(ctx.mpf(2)/ctx.mpf(3)))
@@ -399,6 +414,36 @@ def E_sf_02(ctx, lam, Sf):
     return (ctx.mpf(1)/ctx.mpf(1760))*(22*10**(ctx.mpf(3)/ctx.mpf(4))*lam**3*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/ctx.sqrt(Sf - 1) - 10*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam**2*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))*ctx.hyp0f1(ctx.mpf(14)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))) + 55*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam**2*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/(Sf - 1)**(ctx.mpf(5)/ctx.mpf(4)) + 990*lam*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4))) - 440*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -ctx.mpf(1)/ctx.mpf(9)*2**(ctx.mpf(7)/ctx.mpf(8))*5**(ctx.mpf(3)/ctx.mpf(8))*lam*(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))/(Sf - 1)**(ctx.mpf(3)/ctx.mpf(4)))
 
 
+def weak_lambda_first(ctx, epsilon):
+    """λ_1 as S_f* → 1, relative error O(ε⁶), ε = S_f* − 1."""
+    return (ctx.mpf(4)/ctx.mpf(5))*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*epsilon**(ctx.mpf(5)/ctx.mpf(4))*((ctx.mpf(111)/ctx.mpf(55))*epsilon**4 + epsilon**2 + 1)
+
+
+def weak_C_first(ctx, epsilon):
+    """C_1 as S_f* → 1, relative error O(ε⁴)."""
+    return 1
+
+
+def weak_Cprime_first(ctx, epsilon):
+    """C'_1 as S_f* → 1, relative error O(ε⁴)."""
+    return (ctx.mpf(1)/ctx.mpf(2))*2**(ctx.mpf(5)/ctx.mpf(8))*5**(ctx.mpf(1)/ctx.mpf(8))*epsilon**(ctx.mpf(1)/ctx.mpf(4))*((ctx.mpf(4)/ctx.mpf(5))*epsilon**2*((ctx.mpf(111)/ctx.mpf(55))*epsilon**4 + epsilon**2 + 1)**2 + 1)
+
+
+def weak_lambda(ctx, zeta, epsilon):
+    """λ_n, n ≥ 2, as S_f* → 1 from the zero ζ of F_{2/3}(−ζ), relative error O(ε⁶)."""
+    return (ctx.mpf(9)/ctx.mpf(10))*2**(ctx.mpf(1)/ctx.mpf(8))*5**(ctx.mpf(5)/ctx.mpf(8))*((ctx.mpf(3200)/ctx.mpf(243))*epsilon**4*((ctx.mpf(4)/ctx.mpf(3))*zeta**(ctx.mpf(31)/ctx.mpf(6))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 - 2*zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 + (ctx.mpf(10)/ctx.mpf(3))*zeta**(ctx.mpf(14)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(23)/ctx.mpf(3))*(3*ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - 5*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta)))**3) - ctx.mpf(80)/ctx.mpf(81)*epsilon**2*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) + zeta)/epsilon**(ctx.mpf(3)/ctx.mpf(4))
+
+
+def weak_C(ctx, zeta, epsilon):
+    """C_n, n ≥ 2, as S_f* → 1, relative error O(ε⁴)."""
+    return (ctx.mpf(64)/ctx.mpf(81))*epsilon**4*((ctx.mpf(8)/ctx.mpf(9))*epsilon**2*((ctx.mpf(4)/ctx.mpf(9))*(-ctx.mpf(3)/ctx.mpf(8)*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta) + ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) - ctx.mpf(10)/ctx.mpf(3)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**4*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)**2) - ctx.mpf(5)/ctx.mpf(18)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(9)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)) - ctx.mpf(40)/ctx.mpf(27)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(11)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta))) - ctx.mpf(2)/ctx.mpf(3)*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**3*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)))
+
+
+def weak_Cprime(ctx, zeta, epsilon):
+    """C'_n, n ≥ 2, as S_f* → 1, relative error O(ε⁴)."""
+    return (ctx.mpf(32)/ctx.mpf(81))*2**(ctx.mpf(5)/ctx.mpf(8))*5**(ctx.mpf(1)/ctx.mpf(8))*epsilon**(ctx.mpf(17)/ctx.mpf(4))*(1 + (ctx.mpf(81)/ctx.mpf(80))*((ctx.mpf(3200)/ctx.mpf(243))*epsilon**4*((ctx.mpf(4)/ctx.mpf(3))*zeta**(ctx.mpf(31)/ctx.mpf(6))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 - 2*zeta**(ctx.mpf(17)/ctx.mpf(3))*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2 + (ctx.mpf(10)/ctx.mpf(3))*zeta**(ctx.mpf(14)/ctx.mpf(3))*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))**2)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(23)/ctx.mpf(3))*(3*ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(8)/ctx.mpf(3), 2*ctx.sqrt(zeta)) - 5*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta)))**3) - ctx.mpf(80)/ctx.mpf(81)*epsilon**2*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) + zeta)**2/epsilon**2)*((ctx.mpf(8)/ctx.mpf(9))*epsilon**2*((ctx.mpf(4)/ctx.mpf(9))*(-ctx.mpf(3)/ctx.mpf(8)*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta) + ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(ctx.sqrt(zeta)*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))) - ctx.mpf(10)/ctx.mpf(3)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(3)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**4*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)**2) - ctx.mpf(5)/ctx.mpf(18)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(9)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)) - ctx.mpf(40)/ctx.mpf(27)*ctx.besselj(ctx.mpf(5)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**(ctx.mpf(11)/ctx.mpf(2))*ctx.besselj(ctx.mpf(2)/ctx.mpf(3), 2*ctx.sqrt(zeta))*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta))) - ctx.mpf(2)/ctx.mpf(3)*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), -zeta)/(zeta**3*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), -zeta)))
+
+
 def slope_length(ctx, R_drum, l_fill):
     """§2.2 L = 2√(R² - l²)."""
     return 2*ctx.sqrt(R_drum**2 - l_fill**2)
@@ -493,6 +538,31 @@ def E_terms(ctx, lam, h):
     x5 = (ctx.mpf(256)/ctx.mpf(25))*h_5*x3*lam**(-2)*1/x4
     x6 = ctx.sqrt(h)
     return lam*x2, (ctx.mpf(16)/ctx.mpf(5))*x3*h**(ctx.mpf(5)/ctx.mpf(2)), x4, x5, x5*((ctx.mpf(1)/ctx.mpf(8))*lam_2*1/x6 + x6),
+
+
+def E_and_dE(ctx, lam, h):
+    """E and dE/dλ, their 0F1 values computed once (a Newton step on E)."""
+    h_2 = h*h
+    h_4 = h_2*h_2
+    x0 = h**(ctx.mpf(3)/ctx.mpf(2))*lam
+    x1 = (ctx.mpf(-4)/ctx.mpf(9))*x0
+    x2 = ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), x1)
+    return (ctx.mpf(-16)/ctx.mpf(5))*h**(ctx.mpf(5)/ctx.mpf(2))*ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1) + lam*x2, (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + x2,
+
+
+def mode_terms(ctx, lam, h):
+    """C_n, C'_n (3.28) and B(φ_n, φ_n) in the forms exact at a root, their 0F1 values computed once."""
+    h_2 = h*h
+    h_4 = h_2*h_2
+    h_5 = h*h_4
+    lam_2 = lam*lam
+    x0 = h**(ctx.mpf(3)/ctx.mpf(2))*lam
+    x1 = (ctx.mpf(-4)/ctx.mpf(9))*x0
+    x2 = ctx.hyp0f1(ctx.mpf(8)/ctx.mpf(3), x1)
+    x3 = (ctx.mpf(8)/ctx.mpf(15))*h_4*ctx.hyp0f1(ctx.mpf(11)/ctx.mpf(3), x1) + (ctx.mpf(-2)/ctx.mpf(3))*x0*ctx.hyp0f1(ctx.mpf(5)/ctx.mpf(3), x1) + ctx.hyp0f1(ctx.mpf(2)/ctx.mpf(3), x1)
+    x4 = (ctx.mpf(256)/ctx.mpf(25))*h_5*x2*lam**(-2)*1/x3
+    x5 = ctx.sqrt(h)
+    return x4, x4*((ctx.mpf(1)/ctx.mpf(8))*lam_2*1/x5 + x5), (ctx.mpf(-5)/ctx.mpf(128))*lam*x3*1/x2*h**(ctx.mpf(-7)/ctx.mpf(2)),
 
 
 def arrest_newton_rates(ctx, S, v, U, Q0, phi, psi):
