@@ -110,9 +110,14 @@ def to_acb(z, rad=0):
 
 def exact_ball(x):
     """The ball of an exact input (:class:`slump.eigen.inputs.ExactReal`): its
-    numerator / denominator · 10^exponent, enclosed at the current precision."""
-    value = arb(x.numerator) / x.denominator
-    return value * arb(10) ** x.exponent if x.exponent else value
+    numerator / denominator · 10^exponent, enclosed at the current precision plus the bits
+    that x − 1 cancels, so that S_f* − 1 (on which h_e* (3.7) and everything after it
+    depend) keeps the current precision: 1 + 1e-40 enclosed at 100 bits would leave
+    S_f* − 1 none."""
+    extra = math.ceil(x.cancelled_digits() * BITS_PER_DIGIT)
+    with workprec(flint.ctx.prec + extra):
+        value = arb(x.numerator) / x.denominator
+        return value * arb(10) ** x.exponent if x.exponent else value
 
 
 def _mpf(ctx, man, exp):

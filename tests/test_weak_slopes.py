@@ -95,6 +95,24 @@ def test_roots_match_the_closed_forms(roots_runs, eps):
             assert printed_encloses(getattr(a, name), getattr(b, name).value)
 
 
+@pytest.mark.parametrize("eps", ("1e-26", "1e-40"))
+def test_certified_roots_hold_the_closed_forms(roots_runs, eps):
+    """slump.roots(certify=True) at 1 + ε, dps 20: every proven ball of λ_n, C_n, C'_n and
+    h_e* (printed value ± proven radius) contains the weak-avalanche closed form and meets
+    the dps-40 interval.  (The ball of S_f* at the working precision used to leave S_f* − 1 no bits,
+    so the Krawczyk test failed with a reason that was not true.)"""
+    ref, high = closed_forms(eps), roots_runs[eps, 40]
+    rs = slump.roots(weak(eps), N, dps=20, certify=True)
+    assert rs.count_proven
+    pairs = [(rs.he, high.he, ref["he"], "he")] + [
+        (getattr(mode, name), getattr(other, name), ref[name][k], (mode.n, name))
+        for k, (mode, other) in enumerate(zip(rs.modes, high.modes, strict=True))
+        for name in ("lam", "C", "Cprime")]
+    for proven, estimate, truth, what in pairs:
+        assert printed_encloses(proven, truth), what
+        assert abs(proven.value - estimate.value) <= proven.error + estimate.error, what
+
+
 @pytest.mark.parametrize("eps", EPSILONS)
 @pytest.mark.parametrize("dps", PRECISIONS)
 def test_table_matches_roots_and_closed_forms(roots_runs, eps, dps):
