@@ -503,7 +503,7 @@ def certified_roots(sf, n, dps, start=None, radius_needed=0):
 
     sf = read_real(sf, "sf")
     if start is None:
-        start = find_roots(sf.text, n + 2, dps=START_DPS)
+        start = find_roots(sf, n + 2, dps=START_DPS)
     cert = certify_first(sf, [r.value for r in start.roots], n, dps, radius_needed)
     return replace(cert, evaluations=start.evaluations)
 

@@ -108,9 +108,9 @@ def roots(sf: Real, n: int, *, dps: int | None = None, rtol: float | None = None
     from slump.eigen.roots import find_roots, roots_to_tolerance
 
     if rtol is not None:
-        rs = roots_to_tolerance(value.text, n, rtol)
+        rs = roots_to_tolerance(value, n, rtol)
     else:
-        rs = find_roots(value.text, n, dps=accuracy.dps)
+        rs = find_roots(value, n, dps=accuracy.dps)
     if rs.ctx is not FLOAT64:  # what computed the roots: rtol may have moved to mpmath
         accuracy = replace(accuracy, backend="mpmath", dps=rs.dps)
     digits = accuracy.digits
@@ -119,9 +119,8 @@ def roots(sf: Real, n: int, *, dps: int | None = None, rtol: float | None = None
                      C=Estimate(C, eC, digits=digits), Cprime=Estimate(P, eP, digits=digits))
                 for root, C, eC, P, eP in zip(rs.roots, modes.C, modes.C_error,
                                               modes.Cprime, modes.Cprime_error))
-    # h_e* (3.7) in doubles: a few ulps, and the rounding of S_f* to a double
-    he_error = abs(rs.h) * (8 * FLOAT64.eps if rs.ctx is FLOAT64 else 10.0 ** -(rs.dps + 10))
-    return RootsResult(sf=value, accuracy=accuracy, he=Estimate(rs.h, he_error, digits=digits),
+    # h_e* (3.7): its difference to h_e* from S_f* read again at a second precision
+    return RootsResult(sf=value, accuracy=accuracy, he=Estimate(rs.h, rs.h_error, digits=digits),
                        modes=out, count=rs.count, centre=rs.centre, contour_radius=rs.radius,
                        evaluations=rs.evaluations)
 
@@ -399,7 +398,7 @@ def verify(sf: Real, *, dps: int | None = None) -> Verification:
     from slump.series.model.avalanche import Avalanche
 
     value = check_slope(read_real(sf, names.SF), names.SF, above_one=True)
-    if value.fraction() - 1 < Fraction(repr(SF_EXCESS_MIN)):
+    if value.fraction - 1 < Fraction(repr(SF_EXCESS_MIN)):
         raise InputError(f"the direct solver works in IEEE double and needs sf - 1 >= "
                          f"{SF_EXCESS_MIN:g}, got sf = {value}")
     accuracy = Accuracy.of(dps=dps)

@@ -87,7 +87,7 @@ def _mpmath_roots(value, n, dps):
     """The first ``n`` roots at ``dps`` digits by :func:`slump.eigen.roots.find_roots`."""
     from slump.eigen.roots import find_roots
 
-    return find_roots(value.text, n, dps=dps)
+    return find_roots(value, n, dps=dps)
 
 
 # --- the avalanche ----------------------------------------------------------------------
