@@ -1,5 +1,9 @@
-"""``slump reference (--sf X | --scene FILE [--variant NAME]) --out DIR``: direct-solver
-reference data (CSV + JSON sidecar).
+"""``slump reference (--sf X | --scene FILE [--variant NAME]) --out DIR [--method M] [--dps D]``:
+reference data of the full problem (CSV + JSON sidecar).
+
+``--method spectral`` (default) solves three spectral runs landing on every sample and
+profile time, error bars from their spread (doubles, or ``--dps`` digits: then the CSV values
+are printed by the enclosure rule); ``--method bdf2`` the BDF2 ladder with Richardson bars.
 
 With ``--scene`` S_f* comes from the scene's brittleness (an ``--sf`` that disagrees is an
 error) and the series and profiles are also written in physical units
@@ -18,14 +22,22 @@ from slump.eigen.errors import InputError
 from slump.eigen.files import atomic_directory, directory_lock
 from slump.series import scenes
 from slump.series.direct.dimensional_output import scene_scales, write_dimensional
-from slump.series.direct.options import add_solver_arguments, check_sf, run_ladder
+from slump.series.direct.options import (
+    add_solver_arguments,
+    check_method_options,
+    check_sf,
+    run_ladder,
+    run_spectral,
+    spectral_dps,
+)
 from slump.series.direct.reference import build_reference, default_times, write_reference
+from slump.series.direct.spectral_reference import spectral_reference
 
 from ..output import records
 from . import common
 
 NAME = "reference"
-HELP = "write reference time series and velocity profiles from the direct solver"
+HELP = "write reference time series and velocity profiles of the full problem"
 
 #: relative difference below which --sf and the scene's S_f* count as the same number.
 SF_AGREEMENT = 1e-12
@@ -88,7 +100,20 @@ def _is_reference(path):
         return False
 
 
+def _reference(args, sf, profile_times):
+    """The :class:`~series.direct.reference.Reference` of the chosen method."""
+    if args.method == "bdf2":
+        trajs, m = run_ladder(args, sf)
+        return build_reference(sf, trajs, m, times=default_times(m, args.samples),
+                               profile_times=profile_times)
+    exact = args.sf if args.sf is not None else sf
+    return run_spectral(args, sf, lambda lad, controls, progress: spectral_reference(
+        exact, lad, controls, profile_times=profile_times, samples=args.samples,
+        progress=progress))
+
+
 def run(args):
+    check_method_options(args)
     ss, sf = scene_of(args)
     out = _check_target(args.out)
     if args.at is not None and len(args.at) > PROFILES_MAX:
@@ -96,9 +121,8 @@ def run(args):
     profile_times = None if args.at is None else np.array([float(t) for t in args.at])
     with directory_lock(out):
         try:
-            trajs, m = run_ladder(args, sf)
-            ref = build_reference(sf, trajs, m, times=default_times(m, args.samples),
-                                  profile_times=profile_times)
+            ref = _reference(args, sf, profile_times)
+            m = ref.milestones
             with atomic_directory(out) as tmp:
                 extra_paths, extra = (), None
                 if ss is not None:
@@ -112,8 +136,9 @@ def run(args):
         meta = json.loads((out / paths[2].name).read_text(encoding="utf-8"))
         result = {"out": str(out), "sf": repr(sf),
                   "scene": None if ss is None else str(args.scene),
-                  "files": _files(meta), "milestones": _milestones(m)}
-        common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
+                  "files": _files(meta),
+                  "milestones": _milestones(m, spectral_dps(args) or 17)}
+        common.emit(args, NAME, records.accuracy_block(backend=args.method), result)
     else:
         for path in paths:
             print(out / path.name)
@@ -127,10 +152,10 @@ def _files(meta):
             for block in blocks for kind, name in block["files"].items()]
 
 
-def _milestones(m):
-    """The Richardson-estimated milestones as quantity records (the doubles exactly)."""
+def _milestones(m, digits):
+    """The milestones with their error bars as quantity records (doubles exactly)."""
     out = {}
     for name in ("he", "te", "qe", "td", "Sd", "qd", "ta", "Sa"):
         est = getattr(m, name)
-        out[name] = None if est is None else records.quantity(est.value, est.error, 17)
+        out[name] = None if est is None else records.quantity(est.value, est.error, digits)
     return out

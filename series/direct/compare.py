@@ -1,10 +1,11 @@
-"""Error norms of another solver's time series against the direct reference, and the direct
-milestones against the semi-analytic solution of paper §3 (:func:`slump.avalanche`).
+"""Error norms of another solver's time series against a reference of the full problem, and the
+direct milestones against the semi-analytic solution of paper §3 (:func:`slump.avalanche`).
 
 A file value is flagged when it differs from the reference by more than the combined error bar
 (reference error + the file's own ``*_err`` column when present) plus ``rel_tol`` times the
 reference scale of that column.  A file written by ``write_reference`` with the same resolutions
-reproduces the reference bit for bit: all norms are exactly zero.
+reproduces the reference bit for bit: all norms are exactly zero.  Several files at several
+resolutions are studied for their order of accuracy by :mod:`series.direct.verification`.
 """
 
 import math
@@ -48,19 +49,21 @@ def _column_report(name, diff, tolerance):
 
 
 def compare_series(path, sf, resolutions, rel_tol=0.0, controls=DEFAULT_CONTROLS):
-    """Compare the series CSV at ``path`` with the direct reference at its own sample times."""
-    trajs = solve_levels(sf, resolutions, controls)
-    return compare_table(read_series(path), path, sf, trajs, rel_tol)
+    """Compare the series CSV at ``path`` with the BDF2 reference at its own sample times."""
+    table = read_series(path)
+    ref = sample_levels(solve_levels(sf, resolutions, controls), table.t)
+    return compare_table(table, path, sf, ref, rel_tol)
 
 
-def compare_table(table, path, sf, trajs, rel_tol=0.0):
+def compare_table(table, path, sf, ref, rel_tol=0.0):
     """Compare a :class:`~series.direct.reference.SeriesTable` read from ``path`` with the
-    direct reference of the solved ladder ``trajs`` at the table's own sample times."""
-    ref = sample_levels(trajs, table.t)
+    reference ``ref`` (a :class:`~series.direct.reference.SeriesEstimate` at the table's own
+    sample times)."""
     reports = []
     for name, values, errors in zip(table.columns, table.values, table.errors, strict=True):
         field = FIELD_OF[name]
-        ref_val, ref_err = getattr(ref.values, field), getattr(ref.errors, field)
+        ref_val = np.asarray(getattr(ref.values, field), float)
+        ref_err = np.asarray(getattr(ref.errors, field), float)
         scale = max(float(np.max(np.abs(ref_val))), 1e-300)
         tol = ref_err + (0.0 if errors is None else np.abs(errors)) + rel_tol * scale
         tol = np.maximum(tol, 1e-300)
@@ -90,10 +93,11 @@ class Agreement:
 
 
 def _semi(av, name):
+    """(value, error) of the semi-analytic milestone at its own precision (None if absent)."""
     est = getattr(av, name)
     if est is None or est.value == math.inf:
         return None
-    return float(est.value), float(est.error)
+    return est.value, est.error
 
 
 def against_semianalytic(m, av, factor=1.0):
@@ -103,6 +107,8 @@ def against_semianalytic(m, av, factor=1.0):
         direct, semi = getattr(m, name), _semi(av, name)
         if direct is None or semi is None:
             continue
+        if isinstance(direct.value, float):  # a double-precision solver: compare in doubles
+            semi = float(semi[0]), float(semi[1])
         diff = direct.value - semi[0]
         combined = direct.error + semi[1]
         out.append(Agreement(name, direct.value, direct.error, semi[0], semi[1], diff, combined,

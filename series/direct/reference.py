@@ -18,6 +18,7 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
+from slump.eigen.enclose import enclose, meaningful_digits
 from slump.eigen.errors import CheckFailed, InputError
 from slump.eigen.files import file_digest, write_csv, write_json
 
@@ -52,14 +53,36 @@ class ProfileEstimate:
     u_err: np.ndarray
 
 
+#: the sidecar's "method" block of the BDF2 ladder.
+BDF2_METHOD = {
+    "name": "bdf2",
+    "description": "fixed layer eta=y/h, uniform grid in s=eta^(3/4), u=h^(3/2) w, "
+                   "stretched time dt/dsigma=h^(3/2)/(S_f-1)^(3/4), BDF2, active-set "
+                   "basal rule with exact switch landing, arrest by extinction law",
+    "precision": "IEEE double; Newton tolerance 1e-12 relative; values are the doubles "
+                 "computed, written by their shortest round-trip decimal",
+    "error_bars": "pointwise Richardson: |f_fine - f_next| / 3 for the extrapolated value "
+                  "(design order 2, observed order checked on the milestones); milestones: "
+                  "change of the extrapolant between the last two level pairs",
+}
+
+
 @dataclass(frozen=True)
 class Reference:
-    """Everything a reference file set holds."""
+    """Everything a reference file set holds; ``method`` is the sidecar's method block
+    (None: the BDF2 ladder of :data:`BDF2_METHOD`, with the milestones' resolutions)."""
 
     sf: float
     milestones: Milestones
     series: SeriesEstimate
     profiles: ProfileEstimate
+    method: dict | None = None
+
+    def method_record(self):
+        if self.method is not None:
+            return self.method
+        return {**BDF2_METHOD, "resolutions": [{"n": r.n, "dsigma": r.dsigma}
+                                               for r in self.milestones.resolutions]}
 
 
 def default_times(m, count=241):
@@ -127,25 +150,17 @@ def metadata_record(ref, files, written=None):
     """The JSON sidecar: model, parameters, method, precision, versions, error bars, columns,
     and for each file written its row count and SHA-256 (``written``: {kind: (rows, sha)})."""
     written = written or {}
+    method = ref.method_record()
     return {
         "format": "slump-reference", "format_version": FORMAT_VERSION,
         "model": "dimensionless avalanche model, paper (2.33)-(2.37) with basal rule (2.10)-(2.12)",
         "parameters": {"sf": ref.sf},
-        "method": {
-            "name": "direct",
-            "description": "fixed layer eta=y/h, uniform grid in s=eta^(3/4), u=h^(3/2) w, "
-                           "stretched time dt/dsigma=h^(3/2)/(S_f-1)^(3/4), BDF2, active-set "
-                           "basal rule with exact switch landing, arrest by extinction law",
-            "resolutions": [{"n": r.n, "dsigma": r.dsigma} for r in ref.milestones.resolutions],
-        },
-        "precision": "IEEE double; Newton tolerance 1e-12 relative; values are the doubles "
-                     "computed, written by their shortest round-trip decimal",
-        "error_bars": "pointwise Richardson: |f_fine - f_next| / 3 for the extrapolated value "
-                      "(design order 2, observed order checked on the milestones); milestones: "
-                      "change of the extrapolant between the last two level pairs",
+        "method": {k: method[k] for k in ("name", "description", "resolutions")},
+        "precision": method["precision"],
+        "error_bars": method["error_bars"],
         "versions": {"slump": _version("slump"), "numpy": np.__version__,
                      "scipy": _version("scipy"), "python": platform.python_version()},
-        "milestones": ref.milestones.as_dict(),
+        "milestones": _milestone_record(ref.milestones),
         "files": files,
         "rows": {k: v[0] for k, v in written.items()},
         "sha256": {k: v[1] for k, v in written.items()},
@@ -163,6 +178,29 @@ def _fmt(v):
     if not math.isfinite(v):
         raise CheckFailed(f"a reference value is not finite ({v!r})")
     return repr(v)
+
+
+def _pair(value, error):
+    """(value, error) as CSV cells: a double and its bar by their shortest round-trip
+    decimals; a multiple-precision value by the enclosure rule (its meaningful digits,
+    the error covering their rounding, rounded up)."""
+    if isinstance(value, (float, int, np.floating)):
+        return _fmt(value), _fmt(error)
+    _fmt(value)  # refuses NaN and infinities
+    printed = enclose(value, error, max(1, meaningful_digits(abs(value), error)))
+    return printed["value"], printed["error"]
+
+
+def _milestone_record(m):
+    """The milestones of the sidecar: doubles as numbers, multiple precision as strings
+    printed by the enclosure rule."""
+    out = {}
+    for name, rec in m.as_dict().items():
+        if rec is not None and not isinstance(rec["value"], (float, int)):
+            value, error = _pair(rec["value"], rec["error"])
+            rec = {**rec, "value": value, "error": error}
+        out[name] = rec
+    return out
 
 
 def reference_stem(sf):
@@ -197,30 +235,36 @@ def _series_rows(series):
         row = [_fmt(t), series.stage[k]]
         for col in SERIES_COLUMNS:
             field = FIELD_OF[col]
-            row += [_fmt(getattr(series.values, field)[k]), _fmt(getattr(series.errors, field)[k])]
+            row += _pair(getattr(series.values, field)[k], getattr(series.errors, field)[k])
         yield row
 
 
 def _profile_rows(prof):
     for i, t in enumerate(prof.t):
         for j, y in enumerate(prof.y):
-            yield [_fmt(t), _fmt(y), _fmt(prof.u[i, j]), _fmt(prof.u_err[i, j])]
+            yield [_fmt(t), _fmt(y), *_pair(prof.u[i, j], prof.u_err[i, j])]
 
 
 @dataclass(frozen=True)
 class SeriesTable:
-    """A time-series CSV read back: times and, per present column, values (errors or None)."""
+    """A time-series CSV read back: times and, per present column, values (errors or None);
+    ``resolution`` the file's :data:`RESOLUTION_COLUMN` (one value for the whole file) or
+    None."""
 
     t: np.ndarray
     columns: tuple
     values: tuple
     errors: tuple
+    resolution: float | None = None
 
 
 #: a number in a data file: plain decimal or scientific notation (no nan, inf, blanks).
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
 #: largest time accepted in a series file.
 T_FILE_MAX = 1e4
+#: the optional column giving the resolution (a representative spacing: smaller is finer)
+#: of the solver run that wrote a series file (``slump compare`` with several files).
+RESOLUTION_COLUMN = "resolution"
 
 
 def read_cell(path, line, name, text):
@@ -251,6 +295,7 @@ def read_series(path):
             raise InputError(f"{path}: none of the columns {', '.join(SERIES_COLUMNS)}")
         wanted = ["t"] + [c for c in present] + [c + "_err" for c in present
                                                  if c + "_err" in header]
+        wanted += [RESOLUTION_COLUMN] if RESOLUTION_COLUMN in header else []
         index = {c: header.index(c) for c in wanted}
         data = {c: [] for c in wanted}
         for line, row in enumerate(reader, start=2):
@@ -270,7 +315,18 @@ def read_series(path):
     for c, e in zip(present, errors, strict=True):
         if e is not None and np.any(e < 0):
             raise InputError(f"{path}: column {c}_err must be >= 0 (an error bar)")
-    return SeriesTable(t, present, values, errors)
+    return SeriesTable(t, present, values, errors, _resolution(path, data))
+
+
+def _resolution(path, data):
+    """The file's resolution column: one positive value on every row, or None."""
+    if RESOLUTION_COLUMN not in data:
+        return None
+    values = set(data[RESOLUTION_COLUMN])
+    if len(values) != 1 or not min(values) > 0:
+        raise InputError(f"{path}: column {RESOLUTION_COLUMN} must hold one positive value "
+                         f"(the run's spacing) on every row, got {len(values)} distinct")
+    return values.pop()
 
 
 def sidecar_check(path):

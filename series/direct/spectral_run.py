@@ -103,6 +103,7 @@ class SpectralRun:
     qd: object
     arrest: Arrest | None
     samples: tuple = field(repr=False)
+    final: Observables = field(repr=False)
     model: LayerModel = field(repr=False)
     steps: int = 0
     rejected: int = 0
@@ -181,10 +182,12 @@ def solve_spectral(sf, resolution, times=(), controls=None):
         out = arith.export
         td, Sd, qd = (out(v) for v in run.switch) if run.switch else (None, None, None)
         arrest = run.arrest and replace(run.arrest, t=out(run.arrest.t), S=out(run.arrest.S))
+        final = _sample(run.x, model, float(run.x[model.T]), run.stage).values
     return SpectralRun(
         sf=av.sf, resolution=resolution, dps=controls.dps, te=out(arith.number(te)),
         he=out(arith.number(he)), td=td, Sd=Sd, qd=qd, arrest=arrest,
-        samples=tuple(run.samples), model=model, steps=run.steps, rejected=run.rejected,
+        samples=tuple(run.samples), final=final, model=model, steps=run.steps,
+        rejected=run.rejected,
         newton=stepper.iterations, factorisations=stepper.factorisations,
         seconds=time.perf_counter() - started, message=run.message)
 
