@@ -390,8 +390,8 @@ def scene(path, variant=None):
     return run_file(path, variant)
 
 
-def verify(sf, *, dps=None):
-    """The direct moving-boundary solver against the semi-analytic solution at S_f*.
+def verify(sf, *, dps=None, method="spectral"):
+    """The full moving-boundary problem solved directly against the semi-analytic solution.
 
     Parameters
     ----------
@@ -399,15 +399,20 @@ def verify(sf, *, dps=None):
         Failure slope S_f* > 1.
     dps : int, optional
         Digits of the semi-analytic solution (default 20).
+    method : {"spectral", "bdf2"}
+        The direct solver: spectral collocation with Radau IIA in doubles (error bars from
+        three runs) or the BDF2 ladder from rest (Richardson error bars).
 
     Returns
     -------
     list of Agreement
-        Per milestone: the direct value with its Richardson error, the semi-analytic
-        value, and whether they agree within the combined error.
+        Per milestone: the direct value with its error bar, the semi-analytic value, and
+        whether they agree within the combined error.
     """
+    from slump.eigen.errors import InputError
     from slump.series.avalanche import Avalanche
     from slump.series.direct.compare import against_semianalytic
+    from slump.series.direct.spectral_ladder import ladder_of, solve_ladder, spectral_milestones
     from slump.series.direct.summary import (
         DEFAULT_BASE,
         DEFAULT_LEVELS,
@@ -417,6 +422,11 @@ def verify(sf, *, dps=None):
     )
 
     value = read_real(sf, "S_f*")
-    trajs = solve_levels(float(value), ladder(DEFAULT_BASE, DEFAULT_LEVELS))
+    if method == "spectral":
+        m = spectral_milestones(solve_ladder(value, ladder_of()))
+    elif method == "bdf2":
+        m = milestones(solve_levels(float(value), ladder(DEFAULT_BASE, DEFAULT_LEVELS)))
+    else:
+        raise InputError(f"method must be 'spectral' or 'bdf2', got {method!r}")
     av = Avalanche(value, dps=Accuracy.of(dps=dps).dps)
-    return against_semianalytic(milestones(trajs), av)
+    return against_semianalytic(m, av)

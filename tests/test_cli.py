@@ -234,7 +234,8 @@ def test_text_output_of_every_command(tmp_path):
             ("scene", str(scenes / "case3c.toml")),
             ("table", "--sf-from", "1.6", "--sf-to", "1.8", "--points", "2", "--n", "2",
              "--dps", "10", "--out", str(tmp_path / "t.csv")),
-            ("verify", "--sf", "2.2", "--dps", "10", "--grid", "16", "--levels", "3")]
+            ("verify", "--sf", "2.2", "--dps", "10", "--method", "bdf2", "--grid", "16",
+             "--levels", "3")]
     for args in runs:
         res = slump(*args)
         assert res.returncode == 0, (args, res.stderr)

@@ -35,6 +35,8 @@ def _forbid(monkeypatch):
     import slump.series.cli.compare as compare_cmd
     import slump.series.cli.table as table_cmd
     import slump.series.direct.options as options
+    import slump.series.direct.spectral_ladder as spectral_ladder
+    import slump.series.direct.spectral_reference as spectral_reference
     from slump.papers.bench import suite
     from slump.series import api, history, scenes
 
@@ -44,6 +46,8 @@ def _forbid(monkeypatch):
     for module, name in ((api, "roots"), (api, "critical"), (api, "avalanche"),
                          (api, "table"), (table_cmd, "sweep"), (options, "solve_levels"),
                          (compare_cmd, "compare_table"), (compare_cmd, "solve_ladder"),
+                         (spectral_ladder, "solve_spectral"),
+                         (spectral_reference, "preview_milestones"),
                          (scenes, "run"), (history, "analyse"), (suite, "run"),
                          (table_cmd, "_client")):
         monkeypatch.setattr(module, name, boom)

@@ -32,7 +32,7 @@ from slump.series.cli import main
 SLOW_TABLE = ["table", "--sf-from", "1.6", "--sf-to", "2.6", "--points", "20", "--n", "3",
               "--dps", "1500", "--chunk-size", "2", "--workers", "2", "--quiet"]
 SLOW_SPEC = TableSpec("1.6", "2.6", 20, 3, 1500)
-LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
+LADDER = ["--method", "bdf2", "--grid", "16", "--levels", "3", "--quiet"]
 #: generous bounds: how long a stopped process may take to exit (a hang fails the test).
 EXIT_WITHIN = 30
 
@@ -203,7 +203,8 @@ def _no_leftovers(parent, name):
 
 def test_reference_ctrl_c_writes_nothing(tmp_path):
     out = tmp_path / "ref"
-    proc = start(["reference", "--sf", "2.2", "--grid", "256", "--levels", "6", "--quiet",
+    proc = start(["reference", "--sf", "2.2", "--method", "bdf2", "--grid", "256", "--levels",
+                  "6", "--quiet",
                   "--out", str(out)], tmp_path)
     wait_for(lambda: (tmp_path / ".ref.lock").exists(), what="the run to start")
     time.sleep(1.0)
@@ -249,7 +250,8 @@ def test_reference_full_disk_leaves_the_directory_as_it_was(tmp_path):
 
 def test_reference_second_writer_is_refused(tmp_path):
     out = tmp_path / "ref"
-    args = ["reference", "--sf", "2.2", "--grid", "256", "--levels", "6", "--quiet", "--out",
+    args = ["reference", "--sf", "2.2", "--method", "bdf2", "--grid", "256", "--levels", "6",
+            "--quiet", "--out",
             str(out)]
     first = start(args, tmp_path)
     try:
@@ -270,7 +272,8 @@ def test_direct_commands_stop_on_ctrl_c(command, tmp_path):
     args = {"verify": ["verify"], "compare": ["compare", str(series)]}[command]
     # grid 256 over 6 levels runs for over a minute on any machine, so the signal
     # at 3 s always lands inside the work.
-    proc = start([*args, "--sf", "2.2", "--grid", "256", "--levels", "6", "--quiet"], tmp_path)
+    proc = start([*args, "--sf", "2.2", "--method", "bdf2", "--grid", "256", "--levels", "6",
+                  "--quiet"], tmp_path)
     time.sleep(3.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=EXIT_WITHIN)

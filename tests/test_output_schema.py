@@ -18,7 +18,7 @@ from slump.series.cli import main
 from slump.series.output import schema
 
 SCENES = Path(__file__).resolve().parents[1] / "papers" / "scenes"
-LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
+LADDER = ["--method", "bdf2", "--grid", "16", "--levels", "3", "--quiet"]
 
 
 def _strict_json(text):

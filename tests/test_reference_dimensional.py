@@ -16,7 +16,7 @@ from slump.series.cli import main
 from slump.series.direct.dimensional_output import PROFILE_HEADER, SERIES_HEADER
 
 CASE1 = Path(__file__).resolve().parents[1] / "papers" / "scenes" / "case1.toml"
-CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet", "--samples", "41"]
+CLI_LADDER = ["--nodes", "16", "--tol", "1e-8", "--quiet", "--samples", "41"]
 #: pointwise relative round-trip tolerance (exact zeros, e.g. h at t = 0, must stay exact)
 RTOL = 1e-12
 

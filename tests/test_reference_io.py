@@ -14,7 +14,7 @@ from slump.series.direct.solver import Resolution
 from slump.series.direct.summary import ladder
 
 LADDER = ladder(Resolution(16, 0.04), 3)
-CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
+CLI_LADDER = ["--method", "bdf2", "--grid", "16", "--levels", "3", "--quiet"]
 
 
 @pytest.fixture(scope="module")

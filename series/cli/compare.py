@@ -120,7 +120,7 @@ def run(args):
     if args.plot is not None:
         plot_study(result, args.plot)
     if args.json:
-        common.emit(args, NAME, records.accuracy_block(backend=args.method),
+        common.emit(args, NAME, records.accuracy_block(backend="direct"),
                     _study_record(args, result, sidecars))
     else:
         _print_study(result)
@@ -136,7 +136,7 @@ def _one(args, sf, sidecar, table):
                   "columns": [{"name": c.name, "max_abs": records.number(c.max_abs),
                                "rms": records.number(c.rms), "worst": records.number(c.worst),
                                "flagged": c.flagged} for c in report.columns]}
-        common.emit(args, NAME, records.accuracy_block(backend=args.method), result)
+        common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
     else:
         print(f"{report.path}: {report.count} times, S_f={args.sf.text} (sidecar: {sidecar})")
         print(f"{'column':8s} {'max|diff|':>12s} {'rms':>12s} {'max/tol':>10s}")

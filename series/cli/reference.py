@@ -138,7 +138,7 @@ def run(args):
                   "scene": None if ss is None else str(args.scene),
                   "files": _files(meta),
                   "milestones": _milestones(m, spectral_dps(args) or 17)}
-        common.emit(args, NAME, records.accuracy_block(backend=args.method), result)
+        common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
     else:
         for path in paths:
             print(out / path.name)

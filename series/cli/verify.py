@@ -75,8 +75,8 @@ def run(args):
     if args.json:
         result = {"sf": args.sf.text, "regime": av.regime, "method": METHODS[args.method],
                   "resolutions": resolutions, "milestones": rows}
-        common.emit(args, NAME, {**records.accuracy_block(acc),
-                                 "backend": f"{args.method}+mpmath"}, result)
+        common.emit(args, NAME, {**records.accuracy_block(acc), "backend": "direct+mpmath"},
+                    result)
         return 0
     for r in rows:
         print(f"{r['name']:3s} direct {records.shown(r['direct'])}  semi "

@@ -56,12 +56,15 @@ class SpectralResolution:
 
 @dataclass(frozen=True)
 class SpectralControls:
-    """Precision (``dps`` None: doubles), give-up time, first step and step budget."""
+    """Precision (``dps`` None: doubles), give-up time, first step, step budget, and the
+    H/H_s below which the run may stop (None: :func:`stop_ratio`; the run goes on until
+    the extrapolated arrest has converged in any case)."""
 
     dps: int | None = None
     t_max: float = 40.0
     first_step: float = 1e-4
     max_steps: int = 200_000
+    stop_ratio: float | None = None
 
 
 @dataclass(frozen=True)
@@ -201,7 +204,8 @@ class _Integration:
         self.steps = self.rejected = 0
         self.switch = self.arrest = None
         self.message = "running"
-        self.log_stop = math.log(stop_ratio(model.arith) * model.f_hs)
+        ratio = controls.stop_ratio or stop_ratio(model.arith)
+        self.log_stop = math.log(ratio * model.f_hs)
         self.exponent = -1.0 / (stepper.tab.stages + 1)
 
     def start(self, x):
