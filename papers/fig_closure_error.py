@@ -1,18 +1,19 @@
 """Error of the detrainment closure (3.31) in t_a*, S_a* and q*(t), h*(t) across S_f* ∈ (S_c, 10].
 
-Reproduces nothing printed in the paper: it is the new result of issue 6.  For each S_f* the
-direct solver (``series.direct``, 4 resolutions n = 40..320, Richardson error bars) is compared
-with the semi-analytic solution (``slump.avalanche``, exact variant, 15 digits, whose t_d*
-comes from the full bypass series).  The public API has no access to the direct solver's
-trajectories (``slump.verify`` gives its milestones only), so this module still calls
-``series.direct`` for them.  Plotted are closure - direct for t_a*, S_a* and the
-largest closure - direct differences of q* and h* over t_d* < t < t_d* + 0.8 (t_a* - t_d*),
-with the direct error bars; t_d* - t_d*(direct) is in the CSV as a check (it must vanish within
-the error bar, bypass being exact).
+Reproduces nothing printed in the paper: the closure error is a new result.  For each S_f* the
+full problem is solved by the spectral solver (``series.direct.spectral_*``: three runs,
+error bars from the spread of the last refinements) and compared with the semi-analytic
+solution (``slump.avalanche``, exact variant, 30 digits, whose t_d* comes from the full
+bypass series).  Plotted are closure - full for t_a*, S_a* and the largest closure - full
+differences of q* and h* over t_d* < t < t_d* + 0.8 (t_a* - t_d*), with the error bars;
+t_d* (semi) - t_d* (full) is in the CSV as a check (it must vanish within the bar, bypass being
+exact).  The closure errors Δt_a*, ΔS_a* at S_f* = 1.6, 2.2, 3.0, 4.6, 10 are also written to
+``closure_error_table.csv`` from runs at :data:`TABLE_DPS` digits, each printed by the
+enclosure rule and checked to carry at least :data:`TABLE_DIGITS` significant digits.
 
 Command:  python -m slump.papers.fig_closure_error --out DIR [--quick]
-Runtime:  about 1.5 minutes on 2 cores (``--quick``: 4 values of S_f*, about 35 s).
-Computation writes ``DIR/closure_error.csv``; plotting only reads it (``DIR/closure_error.png``).
+Runtime:  about 3 minutes on 2 cores (``--quick``: the five table values in doubles, no
+table, about 30 s).  Computation writes the CSVs; plotting only reads closure_error.csv.
 """
 
 import argparse
@@ -22,51 +23,84 @@ from pathlib import Path
 
 import matplotlib
 import numpy as np
-import slump
-from slump.series.direct.compare import against_semianalytic
-from slump.series.direct.reference import sample_levels
-from slump.series.direct.solver import Resolution
-from slump.series.direct.summary import ladder, milestones, solve_levels
+from slump.eigen.enclose import enclose, meaningful_digits
+from slump.eigen.errors import CheckFailed
+from slump.series.avalanche import Avalanche
+from slump.series.direct.spectral_ladder import ladder_of, solve_ladder, spectral_milestones
+from slump.series.direct.spectral_run import SpectralControls
 
-SF_FULL = (1.52, 1.55, 1.6, 1.8, 2.2, 3.0, 3.8, 4.6, 6.0, 8.0, 10.0)
-SF_QUICK = (1.6, 2.2, 4.6, 10.0)
-LADDER = ladder(Resolution(40, 0.02), 4)
+SF_FULL = ("1.52", "1.55", "1.6", "1.8", "2.2", "3.0", "3.8", "4.6", "6.0", "8.0", "10")
+SF_TABLE = ("1.6", "2.2", "3.0", "4.6", "10")
+#: digits of the table's runs, and the significant digits each closure error must carry.
+TABLE_DPS = 25
+TABLE_DIGITS = 10
+SEMI_DPS = 30
 PROFILE_FRACTIONS = np.linspace(0.05, 0.8, 16)
 COLUMNS = ("sf", "td_direct", "td_direct_err", "dtd", "dtd_err",
            "ta_direct", "ta_direct_err", "ta_semi", "dta", "dta_err",
            "Sa_direct", "Sa_direct_err", "Sa_semi", "dSa", "dSa_err",
            "max_dq", "max_dq_err", "max_dh", "max_dh_err")
+TABLE_COLUMNS = ("sf", "dta", "dta_err", "dSa", "dSa_err", "digits")
 
 
-def _max_difference(trajs, av, td, ta, field, semi_field):
-    """max_t |closure - direct| of one observable in detrainment, with the direct error there."""
-    times = td + PROFILE_FRACTIONS * (ta - td)
-    ref = sample_levels(trajs, times)
-    semi = np.array([float(getattr(av.state_at(float(t)), semi_field).value)
-                     for t in times])
-    diff = np.abs(semi - getattr(ref.values, field))
-    k = int(np.argmax(diff))
-    return diff[k], getattr(ref.errors, field)[k]
+def _solved(sf, dps=None, times=()):
+    """(runs, milestones, semi-analytic Avalanche) of one S_f*."""
+    controls = SpectralControls(dps=dps)
+    runs = solve_ladder(sf, ladder_of(dps=dps), times, controls)
+    return runs, spectral_milestones(runs), Avalanche(sf, dps=SEMI_DPS)
+
+
+def _max_difference(runs, av, name, semi_name):
+    """max_t |closure - full| of one observable at the landed detrainment times, with the
+    spread bar of the full solution there."""
+    best = (0.0, 0.0)
+    fine = runs[-1]
+    for k, s in enumerate(fine.samples):
+        values = [getattr(r.samples[k].values, name) for r in runs]
+        bar = 3 * max(abs(values[-1] - v) for v in values[:-1])
+        diff = abs(float(getattr(av.state_at(s.t), semi_name).value) - float(values[-1]))
+        if diff > best[0]:
+            best = (diff, bar)
+    return best
 
 
 def closure_row(sf):
-    """One CSV row: direct milestones, semi-analytic ones and their differences."""
-    trajs = solve_levels(sf, LADDER)
-    m = milestones(trajs)
-    av = slump.avalanche(sf, dps=15)
-    a = {x.name: x for x in against_semianalytic(m, av)}
-    td, ta = m.td.value, m.ta.value
-    dq = _max_difference(trajs, av, td, ta, "q", "q")
-    dh = _max_difference(trajs, av, td, ta, "h", "h")
-    return {
-        "sf": sf, "td_direct": td, "td_direct_err": m.td.error,
-        "dtd": -a["td"].difference, "dtd_err": a["td"].combined_error,
-        "ta_direct": ta, "ta_direct_err": m.ta.error, "ta_semi": a["ta"].semi,
-        "dta": -a["ta"].difference, "dta_err": a["ta"].combined_error,
-        "Sa_direct": m.Sa.value, "Sa_direct_err": m.Sa.error, "Sa_semi": a["Sa"].semi,
-        "dSa": -a["Sa"].difference, "dSa_err": a["Sa"].combined_error,
-        "max_dq": dq[0], "max_dq_err": dq[1], "max_dh": dh[0], "max_dh_err": dh[1],
-    }
+    """One CSV row of the figure (doubles): full milestones, semi-analytic ones, differences."""
+    av = Avalanche(sf, dps=SEMI_DPS)
+    td, ta = float(av.td.value), float(av.ta.value)
+    times = [td + f * (ta - td) for f in PROFILE_FRACTIONS]
+    runs, m, _ = _solved(sf, None, times)
+    row = {"sf": float(sf), "td_direct": m.td.value, "td_direct_err": m.td.error,
+           "dtd": float(av.td.value) - m.td.value, "dtd_err": m.td.error + float(av.td.error)}
+    for name in ("ta", "Sa"):
+        est, semi = getattr(m, name), getattr(av, name)
+        row.update({f"{name}_direct": est.value, f"{name}_direct_err": est.error,
+                    f"{name}_semi": float(semi.value), f"d{name}": float(semi.value) - est.value,
+                    f"d{name}_err": est.error + float(semi.error)})
+    for name, semi_name in (("q", "q"), ("h", "h")):
+        row[f"max_d{name}"], row[f"max_d{name}_err"] = _max_difference(runs, av, name,
+                                                                        semi_name)
+    return row
+
+
+def table_row(sf, dps=TABLE_DPS):
+    """Δt_a*, ΔS_a* (closure - full) at ``dps`` digits, printed by the enclosure rule."""
+    _, m, av = _solved(sf, dps)
+    row = {"sf": sf}
+    digits = []
+    for name in ("ta", "Sa"):
+        est, semi = getattr(m, name), getattr(av, name)
+        diff = semi.value - est.value
+        err = est.error + semi.error
+        d = meaningful_digits(abs(diff), err)
+        printed = enclose(diff, err, d)
+        row[f"d{name}"], row[f"d{name}_err"] = printed["value"], printed["error"]
+        digits.append(d)
+    row["digits"] = min(digits)
+    if row["digits"] < TABLE_DIGITS:
+        raise CheckFailed(f"closure error at S_f* = {sf}: only {row['digits']} significant "
+                          f"digits at {dps} digits (want {TABLE_DIGITS})")
+    return row
 
 
 def compute(out, sfs):
@@ -76,10 +110,20 @@ def compute(out, sfs):
         writer = csv.DictWriter(fh, fieldnames=COLUMNS)
         writer.writeheader()
         for k, sf in enumerate(sfs):
-            print(f"\rclosure error: S_f={sf:g} ({k + 1}/{len(sfs)})", end="", file=sys.stderr,
+            print(f"\rclosure error: S_f={sf} ({k + 1}/{len(sfs)})", end="", file=sys.stderr,
                   flush=True)
             writer.writerow({c: repr(float(v)) for c, v in closure_row(sf).items()})
     print(file=sys.stderr)
+    return path
+
+
+def compute_table(out, sfs=SF_TABLE, dps=TABLE_DPS):
+    path = Path(out) / "closure_error_table.csv"
+    with open(path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=TABLE_COLUMNS)
+        writer.writeheader()
+        for sf in sfs:
+            writer.writerow(table_row(sf, dps))
     return path
 
 
@@ -91,8 +135,8 @@ def plot(csv_path):
         rows = list(csv.DictReader(fh))
     col = {c: np.array([float(r[c]) for r in rows]) for c in COLUMNS}
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.4), constrained_layout=True)
-    panels = (("dta", r"(a) $t_a^*$ closure $-$ direct"),
-              ("dSa", r"(b) $S_a^*$ closure $-$ direct"),
+    panels = (("dta", r"(a) $t_a^*$ closure $-$ full"),
+              ("dSa", r"(b) $S_a^*$ closure $-$ full"),
               ("max_dq", r"(c) max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment"))
     for ax, (name, title) in zip(axes, panels, strict=True):
         ax.errorbar(col["sf"], col[name], yerr=col[name + "_err"], fmt="o-", ms=3, capsize=2,
@@ -104,8 +148,9 @@ def plot(csv_path):
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_xlabel(r"$S_f^*$")
         ax.set_title(title, fontsize=10)
-    fig.suptitle("Closure error of (3.31): semi-analytic (slump, exact variant) minus the direct "
-                 "solver, with the direct error bars", fontsize=9)
+    fig.suptitle("Closure error of (3.31): semi-analytic (slump, exact variant) minus the full "
+                 "problem (spectral solver), with the error bars (below 1e-13: not visible)",
+                 fontsize=9)
     png = Path(csv_path).with_suffix(".png")
     fig.savefig(png, dpi=150)
     plt.close(fig)
@@ -115,17 +160,26 @@ def plot(csv_path):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--quick", action="store_true", help=f"only S_f* in {SF_QUICK}")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"only S_f* in {SF_TABLE}, no {TABLE_DPS}-digit table")
     args = parser.parse_args(argv)
-    csv_path = compute(args.out, SF_QUICK if args.quick else SF_FULL)
+    csv_path = compute(args.out, SF_TABLE if args.quick else SF_FULL)
     print(csv_path)
     print(plot(csv_path))
+    if not args.quick:
+        print(compute_table(args.out))
     return 0
 
 
 def status(out):
     """The one-line summary of the main job."""
-    return "exact variant; wrote closure_error.csv, closure_error.png"
+    table = Path(out) / "closure_error_table.csv"
+    if not table.exists():
+        return "exact variant; wrote closure_error.csv, closure_error.png"
+    with open(table, newline="") as fh:
+        digits = min(int(r["digits"]) for r in csv.DictReader(fh))
+    return (f"exact variant; wrote closure_error.csv, closure_error.png, "
+            f"closure_error_table.csv (>= {digits} digits)")
 
 
 if __name__ == "__main__":

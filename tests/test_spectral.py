@@ -5,8 +5,8 @@ Where the expected values come from:
 - collocation and quadrature: polynomials in ζ, whose images are known in closed form;
 - Radau IIA: the order conditions Σ b_i c_i^{k-1} = 1/k (k ≤ 2s - 1), and Hairer's RADAU5
   constants (the real eigenvalue 3.6378342527444957 of A^{-1} for s = 3);
-- bypass: the eigen-series of §3.2 (slump.avalanche at 30 digits; its errors ~1e-39) is an
-  independent exact solution of the same problem;
+- bypass: the eigen-series of §3.2 (slump.avalanche at 20 or 30 digits; its errors below
+  1e-28) is an independent exact solution of the same problem;
 - arrest: the BDF2 solver from rest (independent method), and higher resolutions of itself.
 """
 
@@ -109,7 +109,7 @@ def test_mpfr_residual_matches_mpmath():
 # --- the bypass stage against the eigen-series ---------------------------------------------
 @pytest.fixture(scope="module")
 def sf3():
-    av = Avalanche(3, dps=30)
+    av = Avalanche(3, dps=20)
     te, td = float(av.te.value), float(av.td.value)
     times = [te + f * (td - te) for f in FRACTIONS]
     return av, times, solve_spectral(3, COARSE, times)
@@ -169,7 +169,9 @@ def test_convergence_in_time_tolerance():
 
 
 # --- error bars and targets ----------------------------------------------------------------
-@pytest.mark.parametrize("sf", ["2.2", "3.0", "4.6", "10"])
+@pytest.mark.parametrize("sf", ["3.0", pytest.param("2.2", marks=pytest.mark.slow),
+                                pytest.param("4.6", marks=pytest.mark.slow),
+                                pytest.param("10", marks=pytest.mark.slow)])
 def test_double_precision_targets(sf):
     """Relative bars of t_a*, S_a* ≤ 1e-13 (target); a second run at 8 more nodes and a
     tenth of the tolerance lies within 2x the bars."""

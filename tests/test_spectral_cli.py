@@ -134,12 +134,13 @@ def test_same_resolution_twice_exits_2(fd_files, capsys):
 
 
 def test_spectral_reference_round_trip(tmp_path, capsys):
-    """The spectral reference set compares with itself to zero; a perturbed S is flagged;
-    the sidecar names the method and its three resolutions."""
+    """The spectral reference set (its --json validates) compares with itself to zero; a
+    perturbed S is flagged; the sidecar names the method and its three resolutions."""
     out = tmp_path / "ref"
-    assert main(["reference", "--sf", "2.2", "--out", str(out), "--samples", "21", *SMALL]) == 0
+    record = _json(capsys, ["reference", "--sf", "2.2", "--out", str(out), "--samples", "21",
+                            *SMALL, "--json"])
+    jsonschema.Draft202012Validator(schema()).validate(record)
     series = out / "sf2.2_series.csv"
-    capsys.readouterr()
     assert main(["compare", str(series), "--sf", "2.2", *SMALL]) == 0
     meta = json.loads((out / "sf2.2.json").read_text(encoding="utf-8"))
     assert meta["method"]["name"] == "spectral" and len(meta["method"]["resolutions"]) == 3
@@ -176,3 +177,28 @@ def test_verify_spectral_json_validates(capsys):
         assert by[name]["within_error"] is True, by[name]
     assert by["ta"]["within_error"] is False
     assert "nodes" in out["result"]["resolutions"][0]
+
+
+# --- the study's formulas on manufactured data ----------------------------------------------
+def test_richardson_order_on_manufactured_data():
+    """φ(h) = 1 + 3 h^1.7 on h = 0.4, 0.2, 0.05 (unequal ratios 2 and 4): Celik's fixed point
+    returns p = 1.7, and the extrapolation with it returns 1 (to rounding)."""
+    from slump.series.direct.verification import richardson_order
+
+    h1, h2, h3 = 0.05, 0.2, 0.4
+    phi = {h: 1 + 3 * h**1.7 for h in (h1, h2, h3)}
+    p = richardson_order(abs(phi[h2] - phi[h1]), abs(phi[h3] - phi[h2]), h2 / h1, h3 / h2)
+    assert abs(p - 1.7) < 1e-10
+    extrapolated = phi[h1] + (phi[h1] - phi[h2]) / ((h2 / h1) ** p - 1)
+    assert abs(extrapolated - 1) < 1e-12
+
+
+def test_norms_are_trapezoidal_in_time():
+    """e = t on [0, 1] sampled unevenly: L1 = 1/2, L2 = (1/3)^(1/2) up to the trapezoid's
+    O(Δt²) (exact for L1 on a linear e), L∞ = 1."""
+    from slump.series.direct.verification import norms
+
+    t = np.array([0.0, 0.1, 0.35, 0.6, 1.0])
+    n = norms(t, t)
+    assert abs(n["L1"] - 0.5) < 1e-15 and n["Linf"] == 1.0
+    assert abs(n["L2"] - math.sqrt(1 / 3)) < 0.03

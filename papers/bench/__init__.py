@@ -46,12 +46,18 @@ Files written to DIR (columns in order; every writer asserts its header):
     command, seconds (smallest of the runs), runs, ratio (to the bare import).
 ``imports.csv`` (:mod:`~papers.bench.startup`) — what ``slump solve`` imports:
     module, cumulative_us, in_bare.
+``direct_solvers.csv`` (:mod:`~papers.bench.direct_solvers`) — the two solvers of the full
+    problem, cost against accuracy at S_f* = 3: method (spectral, spectral-ladder, bdf2,
+    bdf2-ladder), nodes (spectral: Chebyshev intervals; bdf2: n), tol (spectral: time
+    tolerance; bdf2: Δσ), dps (empty: doubles), ta_error, Sa_error (relative, against a
+    25-digit spectral run), ta_bar, Sa_bar (ladders: the relative error bars claimed),
+    seconds, steps.
 ``targets.csv`` (:mod:`~papers.bench.targets`) — the targets, measured:
     target, measured, goal, met (True/False), note (by how much a miss is, and why, or
     that it was not measured).
 
 Plots (:mod:`~papers.bench.plots`): ``precision.png``, ``modes.png``, ``integrator.png``,
-``comparisons.png``.
+``comparisons.png``; ``direct_solvers.png`` (:mod:`~papers.bench.direct_solvers`).
 """
 
 #: CSV files and their columns, as documented above (checked by tests/test_bench.py).
@@ -63,6 +69,7 @@ FILES = {
     "avalanche.csv": "slump.papers.bench.avalanche_cost",
     "honesty.csv": "slump.papers.bench.honesty",
     "startup.csv": "slump.papers.bench.startup",
+    "direct_solvers.csv": "slump.papers.bench.direct_solvers",
     "targets.csv": "slump.papers.bench.targets",
 }
-PLOTS = ("precision.png", "modes.png", "integrator.png", "comparisons.png")
+PLOTS = ("precision.png", "modes.png", "integrator.png", "comparisons.png", "direct_solvers.png")

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from . import (
     avalanche_cost,
+    direct_solvers,
     honesty,
     integrator,
     modes,
@@ -18,7 +19,7 @@ from . import (
 #: study name -> module with ``write(out_dir, quick) -> rows``, in running order.
 STUDIES = {"startup": startup, "precision": precision, "modes": modes,
            "integrator": integrator, "roots": roots_compare, "avalanche": avalanche_cost,
-           "honesty": honesty}
+           "honesty": honesty, "direct_solvers": direct_solvers}
 
 
 def run(out, quick=False, log=print):

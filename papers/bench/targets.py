@@ -6,7 +6,7 @@ measured in the same run; a target whose measurement is not in the run (a --quic
 or an optional package missing) says so in its note.
 """
 
-from . import avalanche_cost, honesty, precision, roots_compare
+from . import avalanche_cost, direct_solvers, honesty, precision, roots_compare
 from .common import Target, context, write_csv
 
 COLUMNS = ("target", "measured", "goal", "met", "note")
@@ -138,6 +138,8 @@ def evaluate(results, quick):
                   avalanche_cost.ratio(aval, "paths", "mpmath", "float64"), 1,
                   "Avalanche(rtol=1e-11) vs Avalanche(dps=15); errors in avalanche.csv"),
     ]
+    if "direct_solvers" in results:
+        out += direct_solvers.targets(results["direct_solvers"])
     for quantity in ("C", "td"):
         if quantity in exps:
             out.append(Target(f"cost growth exponent, {quantity} (reported)", fitted(quantity),
