@@ -246,3 +246,28 @@ def test_multiple_precision_targets():
             est = getattr(m, name)
             assert est.error <= 1e-18 * abs(est.value), (sf, name, est)
             assert abs(value - est.value) <= 2 * est.error, (sf, name, est, value)
+
+
+def test_mpfr_precision_is_private_to_the_run_and_its_thread():
+    """Runs at 20 and 30 digits in two threads equal the serial runs exactly, and gmpy2's
+    context of the calling thread is as it was (MPFR precision is set per thread, for the
+    run only)."""
+    import threading
+
+    import gmpy2
+
+    before = gmpy2.get_context().precision
+    res = SpectralResolution(12, 1e-6)
+
+    def run(dps):
+        return solve_spectral(3, res, controls=SpectralControls(dps=dps)).arrest.t
+
+    serial = {dps: run(dps) for dps in (20, 30)}
+    found = {}
+    threads = [threading.Thread(target=lambda d=d: found.__setitem__(d, run(d))) for d in serial]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert found == serial
+    assert gmpy2.get_context().precision == before

@@ -374,8 +374,11 @@ def inputs_of(parser, args, argv):
         elif k < len(argv):
             given[key] = argv[k]
             k += 1
-    names = [a.dest for a in parser.registered if not a.option_strings]
-    given.update(zip(names, positional))
+    actions = [a for a in parser.registered if not a.option_strings]
+    if len(actions) == 1 and actions[0].nargs in ("+", "*"):  # compare FILE [FILE ...]
+        given[actions[0].dest] = positional[0] if len(positional) == 1 else positional
+        return given
+    given.update(zip((a.dest for a in actions), positional))
     return given
 
 

@@ -65,7 +65,7 @@ def _add_spectral(parser, dps):
                                                      NODES_MAX),
                         default=None, metavar="N",
                         help="spectral: Chebyshev intervals of the finest run (default 48 in "
-                             "doubles and with --dps 25, more beyond)")
+                             "doubles, 64 with --dps 25, more beyond)")
     parser.add_argument("--tol", type=common.real("--tol", TOL_MIN, TOL_MAX), default=None,
                         metavar="T", help=f"spectral: time tolerance of the finest run, in "
                                           f"[{TOL_MIN:g}, {TOL_MAX:g}] (default 1e-12 in "

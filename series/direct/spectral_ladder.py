@@ -65,11 +65,12 @@ class SpectralLadder:
 def default_resolution(dps=None):
     """The finest resolution of a reference: 48 nodes and tol 1e-12 in doubles (40 nodes
     leave 4e-13 in u near the base 4e-4 after t_e*, where the boundary layer of the
-    switch is thin); with ``dps`` digits, 48 + 8 per 10 digits beyond 25 nodes (40 leave
-    bars of 7e-19 relative in S_a* at S_f* = 10) and tol 10^-(dps/2 + 2)."""
+    switch is thin); with ``dps`` digits, 64 + 8 per 10 digits beyond 25 nodes (at 25
+    digits the 48-node run of a 56-node ladder errs by 5e-17 in u there, the 40-node one
+    by 8e-15, and by 2e-18 in h just after t_d*) and tol 10^-(dps/2 + 2)."""
     if dps is None:
         return SpectralResolution(48, 1e-12)
-    nodes = 48 + NODES_STEP * max(0, -(-(dps - 25) // 10))
+    nodes = 64 + NODES_STEP * max(0, -(-(dps - 25) // 10))
     return SpectralResolution(nodes, 10.0 ** -(dps / 2 + 2))
 
 

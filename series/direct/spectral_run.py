@@ -22,6 +22,7 @@ last change is the tail's error estimate.
 import math
 import time
 from dataclasses import dataclass, field, replace
+from functools import partial
 
 from slump.eigen.errors import CheckFailed, InputError
 from slump.series.avalanche import Avalanche
@@ -249,17 +250,17 @@ class _Integration:
         """Accept ``trial`` or a shorter step landing on a switch or sample; True when the
         stage ends here."""
         m = self.model
-        t1 = float(trial.x[m.T])
         pending = self.times[0] if self.times else None
         if self.stage == BYPASS and float(m.basal_ratio(trial.x)) < 0:
-            h_e, x_e = self._land(self._g_of, trial)
+            h_e, step, x_e = self._land(self._g_of, trial)
             if pending is None or float(x_e[m.T]) <= pending:
-                self._accept(x_e, trial.speed)
+                self._accept(x_e, step.speed)
                 self._begin_detrainment(h_e)
                 return True
             trial = None
-        if pending is not None and (trial is None or t1 >= pending):
-            _, x_t = self._land(self._t_of, trial, target=pending)
+        if pending is not None and (trial is None or float(trial.x[m.T]) >= pending):
+            _, step, x_t = self._land(partial(self._t_of, target=pending), trial)
+            self._accept(step.x, step.speed)
             self.samples.append(_sample(x_t, m, pending, self.stage))
             self.times.pop(0)
             return False
@@ -318,36 +319,28 @@ class _Integration:
         return m.basal_ratio(x), m.basal_ratio(m.rhs(x, self.stage))
 
     def _t_of(self, x, target):
+        """(value, σ-rate) of t - target at state x."""
         m = self.model
         return x[m.T] - m.arith.number(target), m.rhs(x, self.stage)[m.T]
 
-    def _land(self, quantity, trial, target=None):
-        """The step length h in (0, h_trial] at whose end ``quantity`` vanishes, and the
-        state there corrected to first order in the run's arithmetic."""
-        fun = (lambda x: quantity(x)[0]) if target is None else \
-            (lambda x: quantity(x, target)[0])  # noqa: E731
+    def _land(self, quantity, trial):
+        """The step in (0, self.h] at whose end ``quantity`` (x -> (value, σ-rate)) vanishes:
+        (h, the step, its end corrected to first order in the run's arithmetic).  ``trial``
+        is the full step of length self.h (None: it is taken again in doubles)."""
+        def fun(x):
+            return float(quantity(x)[0])
+
         h_hi = self.h
-        f_lo, f_hi = float(fun(self.x)), float(fun(trial.x)) if trial else None
-        if f_hi is None:
-            f_hi = float(fun(self._float_step(h_hi)))
-        h = _root(lambda hh: float(fun(self._float_step(hh))), 0.0, f_lo, h_hi, f_hi)
+        f_hi = fun(trial.x) if trial is not None else fun(self._float_step(h_hi))
+        h = _root(lambda hh: fun(self._float_step(hh)), 0.0, fun(self.x), h_hi, f_hi)
         step = self.stepper.step(self.x, h, self.stage, restart=self.restart)
         if step is None:
             raise CheckFailed(f"the landing step failed at t = {float(self.x[self.model.T]):.6g}")
-        value, rate = quantity(step.x) if target is None else quantity(step.x, target)
+        value, rate = quantity(step.x)
+        F, P = self.model.rhs(step.x, self.stage), self.model.P
         x = step.x.copy()
-        F = self.model.rhs(step.x, self.stage)
-        d = -value / rate
-        x[:self.model.P] = x[:self.model.P] + d * F[:self.model.P]
-        self.steps += 1
-        if target is not None:
-            self.restart = False
-            self.x = step.x
-            self.x[self.model.P] = (self.model.arith.number(step.speed)
-                                    if self.stage == DETRAINMENT else self.x[self.model.P])
-            if self.stage == DETRAINMENT:
-                self.tails.append(_tail(self.model, self.x))
-        return h, x
+        x[:P] = x[:P] - value / rate * F[:P]
+        return h, step, x
 
     def _float_step(self, h):
         step = self.stepper.step(self.x, h, self.stage, refine=False,
