@@ -100,13 +100,14 @@ def _is_reference(path):
         return False
 
 
-def _reference(args, sf, profile_times):
-    """The :class:`~series.direct.reference.Reference` of the chosen method."""
+def _reference(args, ss, sf, profile_times):
+    """The :class:`~series.direct.reference.Reference` of the chosen method (the spectral
+    solver takes S_f* exactly: from --sf, or the scene's own number)."""
     if args.method == "bdf2":
         trajs, m = run_ladder(args, sf)
         return build_reference(sf, trajs, m, times=default_times(m, args.samples),
                                profile_times=profile_times)
-    exact = args.sf if args.sf is not None else sf
+    exact = args.sf if args.sf is not None else (ss.sf if ss is not None else sf)
     return run_spectral(args, sf, lambda lad, controls, progress: spectral_reference(
         exact, lad, controls, profile_times=profile_times, samples=args.samples,
         progress=progress))
@@ -121,7 +122,7 @@ def run(args):
     profile_times = None if args.at is None else np.array([float(t) for t in args.at])
     with directory_lock(out):
         try:
-            ref = _reference(args, sf, profile_times)
+            ref = _reference(args, ss, sf, profile_times)
             m = ref.milestones
             with atomic_directory(out) as tmp:
                 extra_paths, extra = (), None

@@ -13,7 +13,6 @@ from .reference import compute_reference, read_series, write_reference
 from .richardson import observed_order, order_of, richardson
 from .solver import Controls, Resolution, Trajectory, solve
 from .spectral_ladder import SpectralLadder, ladder_of, solve_ladder, spectral_milestones
-from .spectral_reference import spectral_reference
 from .spectral_run import SpectralControls, SpectralResolution, SpectralRun, solve_spectral
 from .summary import Milestones, ladder, milestones, solve_levels
 from .verification import Study, study
@@ -23,6 +22,6 @@ __all__ = [
     "SpectralResolution", "SpectralRun", "Study", "Trajectory", "against_semianalytic",
     "compare_series", "compute_reference", "ladder", "ladder_of", "milestones",
     "observed_order", "order_of", "read_series", "richardson", "solve", "solve_ladder",
-    "solve_levels", "solve_spectral", "spectral_milestones", "spectral_reference", "study",
+    "solve_levels", "solve_spectral", "spectral_milestones", "study",
     "write_reference",
 ]
