@@ -325,7 +325,7 @@ def direct_solver():
     (``slump.verify``: the direct solver with Richardson error bars)."""
     out = {}
     for sf in ROWS:
-        found = {a.name: a for a in slump.verify(sf, dps=DPS)}
+        found = {a.name: a for a in slump.verify(sf, dps=DPS, method="bdf2")}
         out[sf] = {k: {"value": found[k].direct, "error": found[k].direct_error,
                        "ok": _rounds(found[k].direct, TABLE2[sf][k])} for k in ("ta", "Sa")}
     return out

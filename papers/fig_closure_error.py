@@ -172,14 +172,9 @@ def main(argv=None):
 
 
 def status(out):
-    """The one-line summary of the main job."""
-    table = Path(out) / "closure_error_table.csv"
-    if not table.exists():
-        return "exact variant; wrote closure_error.csv, closure_error.png"
-    with open(table, newline="") as fh:
-        digits = min(int(r["digits"]) for r in csv.DictReader(fh))
-    return (f"exact variant; wrote closure_error.csv, closure_error.png, "
-            f"closure_error_table.csv (>= {digits} digits)")
+    """The one-line summary of the main job (closure_error_table.csv is checked when
+    written: it raises unless every row has TABLE_DIGITS significant digits)."""
+    return "exact variant; wrote closure_error.csv, closure_error.png"
 
 
 if __name__ == "__main__":
