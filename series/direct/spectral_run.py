@@ -13,10 +13,12 @@ checked against the eigen-series of §3.2.  Step sizes follow the embedded error
 - each requested sample time t*: the root of t(step(h)) - t*, likewise.
 
 Arrest is the end of the stretched time (σ → ∞, h^{3/2} = H → 0 exponentially in σ).  The run
-stops once H/H_s is below :data:`stop_ratio` *and* the extrapolated arrest
-t_a ≈ t + H/|P|, S_a ≈ S - 3 q H/|P| (the local expansion H = |P|(t_a - t)(1 + O(h)) about
-arrest, q = H^{5/3}∫w dη) has stopped changing between two steps to within the rounding; the
-last change is the tail's error estimate.
+stops once H/H_s is below :func:`stop_ratio` *and* the extrapolated arrest
+t_a ≈ t + H/|P|, S_a ≈ S - 3 q H/|P| (the leading term of the expansion
+H = |P|(t_a - t)(1 + δ) about arrest, q = H^{5/3}∫w dη) has stopped changing between two
+steps to within 4 ulps; the last change is the tail's error estimate.  δ decays slowly
+(measured at S_f* = 3: 2.8e-3 at H/H_s = 1e-4, 6.8e-4 at 1e-12, 2.2e-4 at 1e-28), which is why
+the stop is decided by the convergence of the extrapolation, not by a fixed H.
 """
 
 import math
@@ -142,8 +144,9 @@ def check_resolution(res):
 
 
 def stop_ratio(arith):
-    """H/H_s below which the run may stop: 10^(-0.6 D) for D digits, so that the next term
-    of the expansion about arrest, O(H^{5/3}), is below the rounding."""
+    """H/H_s below which the run may stop, 10^(-0.6 D) for D digits: a floor only (the
+    run goes on until the extrapolated arrest has converged, which at S_f* = 3 takes
+    H/H_s ~ 1e-15 in doubles)."""
     return 10.0 ** (-0.6 * arith.digits)
 
 
