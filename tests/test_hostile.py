@@ -47,6 +47,8 @@ def _forbid(monkeypatch):
     import slump.series.app.cli.compare as compare_cmd
     import slump.series.app.cli.table as table_cmd
     import slump.series.direct.compare as direct_compare
+    import slump.series.direct.spectral_ladder as spectral_ladder
+    import slump.series.direct.spectral_reference as spectral_reference
     import slump.series.direct.summary as summary
     from slump.papers.bench import suite
     from slump.series.app import api, scheduler
@@ -58,6 +60,8 @@ def _forbid(monkeypatch):
     for module, name in ((api, "roots"), (api, "critical"), (api, "avalanche"),
                          (api, "table"), (table_cmd, "sweep"), (summary, "solve_levels"),
                          (direct_compare, "compare_table"), (compare_cmd, "solve_ladder"),
+                         (spectral_ladder, "solve_spectral"),
+                         (spectral_reference, "preview_milestones"),
                          (scenes, "run"), (history, "analyse"), (suite, "run"),
                          (scheduler, "connect")):
         monkeypatch.setattr(module, name, boom)

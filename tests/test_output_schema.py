@@ -18,7 +18,7 @@ from slump.series.app.cli import main
 from slump.series.app.output import schema
 
 SCENES = Path(__file__).resolve().parents[1] / "series" / "physical" / "scenes" / "examples"
-LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
+LADDER = ["--method", "bdf2", "--grid", "16", "--levels", "3", "--quiet"]
 
 
 def _strict_json(text):

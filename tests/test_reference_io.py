@@ -10,17 +10,18 @@ from slump.eigen.errors import InputError
 from slump.series.app.cli import main
 from slump.series.app.output.reference import read_series, write_reference
 from slump.series.direct.compare import compare_table
-from slump.series.direct.reference import compute_reference
+from slump.series.direct.reference import compute_reference, sample_levels
 from slump.series.direct.solver import Resolution
 from slump.series.direct.summary import ladder, solve_levels
 
 LADDER = ladder(Resolution(16, 0.04), 3)
-CLI_LADDER = ["--grid", "16", "--levels", "3", "--quiet"]
+CLI_LADDER = ["--method", "bdf2", "--grid", "16", "--levels", "3", "--quiet"]
 
 
 def compare_series(path, sf, resolutions):
     """The file at ``path`` against the direct solution on ``resolutions``."""
-    return compare_table(read_series(path), path, sf, solve_levels(sf, resolutions))
+    table = read_series(path)
+    return compare_table(table, path, sf, sample_levels(solve_levels(sf, resolutions), table.t))
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ import csv
 import math
 from pathlib import Path
 
-from . import avalanche_cost, honesty, precision, roots_compare, startup
+from . import avalanche_cost, direct_solvers, honesty, precision, roots_compare, startup
 from .common import Target, context, write_csv
 
 COLUMNS = ("target", "measured", "goal", "met", "note")
@@ -194,6 +194,8 @@ def evaluate(results, quick, before=None):
                   avalanche_cost.ratio(aval, "paths", "mpmath", "float64"), 1,
                   "Avalanche(rtol=1e-11) vs Avalanche(dps=15); errors in avalanche.csv"),
     ]
+    if "direct_solvers" in results:
+        out += direct_solvers.targets(results["direct_solvers"])
     for quantity in ("C", "td"):
         if quantity in exps:
             out.append(Target(f"cost growth exponent, {quantity} (reported)", fitted(quantity),

@@ -366,28 +366,55 @@ def scene(name: PathLike, variant: str | None = None) -> SceneResult:
     return run_file(find(name), variant)
 
 
-def verify(sf: Real, *, dps: int | None = None) -> Verification:
-    """The direct moving-boundary solver against the semi-analytic solution at S_f*.
+def verify(sf: Real, *, dps: int | None = None, method: str = "spectral") -> Verification:
+    """The full moving-boundary problem solved directly against the semi-analytic solution.
 
     Parameters
     ----------
     sf : str, int, Fraction, Decimal, mpf, float or NumPy number
-        Failure slope S_f*, with S_f* − 1 ≥ 1e-6 (the direct solver works in doubles) and
+        Failure slope S_f*, with S_f* − 1 ≥ 1e-6 (the direct solvers work in doubles) and
         S_f* ≤ 1e4; checked on the exact value before any work.
     dps : int, optional
         Digits of the semi-analytic solution (default 20).
+    method : {"spectral", "bdf2"}
+        The direct solver: spectral collocation with Radau IIA in doubles from t_e* (error
+        bars from three runs, :mod:`slump.series.direct.spectral_run`) or the BDF2 ladder
+        from rest (Richardson error bars), the independent check.
 
     Returns
     -------
     Verification
-        Per milestone: the direct value with its Richardson error, the semi-analytic
-        value with its own, and whether they agree within the combined error;
-        ``to_pandas()``, ``to_xarray()``.
+        Per milestone: the direct value with its error bar, the semi-analytic value with its
+        own, and whether they agree within the combined error; ``to_pandas()``,
+        ``to_xarray()``.
     """
     from fractions import Fraction
 
     from slump.series.app.cli.direct_options import SF_EXCESS_MIN
     from slump.series.direct.compare import against_semianalytic
+    from slump.series.model.avalanche import Avalanche
+
+    if method not in ("spectral", "bdf2"):
+        raise InputError(f"method must be 'spectral' or 'bdf2', got {method!r}")
+    value = check_slope(read_real(sf, names.SF), names.SF, above_one=True)
+    if value.fraction - 1 < Fraction(repr(SF_EXCESS_MIN)):
+        raise InputError(f"the direct solvers work in IEEE double and need sf - 1 >= "
+                         f"{SF_EXCESS_MIN:g}, got sf = {value}")
+    accuracy = Accuracy.of(dps=dps)
+    av = Avalanche(value, dps=accuracy.dps)
+    return Verification(sf=value, milestones=against_semianalytic(_direct(value, method), av))
+
+
+def _direct(value, method):
+    """The direct milestones of the exact S_f* ``value`` by ``method``."""
+    if method == "spectral":
+        from slump.series.direct.spectral_ladder import (
+            ladder_of,
+            solve_ladder,
+            spectral_milestones,
+        )
+
+        return spectral_milestones(solve_ladder(value, ladder_of()))
     from slump.series.direct.summary import (
         DEFAULT_BASE,
         DEFAULT_LEVELS,
@@ -395,13 +422,5 @@ def verify(sf: Real, *, dps: int | None = None) -> Verification:
         milestones,
         solve_levels,
     )
-    from slump.series.model.avalanche import Avalanche
 
-    value = check_slope(read_real(sf, names.SF), names.SF, above_one=True)
-    if value.fraction - 1 < Fraction(repr(SF_EXCESS_MIN)):
-        raise InputError(f"the direct solver works in IEEE double and needs sf - 1 >= "
-                         f"{SF_EXCESS_MIN:g}, got sf = {value}")
-    accuracy = Accuracy.of(dps=dps)
-    trajs = solve_levels(float(value), ladder(DEFAULT_BASE, DEFAULT_LEVELS))
-    av = Avalanche(value, dps=accuracy.dps)
-    return Verification(sf=value, milestones=against_semianalytic(milestones(trajs), av))
+    return milestones(solve_levels(float(value), ladder(DEFAULT_BASE, DEFAULT_LEVELS)))

@@ -80,14 +80,36 @@ class ProfileEstimate:
                               **attrs)
 
 
+#: the sidecar's "method" block of the BDF2 ladder.
+BDF2_METHOD = {
+    "name": "bdf2",
+    "description": "fixed layer eta=y/h, uniform grid in s=eta^(3/4), u=h^(3/2) w, "
+                   "stretched time dt/dsigma=h^(3/2)/(S_f-1)^(3/4), BDF2, active-set "
+                   "basal rule with exact switch landing, arrest by extinction law",
+    "precision": "IEEE double; Newton tolerance 1e-12 relative; values are the doubles "
+                 "computed, written by their shortest round-trip decimal",
+    "error_bars": "pointwise Richardson: |f_fine - f_next| / 3 for the extrapolated value "
+                  "(design order 2, observed order checked on the milestones); milestones: "
+                  "change of the extrapolant between the last two level pairs",
+}
+
+
 @dataclass(frozen=True)
 class Reference:
-    """Everything a reference file set holds."""
+    """Everything a reference file set holds; ``method`` is the sidecar's method block
+    (None: the BDF2 ladder of :data:`BDF2_METHOD`, with the milestones' resolutions)."""
 
     sf: float
     milestones: Milestones
     series: SeriesEstimate
     profiles: ProfileEstimate
+    method: dict | None = None
+
+    def method_record(self):
+        if self.method is not None:
+            return self.method
+        return {**BDF2_METHOD, "resolutions": [{"n": r.n, "dsigma": r.dsigma}
+                                               for r in self.milestones.resolutions]}
 
 
 def default_times(m, count=241):

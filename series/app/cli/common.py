@@ -414,10 +414,13 @@ class _Store(argparse.Action):
         self.convert = type
 
     def __call__(self, parser, namespace, values, option_string=None):
-        _record(self, namespace, option_string, values)
+        several = isinstance(values, list)  # nargs="+": each converted, one text kept plain
+        _record(self, namespace, option_string,
+                values[0] if several and len(values) == 1 else values)
         if self.convert is not None:
             try:
-                values = self.convert(values)
+                values = ([self.convert(v) for v in values] if several
+                          else self.convert(values))
             except argparse.ArgumentTypeError as exc:
                 raise argparse.ArgumentError(self, str(exc)) from None
         setattr(namespace, self.dest, values)

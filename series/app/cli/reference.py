@@ -1,6 +1,10 @@
-"""``slump reference (--sf X | --scene FILE [--scene-variant NAME]) --out DIR``: direct-solver
-reference data (CSV, or ``--format netcdf``: the same data as netCDF files in the CF
-conventions, or ``both``; and a JSON sidecar).
+"""``slump reference (--sf X | --scene FILE [--scene-variant NAME]) --out DIR [--method M]
+[--dps D]``: reference data of the full problem (CSV, or ``--format netcdf``: the same data as
+netCDF files in the CF conventions, or ``both``; and a JSON sidecar).
+
+``--method spectral`` (default) solves three spectral runs landing on every sample and
+profile time, error bars from their spread (doubles, or ``--dps`` digits: then the CSV values
+are printed by the enclosure rule); ``--method bdf2`` the BDF2 ladder with Richardson bars.
 
 With ``--scene`` S_f* comes from the scene's brittleness (an ``--sf`` that disagrees is an
 error) and the series and profiles are also written in physical units
@@ -16,13 +20,20 @@ import math
 
 from slump.eigen.errors import InputError
 from slump.series.app.cli import common
-from slump.series.app.cli.direct_options import add_solver_arguments, check_sf, run_ladder
+from slump.series.app.cli.direct_options import (
+    add_solver_arguments,
+    check_method_options,
+    check_sf,
+    run_ladder,
+    run_spectral,
+    spectral_dps,
+)
 from slump.series.app.files import atomic_directory, directory_lock
 from slump.series.app.output.sidecar import SIDECAR_MAX
 from slump.series.quantities import names, records
 
 NAME = "reference"
-HELP = "write reference time series and velocity profiles from the direct solver"
+HELP = "write reference time series and velocity profiles of the full problem"
 
 #: relative difference below which --sf and the scene's S_f* count as the same number.
 SF_AGREEMENT = 1e-12
@@ -116,12 +127,29 @@ def _set_files(directory):
     return found
 
 
+def _reference(args, ss, sf, profile_times):
+    """The :class:`~slump.series.direct.reference.Reference` of the chosen method (the
+    spectral solver takes S_f* exactly: from --sf, or the scene's own number)."""
+    if args.method == "bdf2":
+        from slump.series.direct.reference import build_reference, default_times
+
+        trajs, m = run_ladder(args, sf)
+        return build_reference(sf, trajs, m, times=default_times(m, args.samples),
+                               profile_times=profile_times)
+    from slump.series.direct.spectral_reference import spectral_reference
+
+    exact = args.sf if args.sf is not None else (ss.sf if ss is not None else sf)
+    return run_spectral(args, sf, lambda lad, controls, progress: spectral_reference(
+        exact, lad, controls, profile_times=profile_times, samples=args.samples,
+        progress=progress))
+
+
 def run(args):
     import numpy as np
     from slump.series.app.output.reference import write_reference
     from slump.series.app.output.reference_units import write_dimensional
-    from slump.series.direct.reference import build_reference, default_times
 
+    check_method_options(args)
     ss, sf = scene_of(args)
     formats = ("csv", "netcdf") if args.format == "both" else (args.format,)
     if "netcdf" in formats:
@@ -132,9 +160,8 @@ def run(args):
     profile_times = None if args.at is None else np.array([float(t) for t in args.at])
     with directory_lock(out):
         try:
-            trajs, m = run_ladder(args, sf)
-            ref = build_reference(sf, trajs, m, times=default_times(m, args.samples),
-                                  profile_times=profile_times)
+            ref = _reference(args, ss, sf, profile_times)
+            m = ref.milestones
             with atomic_directory(out) as tmp:
                 extra_paths, extra = (), None
                 if ss is not None:
@@ -149,7 +176,8 @@ def run(args):
         meta = json.loads((out / sidecar.name).read_text(encoding="utf-8"))
         result = {"out": str(out), names.SF: repr(sf),
                   "scene": None if ss is None else str(args.scene),
-                  "files": _files(meta), "milestones": _milestones(m)}
+                  "files": _files(meta),
+                  "milestones": _milestones(m, spectral_dps(args) or 17)}
         common.emit(args, NAME, records.accuracy_block(backend="direct"), result)
     else:
         for path in paths:
@@ -175,10 +203,10 @@ def _files(meta):
             for block in blocks for kind, name in block["files"].items()]
 
 
-def _milestones(m):
-    """The Richardson-estimated milestones as quantity records (the doubles exactly)."""
+def _milestones(m, digits):
+    """The milestones with their error bars as quantity records (doubles exactly)."""
     out = {}
     for name in (n for n in names.MILESTONES if n not in (names.PHI, names.PSI)):
         est = getattr(m, name)
-        out[name] = None if est is None else records.quantity(est.value, est.error, 17)
+        out[name] = None if est is None else records.quantity(est.value, est.error, digits)
     return out

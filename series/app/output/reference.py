@@ -20,6 +20,7 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
+from slump.eigen.enclose import enclose, meaningful_digits
 from slump.eigen.errors import CheckFailed, InputError
 from slump.series.app.files import atomic_text, write_csv
 from slump.series.app.output.sidecar import FORMAT_VERSION, seal
@@ -41,25 +42,17 @@ def metadata_record(ref, files, written=None):
     """The JSON sidecar: model, parameters, method, precision, versions, error bars, columns,
     and for each file written its row count and SHA-256 (``written``: {kind: (rows, sha)})."""
     written = written or {}
+    method = ref.method_record()
     return {
         "format": "slump-reference", "format_version": FORMAT_VERSION,
         "model": "dimensionless avalanche model, paper (2.33)-(2.37) with basal rule (2.10)-(2.12)",
         "parameters": {names.SF: ref.sf},
-        "method": {
-            "name": "direct",
-            "description": "fixed layer eta=y/h, uniform grid in s=eta^(3/4), u=h^(3/2) w, "
-                           "stretched time dt/dsigma=h^(3/2)/(S_f-1)^(3/4), BDF2, active-set "
-                           "basal rule with exact switch landing, arrest by extinction law",
-            "resolutions": [{"n": r.n, "dsigma": r.dsigma} for r in ref.milestones.resolutions],
-        },
-        "precision": "IEEE double; Newton tolerance 1e-12 relative; values are the doubles "
-                     "computed, written by their shortest round-trip decimal",
-        "error_bars": "pointwise Richardson: |f_fine - f_next| / 3 for the extrapolated value "
-                      "(design order 2, observed order checked on the milestones); milestones: "
-                      "change of the extrapolant between the last two level pairs",
+        "method": {k: method[k] for k in ("name", "description", "resolutions")},
+        "precision": method["precision"],
+        "error_bars": method["error_bars"],
         "versions": {"slump": _version("slump"), "numpy": np.__version__,
                      "scipy": _version("scipy"), "python": platform.python_version()},
-        "milestones": ref.milestones.as_dict(),
+        "milestones": _milestone_record(ref.milestones),
         "files": files,
         "rows": {k: v[0] for k, v in written.items()},
         "sha256": {k: v[1] for k, v in written.items()},
@@ -74,6 +67,29 @@ def _fmt(v):
     if not math.isfinite(v):
         raise CheckFailed(f"a reference value is not finite ({v!r})")
     return repr(v)
+
+
+def _pair(value, error):
+    """(value, error) as CSV cells: a double and its bar by their shortest round-trip
+    decimals; a multiple-precision value by the enclosure rule (its meaningful digits,
+    the error covering their rounding, rounded up)."""
+    if isinstance(value, (float, int, np.floating)):
+        return _fmt(value), _fmt(error)
+    _fmt(value)  # refuses NaN and infinities
+    printed = enclose(value, error, max(1, meaningful_digits(abs(value), error)))
+    return printed["value"], printed["error"]
+
+
+def _milestone_record(m):
+    """The milestones of the sidecar: doubles as numbers, multiple precision as strings
+    printed by the enclosure rule."""
+    out = {}
+    for name, rec in m.as_dict().items():
+        if rec is not None and not isinstance(rec["value"], (float, int)):
+            value, error = _pair(rec["value"], rec["error"])
+            rec = {**rec, "value": value, "error": error}
+        out[name] = rec
+    return out
 
 
 def reference_stem(sf):
@@ -118,7 +134,8 @@ def _cf(ref):
     """Global attributes of a reference netCDF file."""
     return {"title": f"slump direct reference, S_f* = {ref.sf!r}",
             "references": "Liang & Capart 2024, J. Fluid Mech., (2.33)-(2.37)",
-            "comment": "dimensionless (2.32); pointwise Richardson errors in *_error"}
+            "comment": "dimensionless (2.32); absolute error bars in *_error (the sidecar's "
+                       "error_bars says how they were obtained)"}
 
 
 def netcdf_engine():
@@ -160,30 +177,36 @@ def _series_rows(series):
         row = [_fmt(t), series.stage[k]]
         for col in SERIES_COLUMNS:
             field = FIELD_OF[col]
-            row += [_fmt(getattr(series.values, field)[k]), _fmt(getattr(series.errors, field)[k])]
+            row += _pair(getattr(series.values, field)[k], getattr(series.errors, field)[k])
         yield row
 
 
 def _profile_rows(prof):
     for i, t in enumerate(prof.t):
         for j, y in enumerate(prof.y):
-            yield [_fmt(t), _fmt(y), _fmt(prof.u[i, j]), _fmt(prof.u_error[i, j])]
+            yield [_fmt(t), _fmt(y), *_pair(prof.u[i, j], prof.u_error[i, j])]
 
 
 @dataclass(frozen=True)
 class SeriesTable:
-    """A time-series CSV read back: times and, per present column, values (errors or None)."""
+    """A time-series file read back: times and, per present column, values (errors or None);
+    ``resolution`` the file's :data:`RESOLUTION_COLUMN` (one value for the whole file) or
+    None."""
 
     t: np.ndarray
     columns: tuple
     values: tuple
     errors: tuple
+    resolution: float | None = None
 
 
 #: a number in a data file: plain decimal or scientific notation (no nan, inf, blanks).
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
 #: largest time accepted in a series file.
 T_FILE_MAX = 1e4
+#: the optional column giving the resolution (a representative spacing: smaller is finer)
+#: of the solver run that wrote a series file (``slump compare`` with several files).
+RESOLUTION_COLUMN = "resolution"
 
 
 def read_cell(path, line, name, text):
@@ -236,7 +259,18 @@ def read_series(path):
     for c, e in zip(present, errors, strict=True):
         if e is not None and np.any(e < 0):
             raise InputError(f"{path}: column {names.error_of(c)} must be >= 0 (an error bar)")
-    return SeriesTable(t, present, values, errors)
+    return SeriesTable(t, present, values, errors, _resolution(path, data))
+
+
+def _resolution(path, data):
+    """The file's resolution column: one positive value on every row, or None."""
+    if RESOLUTION_COLUMN not in data:
+        return None
+    values = set(np.asarray(data[RESOLUTION_COLUMN], float).tolist())
+    if len(values) != 1 or not min(values) > 0:
+        raise InputError(f"{path}: column {RESOLUTION_COLUMN} must hold one positive value "
+                         f"(the run's spacing) on every row, got {len(values)} distinct")
+    return values.pop()
 
 
 def _wanted(path, header):
@@ -247,8 +281,9 @@ def _wanted(path, header):
     present = [c for c in SERIES_COLUMNS if c in header]
     if not present:
         raise InputError(f"{path}: none of the columns {', '.join(SERIES_COLUMNS)}")
-    return [names.T] + present + [names.error_of(c) for c in present
-                                  if names.error_of(c) in header]
+    return ([names.T] + present + [names.error_of(c) for c in present
+                                   if names.error_of(c) in header]
+            + [RESOLUTION_COLUMN] * (RESOLUTION_COLUMN in header))
 
 
 def _read_csv(path):
