@@ -24,9 +24,11 @@ def _interruptible():
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_signal_while_importing_exits_130_with_one_line(signum):
-    proc = subprocess.Popen([sys.executable, "-X", "importtime", "-m", "slump", "roots", "--sf",
-                             "2", "--n", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, cwd="/", preexec_fn=_interruptible)
+    # a command that runs for seconds, so that the signal lands before it ends however fast
+    # the imports after mpmath are: while importing, or in the run (the same exit either way)
+    proc = subprocess.Popen([sys.executable, "-X", "importtime", "-m", "slump", "solve", "--sf",
+                             "3", "--dps", "300"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, cwd="/", preexec_fn=_interruptible)
     lines, importing = [], threading.Event()
 
     def read():
