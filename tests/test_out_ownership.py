@@ -17,7 +17,7 @@ from slump.series.app.output.sidecar import sidecar_check
 FILES = Path(__file__).resolve().parent / "data" / "hostile" / "files"
 SCENE = FILES / "scene_ok.toml"
 TABLE = ["table", "--sf-from", "1.2", "--sf-to", "2", "--points", "3", "--quiet"]
-LADDER = ["--grid", "16", "--levels", "3", "--samples", "11", "--quiet"]
+LADDER = ["--method", "bdf2", "--grid", "16", "--levels", "3", "--samples", "11", "--quiet"]
 
 
 def _snapshot(root):
