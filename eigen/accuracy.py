@@ -16,18 +16,18 @@ below it nothing chooses digits of its own.  It decides
   (``ctx.workdps``) and never reads or changes the global ``mpmath.mp``, so threads
   and dask workers each compute with their own precision.
 
-Inputs are read by :class:`~slump.eigen.numbers.ExactReal`, which keeps all the
+Inputs are read by :class:`~slump.eigen.inputs.ExactReal`, which keeps all the
 digits the user gave, however many more than ``dps`` they are.
 """
 
 import dataclasses
 import math
-import operator
 from dataclasses import dataclass, replace
 
 import mpmath
 
 from .errors import InputError
+from .inputs import read_count
 
 #: guard digits: the work runs at dps + GUARD, the checks at dps + 2·GUARD.
 GUARD = 10
@@ -173,23 +173,9 @@ def hand_over(result, ctx):
     return result
 
 
-def is_complex(x):
-    """True for a Python complex or an mpc of any context (each context has its own mpc
-    class, so ``isinstance(x, mpmath.mpc)`` only recognises the global one's)."""
-    return isinstance(x, complex) or hasattr(x, "_mpc_")
-
-
 def check_dps(dps):
     """``dps`` as an int in [DPS_MIN, DPS_MAX] (an int or a NumPy integer), or InputError."""
-    if isinstance(dps, bool) or getattr(getattr(dps, "dtype", None), "kind", "") == "b":
-        raise InputError(f"dps must be an integer, got {dps!r}")
-    try:
-        dps = operator.index(dps)
-    except TypeError:
-        raise InputError(f"dps must be an integer, got {dps!r}") from None
-    if not DPS_MIN <= dps <= DPS_MAX:
-        raise InputError(f"dps must be between {DPS_MIN} and {DPS_MAX}, got {dps}")
-    return dps
+    return read_count(dps, "dps", DPS_MIN, DPS_MAX)
 
 
 def check_rtol(rtol):

@@ -68,10 +68,11 @@ import numpy as np
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GUARD, check_dps, in_context, is_complex
+from .accuracy import GUARD, check_dps, in_context
 from .critical import find_critical
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
+from .inputs import is_complex
 from .kfunc import KFunction, thickness
 from .roots import Root, find_roots
 from .validate import check_count, check_sf

@@ -34,7 +34,6 @@ from fractions import Fraction
 
 import mpmath
 
-from .accuracy import is_complex
 from .errors import InputError
 
 #: longest number string accepted (a 5000-digit S_c printed by ``slump critical`` fits).
@@ -232,6 +231,12 @@ def _read_numpy(x, name):
     if kind == "O":
         return read_real(item, name)
     raise InputError(f"{name} must be a real number, got {x.dtype} {item!r}")
+
+
+def is_complex(x):
+    """True for a Python complex or an mpc of any context (each context has its own mpc
+    class, so ``isinstance(x, mpmath.mpc)`` only recognises the global one's)."""
+    return isinstance(x, complex) or hasattr(x, "_mpc_")
 
 
 def read_count(n, name, lo, hi):

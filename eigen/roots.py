@@ -35,9 +35,10 @@ import numpy as np
 from slump.symbolic import generated as gen
 
 from . import newton
-from .accuracy import GUARD, Accuracy, check_dps, in_context, is_complex
+from .accuracy import GUARD, Accuracy, check_dps, in_context
 from .errors import CheckFailed, InputError
 from .float64 import FLOAT64
+from .inputs import is_complex
 from .kfunc import KFunction, float_root_check, thickness
 from .validate import check_count, check_sf
 

@@ -34,7 +34,7 @@ def test_private_contexts():
 def test_bad_requests():
     with pytest.raises(InputError, match="either dps or rtol"):
         Accuracy.of(dps=20, rtol=1e-9)
-    with pytest.raises(InputError, match="between"):
+    with pytest.raises(InputError, match="dps must be an integer from 5 to 5000, got 2"):
         Accuracy.of(dps=2)
     with pytest.raises(InputError, match="rtol"):
         Accuracy.of(rtol=float("nan"))

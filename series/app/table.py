@@ -54,11 +54,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mpmath
-from slump.eigen.accuracy import DPS_MAX, DPS_MIN
+from slump.eigen.accuracy import check_dps
 from slump.eigen.enclose import enclose_complex
 from slump.eigen.errors import InputError
 from slump.eigen.estimate import Estimate
-from slump.eigen.inputs import read_real
+from slump.eigen.inputs import read_count, read_real
 from slump.eigen.validate import check_count, check_excess
 from slump.series.app.files import Appender, atomic_text, locked
 from slump.series.quantities import frames, names
@@ -104,19 +104,13 @@ class TableSpec:
         """The grid values as decimal strings with ``dps + 10`` significant digits, plus the
         digits that S_f* − 1 cancels at the end nearer 1 (so that every grid value keeps
         ``dps + 10`` digits of S_f* − 1: 1 + 1e-300 stays above 1)."""
-        if isinstance(self.dps, bool) or not isinstance(self.dps, int) or not (
-                DPS_MIN <= self.dps <= DPS_MAX):
-            raise InputError(f"dps must be an integer from {DPS_MIN} to {DPS_MAX}, "
-                             f"got {self.dps!r}")
+        check_dps(self.dps)
         check_count(self.n)
         if self.certify:
             from slump.eigen.certify import check_certify
 
             check_certify(self.rtol, self.n)
-        if isinstance(self.points, bool) or not isinstance(self.points, int) or not (
-                1 <= self.points <= POINTS_MAX):
-            raise InputError(f"points must be an integer from 1 to {POINTS_MAX}, "
-                             f"got {self.points!r}")
+        read_count(self.points, "points", 1, POINTS_MAX)
         a, b = read_real(self.sf_from, "sf_from"), read_real(self.sf_to, "sf_to")
         if a.compare(1) <= 0 or b.compare(1) <= 0:
             raise InputError("S_f* must exceed 1 at both ends of the grid (no bypass "
