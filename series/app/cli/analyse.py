@@ -30,11 +30,7 @@ def add_arguments(parser):
     parser.add_argument("--space", choices=sorted(history.SPACES), default=history.DEFAULT_SPACE,
                         help="variable of the linear fits (default angle, as the paper's "
                              "(5.3), (5.5); tangent: tan θ)")
-    parser.add_argument("--out", metavar="DIR",
-                        help="output DIRECTORY for the events and master-curve CSVs (created; "
-                             "an existing one must be empty or written by slump analyse)")
-    common.add_json(parser, "the parameters")
-    common.add_quiet(parser)
+    common.add_out_dir(parser, NAME, "the events and master-curve CSVs", "the parameters")
 
 
 def run(args):

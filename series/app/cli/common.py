@@ -234,6 +234,17 @@ def add_quiet(parser):
                         help="no progress bar (shown on stderr only when it is a terminal)")
 
 
+def add_out_dir(parser, command, holds, what="the result", required=False):
+    """The options of a command writing a directory of files: ``--out DIR`` (the output
+    directory of ``command``, holding ``holds``; see :func:`check_out_dir`), ``--json``
+    (printing ``what``) and ``--quiet``."""
+    parser.add_argument("--out", required=required, metavar="DIR",
+                        help=f"output DIRECTORY for {holds} (created; an existing one must "
+                             f"be empty or written by slump {command})")
+    add_json(parser, what)
+    add_quiet(parser)
+
+
 # --- files ------------------------------------------------------------------------------
 def input_file(meaning, limit=FILE_MAX):
     """A type checking an input file: exists, regular, readable, UTF-8 text without NUL

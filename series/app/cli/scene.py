@@ -34,11 +34,7 @@ def add_arguments(parser):
     parser.add_argument("--list", action="store_true", help="list the shipped scenes")
     parser.add_argument("--scene-variant", metavar="NAME",
                         help="use [variants.NAME] of the scene")
-    parser.add_argument("--out", metavar="DIR",
-                        help="output DIRECTORY for <stem>.json and the CSV tables (created; "
-                             "an existing one must be empty or written by slump scene)")
-    common.add_json(parser)
-    common.add_quiet(parser)
+    common.add_out_dir(parser, NAME, "<stem>.json and the CSV tables")
 
 
 def _text(result, record):
