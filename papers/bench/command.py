@@ -15,14 +15,10 @@ HELP = "benchmark suite: error against cost, side-by-side comparisons, targets (
 
 
 def add_arguments(parser):
-    parser.add_argument("--out", required=True, metavar="DIR",
-                        help="output DIRECTORY for the CSV files and plots (created; an "
-                             "existing one must be empty or written by slump bench)")
+    common.add_out_dir(parser, NAME, "the CSV files and plots", "the targets", required=True)
     parser.add_argument("--quick", action="store_true",
                         help="small grids (well under a minute) instead of the full run "
                              "(about 15 min)")
-    common.add_json(parser, "the targets")
-    common.add_quiet(parser)
 
 
 def _measured(value):
