@@ -234,6 +234,14 @@ def add_quiet(parser):
                         help="no progress bar (shown on stderr only when it is a terminal)")
 
 
+def add_certify(parser, proves):
+    """The options closing a command of one certifiable result (roots, critical, solve):
+    ``--certify`` (its help saying what it ``proves`` and with what), ``--json``, ``--quiet``."""
+    parser.add_argument("--certify", action="store_true", help=proves)
+    add_json(parser)
+    add_quiet(parser)
+
+
 def add_out_dir(parser, command, holds, what="the result", required=False):
     """The options of a command writing a directory of files: ``--out DIR`` (the output
     directory of ``command``, holding ``holds``; see :func:`check_out_dir`), ``--json``
@@ -562,6 +570,17 @@ def ascii_fallback(*streams):
 def emit(args, command, accuracy_block, result):
     """Print the JSON envelope of ``result`` (it validates against the shipped schema)."""
     print(records.dumps(records.envelope(command, args.inputs, accuracy_block, result)))
+
+
+def print_result(args, command, block, record, result):
+    """Print ``result``: with ``--json`` the envelope of ``record(result)`` under the
+    accuracy ``block``, otherwise its Python repr (the lines Python prints, digit for
+    digit).  Returns the exit status 0."""
+    if args.json:
+        emit(args, command, block, record(result))
+    else:
+        print(repr(result))
+    return 0
 
 
 def table(rows, header):

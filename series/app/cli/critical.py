@@ -7,10 +7,9 @@ proven radii (the Puiseux coefficients stay estimates); not with ``--rtol``."""
 from slump.series.app import api
 from slump.series.app.cli.common import (
     RTOL_DIGITS_ONLY,
-    add_json,
+    add_certify,
     add_precision,
-    add_quiet,
-    emit,
+    print_result,
     progress,
 )
 from slump.series.quantities import names, records
@@ -21,11 +20,8 @@ HELP = "critical damping: the double root (λ_c, S_f,crit*) and its Puiseux expa
 
 def add_arguments(parser):
     add_precision(parser, rtol_note=RTOL_DIGITS_ONLY)
-    parser.add_argument("--certify", action="store_true",
-                        help="prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one "
-                             "double root: S_c, λ_c, h_e*(S_c) with proven radii (--dps only)")
-    add_json(parser)
-    add_quiet(parser)
+    add_certify(parser, "prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one "
+                        "double root: S_c, λ_c, h_e*(S_c) with proven radii (--dps only)")
 
 
 def result_record(cp):
@@ -47,10 +43,6 @@ def run(args):
     with progress(args, total=1, desc="slump critical") as bar:
         cp = api.critical(dps=args.dps, rtol=args.rtol, certify=args.certify)
         bar.update()
-    if args.json:
-        # the critical point is always computed in mpmath, whatever backend an rtol suggests
-        block = records.accuracy_block(cp.accuracy, certified=args.certify, backend="mpmath")
-        emit(args, NAME, block, result_record(cp))
-        return 0
-    print(repr(cp))  # the lines the Python repr prints, digit for digit
-    return 0
+    # the critical point is always computed in mpmath, whatever backend an rtol suggests
+    block = records.accuracy_block(cp.accuracy, certified=args.certify, backend="mpmath")
+    return print_result(args, NAME, block, result_record, cp)

@@ -8,12 +8,11 @@ roots.  The text output is the Python repr of the result, digit for digit."""
 from slump.series.app import api
 from slump.series.app.cli.common import (
     ROOTS_MAX,
-    add_json,
+    add_certify,
     add_precision,
-    add_quiet,
     add_sf,
     count,
-    emit,
+    print_result,
     progress,
 )
 from slump.series.quantities import names, records
@@ -27,12 +26,9 @@ def add_arguments(parser):
     parser.add_argument("--n", type=count("--n (number of roots)", 1, ROOTS_MAX), default=3,
                         metavar="N", help=f"number of roots, 1..{ROOTS_MAX} (default 3)")
     add_precision(parser)
-    parser.add_argument("--certify", action="store_true",
-                        help="prove the roots (Krawczyk discs in Arb), C_n, C'_n and the root "
-                             "count (argument principle in ball arithmetic); with --dps only, "
-                             "N <= 200")
-    add_json(parser)
-    add_quiet(parser)
+    add_certify(parser, "prove the roots (Krawczyk discs in Arb), C_n, C'_n and the root "
+                        "count (argument principle in ball arithmetic); with --dps only, "
+                        "N <= 200")
 
 
 def result_record(rs):
@@ -60,9 +56,5 @@ def run(args):
     with progress(args, total=1, desc="slump roots") as bar:
         rs = api.roots(args.sf, args.n, dps=args.dps, rtol=args.rtol, certify=args.certify)
         bar.update()
-    if args.json:
-        emit(args, NAME, records.accuracy_block(rs.accuracy, certified=args.certify),
-             result_record(rs))
-        return 0
-    print(repr(rs))  # the lines the Python repr prints, digit for digit
-    return 0
+    return print_result(args, NAME, records.accuracy_block(rs.accuracy, certified=args.certify),
+                        result_record, rs)

@@ -11,9 +11,8 @@ given times are not certified); these are refused before any work (exit 2)."""
 from slump.eigen.errors import InputError
 from slump.series.app import api
 from slump.series.app.cli.common import (
-    add_json,
+    add_certify,
     add_precision,
-    add_quiet,
     add_sf,
     emit,
     progress,
@@ -38,12 +37,9 @@ def add_arguments(parser):
                              "two-term shortcuts behind the paper's Table 2")
     parser.add_argument("--at", type=times(), default=[], metavar="T,T,...",
                         help="comma-separated times t* (from failure, >= 0) for the states")
-    parser.add_argument("--certify", action="store_true",
-                        help="prove every quantity (Arb balls: Krawczyk roots with a proven "
-                             "count, interval Newton for t_d*, validated Taylor integration "
-                             "to arrest); S_f* > S_c, --dps only, no --at")
-    add_json(parser)
-    add_quiet(parser)
+    add_certify(parser, "prove every quantity (Arb balls: Krawczyk roots with a proven "
+                        "count, interval Newton for t_d*, validated Taylor integration to "
+                        "arrest); S_f* > S_c, --dps only, no --at")
 
 
 def result_record(av, times_given, bar):
