@@ -21,6 +21,22 @@ from slump.series.quantities import frames, names, records
 PROVEN_NOTE = "certified: every ± is a proven radius (Arb ball arithmetic)"
 
 
+class ItemsResult:
+    """A result read as the sequence of its items, the tuple field named by ``ITEMS`` (the
+    roots of a :class:`RootsResult`, the rows of a table...): ``len``, indexing, iteration."""
+
+    ITEMS = ""
+
+    def __len__(self):
+        return len(getattr(self, self.ITEMS))
+
+    def __getitem__(self, k):
+        return getattr(self, self.ITEMS)[k]
+
+    def __iter__(self):
+        return iter(getattr(self, self.ITEMS))
+
+
 @dataclass(frozen=True)
 class Mode:
     """One root λ_n of K(λ) = 0 (3.25) with its coefficients C_n and C'_n (3.28).
@@ -64,7 +80,7 @@ def _mode_columns(modes, decimal):
 
 
 @dataclass(frozen=True, repr=False)
-class RootsResult:
+class RootsResult(ItemsResult):
     """The first N roots of (3.25) for one S_f*, with the evidence of the count.
 
     ``count`` roots lie inside the circle |λ - centre| < ``contour_radius`` (argument
@@ -83,20 +99,12 @@ class RootsResult:
     contour_radius: object
     certified: bool = False
     evaluations: int = field(default=0, compare=False)
+    ITEMS = "modes"
 
     @property
     def count_proven(self):
         """Whether the count is a proof (it is exactly when the result is certified)."""
         return self.certified
-
-    def __len__(self):
-        return len(self.modes)
-
-    def __getitem__(self, k):
-        return self.modes[k]
-
-    def __iter__(self):
-        return iter(self.modes)
 
     def __repr__(self):
         head = (f"RootsResult(sf={self.sf}, {self.accuracy}"
@@ -127,13 +135,10 @@ class RootsResult:
         import numpy as np
 
         columns = self.columns()
-        n = columns.pop(names.N)
-        columns.pop(names.SF)
+        del columns[names.SF]
         columns[names.PROVEN] = np.array(columns[names.PROVEN], dtype="i1")
-        return frames.dataset({names.N: ((names.N,), np.array(n))},
-                              {k: ((names.N,), np.asarray(v)) for k, v in columns.items()},
-                              sf=self.sf.text, certified=int(self.certified),
-                              count=self.count)
+        return frames.along(names.N, columns, sf=self.sf.text, certified=int(self.certified),
+                            count=self.count)
 
 
 @dataclass(frozen=True, repr=False)
@@ -197,7 +202,7 @@ class CriticalResult:
 
 
 @dataclass(frozen=True, repr=False)
-class Verification:
+class Verification(ItemsResult):
     """The direct moving-boundary solver against the semi-analytic solution at ``sf``:
     one :class:`~slump.series.direct.compare.Agreement` per milestone (the direct value
     with its Richardson error, the semi-analytic value with its own, their difference, and
@@ -206,15 +211,7 @@ class Verification:
 
     sf: ExactReal
     milestones: tuple
-
-    def __len__(self):
-        return len(self.milestones)
-
-    def __getitem__(self, k):
-        return self.milestones[k]
-
-    def __iter__(self):
-        return iter(self.milestones)
+    ITEMS = "milestones"
 
     def columns(self):
         """{name: column} of every field of the milestones (names.AGREEMENT)."""
@@ -235,10 +232,4 @@ class Verification:
 
     def to_xarray(self):
         """A Dataset along the milestone ``name`` (needs xarray)."""
-        import numpy as np
-
-        columns = self.columns()
-        milestone = columns.pop(names.NAME)
-        return frames.dataset({names.NAME: ((names.NAME,), np.array(milestone))},
-                              {k: ((names.NAME,), np.asarray(v)) for k, v in columns.items()},
-                              sf=self.sf.text)
+        return frames.along(names.NAME, self.columns(), sf=self.sf.text)

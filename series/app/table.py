@@ -61,6 +61,7 @@ from slump.eigen.estimate import Estimate
 from slump.eigen.inputs import read_count, read_real
 from slump.eigen.validate import check_count, check_excess
 from slump.series.app.files import Appender, atomic_text, locked
+from slump.series.app.results import ItemsResult
 from slump.series.quantities import frames, names
 from slump.series.quantities.records import version
 
@@ -530,7 +531,7 @@ _INTEGERS = (names.N, names.ITERATIONS)
 
 
 @dataclass(frozen=True, repr=False)
-class TableResult:
+class TableResult(ItemsResult):
     """A root table: ``rows`` in grid order (dicts of the printed decimal strings, keys
     :data:`COLUMNS`), the ``settings`` it was computed with, and the file ``path`` (None
     when it was written to a temporary file)."""
@@ -539,19 +540,11 @@ class TableResult:
     settings: dict
     rows: tuple
     evaluations: int = 0
+    ITEMS = "rows"
 
     @property
     def certified(self):
         return bool(self.settings.get("certify"))
-
-    def __len__(self):
-        return len(self.rows)
-
-    def __getitem__(self, k):
-        return self.rows[k]
-
-    def __iter__(self):
-        return iter(self.rows)
 
     def __repr__(self):
         from slump.series.model.text_table import table_text

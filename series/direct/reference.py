@@ -48,10 +48,7 @@ class SeriesEstimate:
 
     def to_xarray(self, **attrs):
         """A CF-style Dataset along ``t`` (needs xarray)."""
-        columns = self.columns()
-        t = columns.pop(names.T)
-        return frames.dataset({names.T: ((names.T,), t)},
-                              {k: ((names.T,), v) for k, v in columns.items()}, **attrs)
+        return frames.along(names.T, self.columns(), **attrs)
 
 
 @dataclass(frozen=True)

@@ -72,11 +72,7 @@ class Samples:
 
     def to_xarray(self):
         """A CF-style xarray Dataset along the coordinate ``t`` (needs xarray)."""
-        columns = self.columns()
-        time = columns.pop(names.T)
-        return frames.dataset({names.T: ((names.T,), time)},
-                              {k: ((names.T,), v) for k, v in columns.items()},
-                              comment=self.note or None)
+        return frames.along(names.T, self.columns(), comment=self.note or None)
 
 
 @dataclass(frozen=True, repr=False)

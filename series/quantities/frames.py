@@ -64,3 +64,12 @@ def dataset(coords, variables, **attrs):
     glob = {"Conventions": CONVENTIONS, "source": f"slump {metadata.version('slump')}"}
     glob.update({k: v for k, v in attrs.items() if v is not None})
     return xr.Dataset(data, coords=coordinates, attrs=glob)
+
+
+def along(dim, columns, **attrs):
+    """A CF-style Dataset of ``columns`` ({name: 1-D array}) along the coordinate
+    ``columns[dim]``, every other column a variable on it; ``attrs`` as in :func:`dataset`."""
+    import numpy as np
+
+    variables = {k: ((dim,), np.asarray(v)) for k, v in columns.items() if k != dim}
+    return dataset({dim: ((dim,), np.asarray(columns[dim]))}, variables, **attrs)
