@@ -29,33 +29,40 @@ from .symbols import S, Sf, eta, h, lam, phi, psi, ub, w, x
 
 TARGET = Path(__file__).with_name("generated.py")
 
+
+def _named(module, args, references):
+    """Table rows of functions of ``args`` named as the expressions of ``module`` they
+    print: ``references`` is {name: paper reference}, in the order of the generated file."""
+    return [(name, args, getattr(module, name), ref) for name, ref in references.items()]
+
+
 #: (name, arguments, expression, paper reference) for every generated function.
 FUNCTIONS = [
-    ("he", (Sf,), entrainment.he, "(3.7) thickness at the end of entrainment"),
-    ("qe", (Sf,), entrainment.qe, "(3.9) peak discharge"),
-    ("te", (Sf,), entrainment.te, "(3.16) end of entrainment"),
-    ("ue", (Sf,), entrainment.ue, "§4 surface velocity at t_e"),
-    ("h_of_S", (S, Sf), entrainment.h_of_S, "(3.6) thickness on the orbit"),
-    ("q_of_S", (S, Sf), entrainment.q_of_S, "(3.8) discharge on the orbit"),
-    ("dS_dt_of_S", (S, Sf), entrainment.dS_dt_of_S, "(3.11) slope rate on the orbit"),
+    *_named(entrainment, (Sf,), {"he": "(3.7) thickness at the end of entrainment",
+                                 "qe": "(3.9) peak discharge",
+                                 "te": "(3.16) end of entrainment",
+                                 "ue": "§4 surface velocity at t_e"}),
+    *_named(entrainment, (S, Sf), {"h_of_S": "(3.6) thickness on the orbit",
+                                   "q_of_S": "(3.8) discharge on the orbit",
+                                   "dS_dt_of_S": "(3.11) slope rate on the orbit"}),
     ("h_of_x", (x, Sf), entrainment.h_of_x, "(3.6) thickness at Ŝ' = x"),
-    ("t_of_w", (entrainment.wv, Sf), entrainment.t_of_w, "(3.13) time at w = 1 - Ŝ'^2"),
-    ("dt_of_w", (entrainment.wv, Sf), entrainment.dt_of_w, "d t*/dw"),
-    ("h_of_w", (entrainment.wv, Sf), entrainment.h_of_w, "(3.6) thickness at w = 1 - Ŝ'^2"),
-    ("q_of_w", (entrainment.wv, Sf), entrainment.q_of_w, "(3.8) discharge at w = 1 - Ŝ'^2"),
+    *_named(entrainment, (entrainment.wv, Sf), {
+        "t_of_w": "(3.13) time at w = 1 - Ŝ'^2", "dt_of_w": "d t*/dw",
+        "h_of_w": "(3.6) thickness at w = 1 - Ŝ'^2",
+        "q_of_w": "(3.8) discharge at w = 1 - Ŝ'^2"}),
     ("q_of_x", (x, Sf), entrainment.q_of_x, "(3.8) discharge at Ŝ' = x"),
-    ("G54", (x,), entrainment.G54, "(3.14) generalised arcsine G_{5/4}"),
-    ("dG54", (x,), entrainment.dG54, "(3.14) derivative of G_{5/4}"),
+    *_named(entrainment, (x,), {"G54": "(3.14) generalised arcsine G_{5/4}",
+                                "dG54": "(3.14) derivative of G_{5/4}"}),
     ("that_e", (), entrainment.that_e, "(3.15) t̂_e = G_{5/4}(1)"),
     ("t_of_x", (x, Sf), entrainment.t_of_x, "(3.13) time at Ŝ' = x"),
     ("bagnold_u", (eta, h), entrainment.u_bagnold.subs(entrainment.y, eta * h),
      "(3.2) Bagnold velocity at η = y/h"),
     ("bypass_a", (h,), bypass.a, "scale a = 4h^{3/2}/9 of the 0F1 argument"),
-    ("E", (lam, h), bypass.E, "entire root function λ^{1/6}K(λ)/(cλ), from (3.25)"),
-    ("dE", (lam, h), bypass.dE, "dE/dλ"),
-    ("E_inertia", (lam, h), bypass.E_inertia, "first term λF_{2/3}(-aλ) of E"),
-    ("E_slope", (lam, h), bypass.E_slope, "second term (16/5)h^{5/2}F_{8/3}(-aλ) of E"),
-    ("K_bessel", (lam, h), bypass.K_bessel, "(3.25) as printed"),
+    *_named(bypass, (lam, h), {
+        "E": "entire root function λ^{1/6}K(λ)/(cλ), from (3.25)", "dE": "dE/dλ",
+        "E_inertia": "first term λF_{2/3}(-aλ) of E",
+        "E_slope": "second term (16/5)h^{5/2}F_{8/3}(-aλ) of E",
+        "K_bessel": "(3.25) as printed"}),
     ("bessel_kappa", (lam, h), bypass.kappa, "κ = (4/3)λ^{1/2}h^{3/4}, the Bessel argument"),
     ("slope_ratio_bessel", (lam, h), bypass.slope_ratio_bessel,
      "E_slope/E_inertia = 8h J_{5/3}(κ)/(λ² J_{-1/3}(κ))"),
@@ -63,22 +70,22 @@ FUNCTIONS = [
      bypass.slope_ratio_of_values, "E_slope/E_inertia from κ, J_{5/3}(κ), J_{-1/3}(κ) "
      "(the J scaled alike)"),
     ("K_factor", (h,), bypass.K_factor, "c(h) in λ^{1/6}K = cλE"),
-    ("f_mode", (eta, lam, h), bypass.f_mode, "(3.24) eigenfunction, entire form"),
-    ("df_mode", (eta, lam, h), bypass.df_mode, "df/dη of (3.24)"),
-    ("f_mode_bessel", (eta, lam, h), bypass.f_mode_bessel, "(3.24) as printed"),
+    *_named(bypass, (eta, lam, h), {"f_mode": "(3.24) eigenfunction, entire form",
+                                    "df_mode": "df/dη of (3.24)",
+                                    "f_mode_bessel": "(3.24) as printed"}),
     ("u0", (eta, h), bypass.u0, "(3.21b) initial bypass profile"),
-    ("root_residual", (lam, h), bypass.root_residual, "∫f dη - λ/(8h) = -E/(8hF_{2/3})"),
-    ("norm", (lam, h), bypass.norm, "B(φ_n, φ_n) at a root"),
-    ("projection_numerator", (lam, h), bypass.projection_numerator, "B((1,u_0), φ_n)"),
-    ("C_coef", (lam, h), bypass.C_coef, "projected coefficient C_n"),
-    ("C_coef_root", (lam, h), bypass.C_coef_root, "C_n in the form exact at a root"),
-    ("C_numerator", (lam, h), bypass.C_numerator, "C_n = Res C_numerator/E"),
-    ("diagonal_numerator", (lam, h), bypass.diagonal_numerator, "C_n² B_n = Res ·/E"),
+    *_named(bypass, (lam, h), {
+        "root_residual": "∫f dη - λ/(8h) = -E/(8hF_{2/3})",
+        "norm": "B(φ_n, φ_n) at a root", "projection_numerator": "B((1,u_0), φ_n)",
+        "C_coef": "projected coefficient C_n", "C_coef_root": "C_n in the form exact at a root",
+        "C_numerator": "C_n = Res C_numerator/E",
+        "diagonal_numerator": "C_n² B_n = Res ·/E"}),
     ("profile_numerator", (eta, lam, h), bypass.profile_numerator, "C_n f_n(η) = Res ·/E"),
-    ("norm_root", (lam, h), bypass.norm_root, "B(φ_n, φ_n) in the form exact at a root"),
-    ("Cprime_ratio", (lam, h), bypass.Cprime_ratio, "(3.28) C'_n/C_n at a root"),
-    ("Cprime_ratio_general", (lam, h), bypass.Cprime_ratio_general, "-f'(1;λ)/h, any λ"),
-    ("Cprime_ratio_bessel", (lam, h), bypass.Cprime_ratio_bessel, "(3.28) as printed"),
+    *_named(bypass, (lam, h), {
+        "norm_root": "B(φ_n, φ_n) in the form exact at a root",
+        "Cprime_ratio": "(3.28) C'_n/C_n at a root",
+        "Cprime_ratio_general": "-f'(1;λ)/h, any λ",
+        "Cprime_ratio_bessel": "(3.28) as printed"}),
     ("q_weight", (lam,), bypass.q_weight, "(3.26) discharge weight"),
     ("F23_at", (lam, h), bypass.F23, "F_{2/3}(-aλ) = 0F1(; 2/3; -aλ)"),
     ("F53_at", (lam, h), bypass.F53, "F_{5/3}(-aλ) = 0F1(; 5/3; -aλ)"),
