@@ -582,9 +582,7 @@ def _checked_roots(kf, found, dps, check_h, ctx, first=1):
             raise CheckFailed(f"root {i} failed its second-precision check: error {err} "
                               f"exceeds 1e-{dps}·|λ|; raise dps")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
-    kf.evaluations += len(found)  # the checks, one E and one dE/dλ each
-    kf.derivative_evaluations += len(found)
-    return _distinct_roots(roots)
+    return _counted(kf, roots)
 
 
 def _checked_float(kf, found, dps, check_h, ctx, limit=1e-9, first=1):
@@ -611,8 +609,14 @@ def _checked_float(kf, found, dps, check_h, ctx, limit=1e-9, first=1):
             raise CheckFailed(f"root {i} is ill-conditioned in float64 (error {err:.2e}); "
                               "use the mpmath path")
         roots.append(Root(n=i, value=z, error=err, residual=residual, newton_steps=steps))
-    kf.evaluations += len(found)  # the checks, one E and one dE/dλ each
-    kf.derivative_evaluations += len(found)
+    return _counted(kf, roots)
+
+
+def _counted(kf, roots):
+    """The checked ``roots``, distinct (:func:`_distinct_roots`); their checks, one E and
+    one dE/dλ each, are counted on ``kf``."""
+    kf.evaluations += len(roots)
+    kf.derivative_evaluations += len(roots)
     return _distinct_roots(roots)
 
 
