@@ -15,6 +15,7 @@ from pathlib import Path
 
 from slump.eigen.enclose import enclose, format_error, to_fraction
 from slump.eigen.errors import CheckFailed
+from slump.series.quantities import names
 
 #: significant digits of the "ours" column.
 DIGITS = 10
@@ -116,8 +117,8 @@ def agreement(rows):
     """"a/b" agreeing cells per variant of CSV rows (dicts of strings), in first-seen order."""
     counts = {}
     for r in rows:
-        good, total = counts.get(r["variant"], (0, 0))
-        counts[r["variant"]] = (good + (r["agrees"] == "True"), total + 1)
+        good, total = counts.get(r[names.VARIANT], (0, 0))
+        counts[r[names.VARIANT]] = (good + (r["agrees"] == "True"), total + 1)
     return {v: f"{g}/{t}" for v, (g, t) in counts.items()}
 
 

@@ -25,6 +25,7 @@ import math
 from fractions import Fraction
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import drums
 from . import figdata as fd
@@ -37,11 +38,11 @@ EVENT_COLOURS = ("tab:blue", "c")
 LOCAL = {"curve": ("", "the test case or event drawn"),
          "colour": ("", "matplotlib colour of the curve"),
          "time": ("s", "time since failure t − t_f"),
-         "theta": ("deg", "mean inclination θ of the free surface"),
+         names.THETA: ("deg", "mean inclination θ of the free surface"),
          "rate": ("deg/s", "rate of change of the inclination dθ/dt"),
-         "t_norm": ("1", "(t − t_f)/(t_e − t_f)"),
-         "Phi": ("1", "normalised inclination Φ = (θ − θ_a)/(θ_f − θ_a)"),
-         "rate_norm": ("1", "normalised rate (dθ/dt)/|dθ/dt|_e")}
+         "t_norm": (names.DIMENSIONLESS, "(t − t_f)/(t_e − t_f)"),
+         "Phi": (names.DIMENSIONLESS, "normalised inclination Φ = (θ − θ_a)/(θ_f − θ_a)"),
+         "rate_norm": (names.DIMENSIONLESS, "normalised rate (dθ/dt)/|dθ/dt|_e")}
 
 
 def history(case, theta_f, n):
@@ -60,7 +61,7 @@ def history(case, theta_f, n):
     te = fd.value(av.te) * T
     theta_a, theta_0 = theta[-1], theta[0]
     rate_e = abs(rate.min())
-    return [{"time": a, "theta": b, "rate": c, "t_norm": a / te,
+    return [{"time": a, names.THETA: b, "rate": c, "t_norm": a / te,
              "Phi": (b - theta_a) / (theta_0 - theta_a), "rate_norm": c / rate_e}
             for a, b, c in zip(t, theta, rate, strict=True)]
 
@@ -80,12 +81,12 @@ def compute(run):
 def plot(out):
     rows = fd.read_csv(out / "fig10.csv")
     fig, ax = pl.pyplot().subplots(2, 3, figsize=(13, 8))
-    cols = ("time", "theta", "rate", "t_norm", "Phi", "rate_norm")
+    cols = ("time", names.THETA, "rate", "t_norm", "Phi", "rate_norm")
     colour = {r["curve"]: r["colour"] for r in rows}
     for label, c in fd.groups(rows, "curve", cols).items():
         event = "event" in label
         x = c["time"] if event else c["t_norm"]
-        y1, y2 = (c["theta"], c["rate"]) if event else (c["Phi"], c["rate_norm"])
+        y1, y2 = (c[names.THETA], c["rate"]) if event else (c["Phi"], c["rate_norm"])
         r = 1 if event else 0
         ax[r, 0].plot(x, y1, color=colour[label], label=label)
         ax[r, 1].plot(x, y2, color=colour[label])

@@ -21,6 +21,7 @@ fig11.csv columns: case, D_mm, colour, eta (y/h_e), y_mm, u_mm_s, y (y* = y/H), 
 """
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import drums
 from . import figdata as fd
@@ -47,8 +48,8 @@ def compute(run):
     rows = []
     for case, row in TABLE4.items():
         H, U = scales(row)
-        rows += [{"case": case, "D_mm": float(row["D"]), "colour": row["colour"], "eta": e,
-                  "y_mm": e * he * H, "u_mm_s": u * U, "y": e * he, "u": u}
+        rows += [{"case": case, "D_mm": float(row["D"]), "colour": row["colour"], names.ETA: e,
+                  "y_mm": e * he * H, "u_mm_s": u * U, names.Y: e * he, names.U: u}
                  for e, u in zip(etas, u_star, strict=True)]
     return run.write_csv("fig11", rows, local=LOCAL)
 
@@ -56,13 +57,13 @@ def compute(run):
 def plot(out):
     rows = fd.read_csv(out / "fig11.csv")
     fig, ax = pl.pyplot().subplots(1, 2, figsize=(10, 4.6))
-    cols = ("y_mm", "u_mm_s", "y", "u", "D_mm")
+    cols = ("y_mm", "u_mm_s", names.Y, names.U, "D_mm")
     colour = {r["case"]: r["colour"] for r in rows}
     styles = ("-", (0, (6, 3)), (0, (2, 2)))
     for (case, c), ls in zip(fd.groups(rows, "case", cols).items(), styles, strict=True):
         label = f"D = {c['D_mm'][0]:g} mm"
         ax[0].plot(c["u_mm_s"], c["y_mm"], color=colour[case], label=label)
-        ax[1].plot(c["u"], c["y"], color=colour[case], ls=ls, lw=1.6,
+        ax[1].plot(c[names.U], c[names.Y], color=colour[case], ls=ls, lw=1.6,
                    label=label)
     ax[0].set_xlabel(r"$u$ (mm/s)")
     ax[0].set_ylabel(r"depth below the surface $y$ (mm)")

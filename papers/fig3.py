@@ -25,14 +25,16 @@ fig3.csv columns (units and long names in its provenance line, see :mod:`papers.
 """
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import figdata as fd
 from . import modal
 from . import plotting as pl
 
-COLUMNS = ("sf", "stage", "valid", "t", "S", "q")
+COLUMNS = (names.SF, names.STAGE, "valid", names.T, names.S, names.Q)
 #: the columns the vocabulary does not name.
-LOCAL = {"valid": ("1", "1 inside the stage's domain of validity, 0 on a continuation")}
+LOCAL = {"valid": (names.DIMENSIONLESS,
+                   "1 inside the stage's domain of validity, 0 on a continuation")}
 #: end of the bypass curves (and of the overdamped complete solution).
 T_END = 4
 #: failure slopes of the γ* = 0 locus (full run; --quick uses the underdamped paper values).
@@ -41,8 +43,8 @@ SF_LOCUS = ("1.52", "1.55", "1.6", "1.7", "1.8", "2.0", "2.2", "2.6", "3.0", "3.
 
 
 def _row(sf, stage, valid, t, S, q):
-    return {"sf": sf, "stage": stage, "valid": int(valid), "t": float(t), "S": float(S),
-            "q": float(q)}
+    return {names.SF: sf, names.STAGE: stage, "valid": int(valid), names.T: float(t),
+            names.S: float(S), names.Q: float(q)}
 
 
 def entrainment_rows(sf, n):
@@ -101,13 +103,14 @@ def _curves(ax, rows, x, stage, continuation=True, lw=1.2):
         for valid, style in (("1", "-"), ("0", (0, (8, 4)))):
             part = [r for r in sel if r["valid"] == valid]
             if part and (valid == "1" or continuation):
-                ax.plot(fd.column(part, x), fd.column(part, "q"), color=pl.COLOURS[stage],
+                ax.plot(fd.column(part, x), fd.column(part, names.Q), color=pl.COLOURS[stage],
                         ls=style, lw=lw)
-    if stage == "entrainment" and x == "S":  # label the curves at their peak
+    if stage == "entrainment" and x == names.S:  # label the curves at their peak
         for sf in fd.SF_PAPER:
-            peak = max(fd.select(rows, sf=sf, stage="entrainment"), key=lambda r: fd.num(r, "q"))
-            ax.annotate(rf"$S_f^*={sf}$", (fd.num(peak, "S"), fd.num(peak, "q")), fontsize=7,
-                        xytext=(2, 2), textcoords="offset points")
+            peak = max(fd.select(rows, sf=sf, stage="entrainment"),
+                       key=lambda r: fd.num(r, names.Q))
+            ax.annotate(rf"$S_f^*={sf}$", (fd.num(peak, names.S), fd.num(peak, names.Q)),
+                        fontsize=7, xytext=(2, 2), textcoords="offset points")
 
 
 def plot(out):
@@ -116,28 +119,28 @@ def plot(out):
     fig, ax = plt.subplots(3, 2, figsize=(10, 11.5))
     short = (0, (2, 2))
     locus_e, locus_d = fd.select(rows, stage="locus_e"), fd.select(rows, stage="locus_d")
-    _curves(ax[0, 0], rows, "S", "entrainment")
+    _curves(ax[0, 0], rows, names.S, "entrainment")
     ax[0, 0].axvline(1, color="k", ls=short, lw=0.8)
-    _curves(ax[0, 1], rows, "t", "entrainment")
-    ax[0, 1].plot(fd.column(locus_e, "t"), fd.column(locus_e, "q"), "k", ls=short, lw=0.8)
-    _curves(ax[1, 0], rows, "S", "bypass")
-    _curves(ax[1, 1], rows, "t", "bypass")
-    for a, x in ((ax[1, 0], "S"), (ax[1, 1], "t")):
-        a.plot(fd.column(locus_d, x), fd.column(locus_d, "q"), color=pl.COLOURS["bypass"], ls=short,
-               lw=0.9)
+    _curves(ax[0, 1], rows, names.T, "entrainment")
+    ax[0, 1].plot(fd.column(locus_e, names.T), fd.column(locus_e, names.Q), "k", ls=short, lw=0.8)
+    _curves(ax[1, 0], rows, names.S, "bypass")
+    _curves(ax[1, 1], rows, names.T, "bypass")
+    for a, x in ((ax[1, 0], names.S), (ax[1, 1], names.T)):
+        a.plot(fd.column(locus_d, x), fd.column(locus_d, names.Q), color=pl.COLOURS["bypass"],
+               ls=short, lw=0.9)
     for stage in ("entrainment", "bypass", "detrainment"):
-        _curves(ax[2, 0], rows, "S", stage, continuation=False)
-        _curves(ax[2, 1], rows, "t", stage, continuation=False)
+        _curves(ax[2, 0], rows, names.S, stage, continuation=False)
+        _curves(ax[2, 1], rows, names.T, stage, continuation=False)
     for a in ax[:, 0]:
         a.axhline(0, color="k", lw=0.5)
         a.axvline(0, color="k", lw=0.5)
-        a.set_xlabel(pl.LABELS["S"])
-        a.set_ylabel(pl.LABELS["q"])
+        a.set_xlabel(pl.LABELS[names.S])
+        a.set_ylabel(pl.LABELS[names.Q])
         a.set_xlim(-3, 5)
     for a in ax[:, 1]:
         a.axhline(0, color="k", lw=0.5)
-        a.set_xlabel(pl.LABELS["t"])
-        a.set_ylabel(pl.LABELS["q"])
+        a.set_xlabel(pl.LABELS[names.T])
+        a.set_ylabel(pl.LABELS[names.Q])
         a.set_xlim(0, T_END)
     return pl.finish(fig, out, "fig3", r"Fig. 3: orbits and hydrographs by stage, $S_f^*$ = 1.4, "
                      "2.2, 3.0, 3.8, 4.6 (dashed: continuations beyond each stage)", ax.flat)

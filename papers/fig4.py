@@ -25,16 +25,19 @@ fig4.csv columns (units and long names in its provenance line, see :mod:`papers.
 """
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import figdata as fd
 from . import plotting as pl
 
-COLUMNS = ("panel", "sf", "stage", "curve", "t", "y_over_he", "u_over_ue")
+COLUMNS = ("panel", names.SF, names.STAGE, "curve", names.T, "y_over_he", "u_over_ue")
 #: the columns the vocabulary does not name.
 LOCAL = {"panel": ("", "panel of the figure (a, b, c; d replots the detrainment of c)"),
          "curve": ("", "index of the profile within its panel and stage"),
-         "y_over_he": ("1", "depth below the surface over the peak thickness, y*/h_e*"),
-         "u_over_ue": ("1", "velocity over the peak surface velocity, u*/u_e*")}
+         "y_over_he": (names.DIMENSIONLESS,
+                       "depth below the surface over the peak thickness, y*/h_e*"),
+         "u_over_ue": (names.DIMENSIONLESS,
+                       "velocity over the peak surface velocity, u*/u_e*")}
 #: times τ = t* - t_e* of the bypass profiles of panel (b) (S_f* = 1.4).
 TAU_B = (0, 0.25, 0.5, 0.75, 1, 1.5, 2, 3, 4)
 
@@ -45,7 +48,7 @@ def _profile_rows(panel, sf, stage, curve, t, etas):
     he, ue = fd.value(av.he), fd.value(av.state_at(av.te.value).u_s)
     h = fd.value(av.state_at(t).h) if stage != "bypass" else he
     u = av.profile(etas, t).u
-    return [{"panel": panel, "sf": sf, "stage": stage, "curve": curve, "t": float(t),
+    return [{"panel": panel, names.SF: sf, names.STAGE: stage, "curve": curve, names.T: float(t),
              "y_over_he": float(eta * h / he), "u_over_ue": float(v / ue)}
             for eta, v in zip(etas, u, strict=True)]
 

@@ -21,11 +21,12 @@ fig5.csv columns (units and long names in its provenance line, see :mod:`papers.
 """
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import figdata as fd
 from . import plotting as pl
 
-COLUMNS = ("sf", "stage", "t", "h", "gamma_b", "u_s", "S")
+COLUMNS = (names.SF, names.STAGE, names.T, names.H, names.GAMMA_B, names.U_S, names.S)
 SF = ("1.4", "3.0")
 T_END = 4
 
@@ -36,21 +37,22 @@ def rows_for(sf, n):
     if av.td is not None:
         ts += [fd.value(av.ta), T_END]
     s = av.sample(ts)
-    rows = [{"sf": sf, "stage": st, "t": t, "h": h, "gamma_b": g, "u_s": u, "S": S}
+    rows = [{names.SF: sf, names.STAGE: st, names.T: t, names.H: h, names.GAMMA_B: g,
+             names.U_S: u, names.S: S}
             for st, t, h, g, u, S in zip(s.stage, s.t, s.h, s.gamma_b, s.u_s, s.S,
                                          strict=True)]
     # each stage's curve ends where the next one starts: t_e*, t_d* and the arrest t_a*
     te, td, ta = fd.value(av.te), fd.value(av.td), fd.value(av.ta)
     for t, stage in ((te, "bypass"), (td, "detrainment"), (ta, "detrainment")):
         if t is not None and t < T_END:
-            at = next(r for r in rows if r["t"] == t)
-            rows.append({**at, "stage": stage})
+            at = next(r for r in rows if r[names.T] == t)
+            rows.append({**at, names.STAGE: stage})
     sfm = float(sf)
     for t in np.linspace(0, 1.5 * te, n + 1):
         h = (3 * (sfm - 1) * t / 2) ** (2 / 3)
-        rows.append({"sf": sf, "stage": "frozen", "t": t, "h": h, "gamma_b": np.sqrt(h),
-                     "u_s": (sfm - 1) * t, "S": sfm})
-    return sorted(rows, key=lambda r: (r["stage"], r["t"]))
+        rows.append({names.SF: sf, names.STAGE: "frozen", names.T: t, names.H: h,
+                     names.GAMMA_B: np.sqrt(h), names.U_S: (sfm - 1) * t, names.S: sfm})
+    return sorted(rows, key=lambda r: (r[names.STAGE], r[names.T]))
 
 
 def compute(run):
@@ -63,20 +65,20 @@ def plot(out):
     rows = fd.read_csv(out / "fig5.csv")
     plt = pl.pyplot()
     fig, ax = plt.subplots(2, 2, figsize=(10, 7.4))
-    keys = ("h", "gamma_b", "u_s", "S")
+    keys = (names.H, names.GAMMA_B, names.U_S, names.S)
     for a, key in zip(ax.flat, keys, strict=True):
         for sf, style in zip(SF, ((0, (8, 4)), "-"), strict=True):
             for stage in ("entrainment", "bypass", "detrainment", "rest", "frozen"):
                 sel = fd.select(rows, sf=sf, stage=stage)
-                if not sel or (stage == "frozen" and key == "S"):
+                if not sel or (stage == "frozen" and key == names.S):
                     continue
                 colour = pl.COLOURS["entrainment" if stage == "frozen" else stage]
                 ls = {"rest": (0, (3, 2)), "frozen": (0, (2, 2))}.get(stage, style)
-                a.plot(fd.column(sel, "t"), fd.column(sel, key), color=colour, ls=ls,
+                a.plot(fd.column(sel, names.T), fd.column(sel, key), color=colour, ls=ls,
                        lw=0.9 if stage == "frozen" else 1.3,
                        label=rf"$S_f^*$ = {float(sf):g}" if stage == "bypass" else None)
         a.set_xlim(0, T_END)
-        a.set_xlabel(pl.LABELS["t"])
+        a.set_xlabel(pl.LABELS[names.T])
         a.set_ylabel(pl.LABELS[key])
     ax[1, 1].axhline(0, color="k", ls=(0, (3, 2)), lw=0.8)
     ax[0, 0].set_ylim(0, 1.6)

@@ -26,11 +26,12 @@ fig6.csv columns (units and long names in its provenance line, see :mod:`papers.
 """
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import figdata as fd
 from . import plotting as pl
 
-COLUMNS = ("sf", "te", "td", "ta", "sf_crit")
+COLUMNS = (names.SF, names.TE, names.TD, names.TA, names.SF_CRIT)
 SF_MAX = 5
 #: largest chord error (in t*) of the plotted t_d*, t_a* polylines; the axis spans 10.
 TOL = 0.01
@@ -92,14 +93,14 @@ def refine(points):
 def compute(run):
     sc = fd.critical_slope()
     closed, full = grid(run.quick, sc)
-    rows = [{"sf": sf, "te": fd.value(fd.avalanche(sf).te), "td": None, "ta": float("inf"),
-             "sf_crit": sc} for sf in closed]
+    rows = [{names.SF: sf, names.TE: fd.value(fd.avalanche(sf).te), names.TD: None,
+             names.TA: float("inf"), names.SF_CRIT: sc} for sf in closed]
     points = {sf: times_at(sf) for sf in full}
     if not run.quick:
         points = refine(points)
-    rows += [{"sf": sf, "te": te, "td": td, "ta": ta, "sf_crit": sc}
+    rows += [{names.SF: sf, names.TE: te, names.TD: td, names.TA: ta, names.SF_CRIT: sc}
              for sf, (te, td, ta) in points.items()]
-    rows.sort(key=lambda r: float(r["sf"]))
+    rows.sort(key=lambda r: float(r[names.SF]))
     return run.write_csv("fig6", rows, COLUMNS)
 
 
@@ -107,21 +108,21 @@ def plot(out):
     rows = fd.read_csv(out / "fig6.csv")
     plt = pl.pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 5))
-    sf = fd.column(rows, "sf")
-    ax.plot(sf, fd.column(rows, "te"), color="tab:blue", label=r"$t_e^*$ (entrainment ends)")
-    finite = [r for r in rows if r["td"] != ""]
-    ax.plot(fd.column(finite, "sf"), fd.column(finite, "td"), color="tab:green",
+    sf = fd.column(rows, names.SF)
+    ax.plot(sf, fd.column(rows, names.TE), color="tab:blue", label=r"$t_e^*$ (entrainment ends)")
+    finite = [r for r in rows if r[names.TD] != ""]
+    ax.plot(fd.column(finite, names.SF), fd.column(finite, names.TD), color="tab:green",
             label=r"$t_d^*$ (detrainment starts)")
-    ax.plot(fd.column(finite, "sf"), fd.column(finite, "ta"), color="m",
+    ax.plot(fd.column(finite, names.SF), fd.column(finite, names.TA), color="m",
             label=r"$t_a^*$ (arrest)")
-    sc = float(rows[0]["sf_crit"])
+    sc = float(rows[0][names.SF_CRIT])
     for x in (1, sc):
         ax.axvline(x, color="k", ls=(0, (5, 3)), lw=0.8)
     ax.text(sc, 9.3, rf" $S_{{f,crit}}^* \approx {sc:.4f}$", fontsize=8, va="top")
     ax.set_xlim(0, SF_MAX)
     ax.set_ylim(0, T_MAX)
-    ax.set_xlabel(pl.LABELS["sf"])
-    ax.set_ylabel(pl.LABELS["t"])
+    ax.set_xlabel(pl.LABELS[names.SF])
+    ax.set_ylabel(pl.LABELS[names.T])
     ax.legend(fontsize=8)
     return pl.finish(fig, out, "fig6", "Fig. 6: characteristic times against slope brittleness")
 

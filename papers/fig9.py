@@ -23,6 +23,7 @@ printed durations over T).  Units and long names: each file's provenance line
 from fractions import Fraction
 
 import numpy as np
+from slump.series.quantities import names
 
 from . import drums
 from . import figdata as fd
@@ -31,17 +32,18 @@ from .printed import TABLE3, TABLE3_CHI
 from .table3 import rate_group
 
 #: the columns the vocabulary does not name.
-LOCAL = {"rate_group": ("1", "(dθ/dt)_e (t_e − t_f)/(θ_f − θ_c), (5.7) corrected"),
-         "Theta_a": ("1", "arrest correlation Θ_a = S_a*/S_f* (5.8)"),
+LOCAL = {"rate_group": (names.DIMENSIONLESS,
+                        "(dθ/dt)_e (t_e − t_f)/(θ_f − θ_c), (5.7) corrected"),
+         "Theta_a": (names.DIMENSIONLESS, "arrest correlation Θ_a = S_a*/S_f* (5.8)"),
          "case": ("", "test case of Table 3"), "source": ("", "source of the data"),
          "colour": ("", "matplotlib colour of the source")}
 
 
 def _model_row(sf):
     av = fd.avalanche(sf)
-    return {"sf": float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
-            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), "te": fd.value(av.te),
-            "ta": fd.value(av.ta)}
+    return {names.SF: float(Fraction(sf)), "rate_group": rate_group(Fraction(sf)),
+            "Theta_a": fd.value(av.Sa) / float(Fraction(sf)), names.TE: fd.value(av.te),
+            names.TA: fd.value(av.ta)}
 
 
 def time_scale(row):
@@ -54,10 +56,10 @@ def _data_row(case):
     T = time_scale(row)
     dtheta = float(row["theta_f"]) - float(row["theta_c"])
     return {"case": case, "source": row["source"], "colour": row["colour"],
-            "sf": 1 / float(row["Theta_e"]),
+            names.SF: 1 / float(row["Theta_e"]),
             "rate_group": float(row["rate_e"]) * float(row["te_tf"]) / dtheta,
-            "Theta_a": float(row["Theta_a"]), "te": float(row["te_tf"]) / T,
-            "ta": float(row["ta_tf"]) / T}
+            "Theta_a": float(row["Theta_a"]), names.TE: float(row["te_tf"]) / T,
+            names.TA: float(row["ta_tf"]) / T}
 
 
 def _case_slope(case):
@@ -69,7 +71,7 @@ def compute(run):
     data = [_data_row(c) for c in TABLE3]
     grid = ([_case_slope(c) for c in TABLE3] if run.quick
             else [f"{2 + k / 10:.1f}" for k in range(31)])
-    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r["sf"])
+    model = sorted((_model_row(sf) for sf in grid), key=lambda r: r[names.SF])
     return (run.write_csv("fig9", model, local=LOCAL),
             run.write_csv("fig9_data", data, local=LOCAL))
 
@@ -83,17 +85,17 @@ def plot(out):
                r"$(d\bar\theta/dt)_e\,(t_e-t_f)\,/\,(\bar\theta_f-\theta_c)$"),
               (ax[1], "Theta_a", r"$\Theta_a$"))
     for a, key, label in panels:
-        a.plot(col(model, "sf"), col(model, key), "k-", lw=1.2, label="model")
+        a.plot(col(model, names.SF), col(model, key), "k-", lw=1.2, label="model")
         for d in data:
-            a.plot(float(d["sf"]), float(d[key]), "o", color=d["colour"], label=d["source"])
-        a.set_xlabel(pl.LABELS["sf"])
+            a.plot(float(d[names.SF]), float(d[key]), "o", color=d["colour"], label=d["source"])
+        a.set_xlabel(pl.LABELS[names.SF])
         a.set_ylabel(label)
-    ax[2].plot(col(model, "sf"), col(model, "te"), "k--", lw=1.2, label=r"model $t_e^*$")
-    ax[2].plot(col(model, "sf"), col(model, "ta"), "k-", lw=1.2, label=r"model $t_a^*$")
+    ax[2].plot(col(model, names.SF), col(model, names.TE), "k--", lw=1.2, label=r"model $t_e^*$")
+    ax[2].plot(col(model, names.SF), col(model, names.TA), "k-", lw=1.2, label=r"model $t_a^*$")
     for d in data:
-        ax[2].plot(float(d["sf"]), float(d["te"]), "o", color=d["colour"], mfc="none")
-        ax[2].plot(float(d["sf"]), float(d["ta"]), "+", color=d["colour"], ms=9, mew=1.5)
-    ax[2].set_xlabel(pl.LABELS["sf"])
+        ax[2].plot(float(d[names.SF]), float(d[names.TE]), "o", color=d["colour"], mfc="none")
+        ax[2].plot(float(d[names.SF]), float(d[names.TA]), "+", color=d["colour"], ms=9, mew=1.5)
+    ax[2].set_xlabel(pl.LABELS[names.SF])
     ax[2].set_ylabel(r"$t^*$:  $(t_e-t_f)/T$ (circles),  $(t_a-t_f)/T$ (plus)")
     ax[0].legend(fontsize=7, loc="upper right")
     ax[2].legend(fontsize=7)

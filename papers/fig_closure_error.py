@@ -27,6 +27,7 @@ from slump.eigen.errors import CheckFailed
 from slump.series.direct.spectral_ladder import ladder_of, solve_ladder, spectral_milestones
 from slump.series.direct.spectral_run import SpectralControls
 from slump.series.model.avalanche import Avalanche
+from slump.series.quantities import names
 
 from . import plotting as pl
 from .figdata import read_csv
@@ -38,11 +39,11 @@ TABLE_DPS = 25
 TABLE_DIGITS = 10
 SEMI_DPS = 30
 PROFILE_FRACTIONS = np.linspace(0.05, 0.8, 16)
-COLUMNS = ("sf", "td_direct", "td_direct_err", "dtd", "dtd_err",
+COLUMNS = (names.SF, "td_direct", "td_direct_err", "dtd", "dtd_err",
            "ta_direct", "ta_direct_err", "ta_semi", "dta", "dta_err",
            "Sa_direct", "Sa_direct_err", "Sa_semi", "dSa", "dSa_err",
            "max_dq", "max_dq_err", "max_dh", "max_dh_err")
-TABLE_COLUMNS = ("sf", "dta", "dta_err", "dSa", "dSa_err", "digits")
+TABLE_COLUMNS = (names.SF, "dta", "dta_err", "dSa", "dSa_err", "digits")
 #: the columns but sf (dimensionless; d*: closure − full; *_err: the error bar of the
 #: column named before it).
 _MEANING = {"td_direct": "t_d* of the full problem", "dtd": "t_d* closure − full",
@@ -52,8 +53,8 @@ _MEANING = {"td_direct": "t_d* of the full problem", "dtd": "t_d* closure − fu
             "max_dq": "largest |Δq*| (closure − full) in detrainment",
             "max_dh": "largest |Δh*| (closure − full) in detrainment",
             "digits": "significant digits of the closure errors printed"}
-LOCAL = {**{c: ("1", text) for c, text in _MEANING.items()},
-         **{c: ("1", f"error bar of {c.removesuffix('_err')}")
+LOCAL = {**{c: (names.DIMENSIONLESS, text) for c, text in _MEANING.items()},
+         **{c: (names.DIMENSIONLESS, f"error bar of {c.removesuffix('_err')}")
             for c in COLUMNS if c.endswith("_err")}}
 
 
@@ -64,15 +65,16 @@ def _solved(sf, dps=None, times=()):
     return runs, spectral_milestones(runs), Avalanche(sf, dps=SEMI_DPS)
 
 
-def _max_difference(runs, av, name, semi_name):
-    """max_t |closure - full| of one observable at the landed detrainment times, with the
-    spread bar of the full solution there."""
+def _max_difference(runs, av, name):
+    """max_t |closure - full| of the observable ``name`` (of the full problem's samples and
+    of the semi-analytic state) at the landed detrainment times, with the spread bar of the
+    full solution there."""
     best = (0.0, 0.0)
     fine = runs[-1]
     for k, s in enumerate(fine.samples):
         values = [getattr(r.samples[k].values, name) for r in runs]
         bar = 3 * max(abs(values[-1] - v) for v in values[:-1])
-        diff = abs(float(getattr(av.state_at(s.t), semi_name).value) - float(values[-1]))
+        diff = abs(float(getattr(av.state_at(s.t), name).value) - float(values[-1]))
         if diff > best[0]:
             best = (diff, bar)
     return best
@@ -84,25 +86,24 @@ def closure_row(sf):
     td, ta = float(av.td.value), float(av.ta.value)
     times = [td + f * (ta - td) for f in PROFILE_FRACTIONS]
     runs, m, _ = _solved(sf, None, times)
-    row = {"sf": float(sf), "td_direct": m.td.value, "td_direct_err": m.td.error,
+    row = {names.SF: float(sf), "td_direct": m.td.value, "td_direct_err": m.td.error,
            "dtd": float(av.td.value) - m.td.value, "dtd_err": m.td.error + float(av.td.error)}
-    for name in ("ta", "Sa"):
+    for name in (names.TA, names.SA):
         est, semi = getattr(m, name), getattr(av, name)
         row.update({f"{name}_direct": est.value, f"{name}_direct_err": est.error,
                     f"{name}_semi": float(semi.value), f"d{name}": float(semi.value) - est.value,
                     f"d{name}_err": est.error + float(semi.error)})
-    for name, semi_name in (("q", "q"), ("h", "h")):
-        row[f"max_d{name}"], row[f"max_d{name}_err"] = _max_difference(runs, av, name,
-                                                                        semi_name)
+    for name in (names.Q, names.H):
+        row[f"max_d{name}"], row[f"max_d{name}_err"] = _max_difference(runs, av, name)
     return row
 
 
 def table_row(sf, dps=TABLE_DPS):
     """Δt_a*, ΔS_a* (closure - full) at ``dps`` digits, printed by the enclosure rule."""
     _, m, av = _solved(sf, dps)
-    row = {"sf": sf}
+    row = {names.SF: sf}
     digits = []
-    for name in ("ta", "Sa"):
+    for name in (names.TA, names.SA):
         est, semi = getattr(m, name), getattr(av, name)
         diff = semi.value - est.value
         err = est.error + semi.error
@@ -143,10 +144,10 @@ def plot(out):
               ("max_dq", r"(c) max $|\Delta q^*|$, $|\Delta h^*|$ in detrainment",
                r"largest $|\Delta q^*|$, $|\Delta h^*|$"))
     for ax, (name, title, ylabel) in zip(axes, panels, strict=True):
-        ax.errorbar(col["sf"], col[name], yerr=col[name + "_err"], fmt="o-", ms=3, capsize=2,
+        ax.errorbar(col[names.SF], col[name], yerr=col[name + "_err"], fmt="o-", ms=3, capsize=2,
                     label=r"$\max|\Delta q^*|$" if name == "max_dq" else None)
         if name == "max_dq":
-            ax.errorbar(col["sf"], col["max_dh"], yerr=col["max_dh_err"], fmt="s--", ms=3,
+            ax.errorbar(col[names.SF], col["max_dh"], yerr=col["max_dh_err"], fmt="s--", ms=3,
                         capsize=2, label=r"$\max|\Delta h^*|$")
             ax.legend(frameon=False)
         ax.axhline(0.0, color="k", lw=0.5)

@@ -16,15 +16,17 @@ Runtime: about 10 s (``--quick``: about 3 s) on one core.
 """
 
 import slump
+from slump.series.quantities import names
 
 from . import plotting as pl
 from .figdata import read_csv
 
 DPS = 15
-COLUMNS = ("sf", "n", "lambda_re", "lambda_im")
-#: the columns the vocabulary does not name.
-LOCAL = {"lambda_re": ("1", "real part of the root λ_n of K(λ) = 0 (3.25)"),
-         "lambda_im": ("1", "imaginary part of the root λ_n of K(λ) = 0 (3.25)")}
+LAMBDA_RE, LAMBDA_IM = names.parts_of(names.LAMBDA)
+COLUMNS = (names.SF, names.N, LAMBDA_RE, LAMBDA_IM)
+#: the long names of the parts of λ (the vocabulary names λ only).
+LOCAL = {LAMBDA_RE: (names.DIMENSIONLESS, "real part of the root λ_n of K(λ) = 0 (3.25)"),
+         LAMBDA_IM: (names.DIMENSIONLESS, "imaginary part of the root λ_n of K(λ) = 0 (3.25)")}
 
 
 def compute(run):
@@ -33,21 +35,21 @@ def compute(run):
     points = 36 if run.quick else 143
     rows = slump.table("1.05", "4.6", points, 3, dps=DPS)
     cp = slump.critical(dps=DPS)
-    collision = {"sf": cp.sf_crit.printed(DPS)["value"], "n": "c",
-                 "lambda_re": cp.lambda_crit.printed(DPS)["value"], "lambda_im": "0"}
+    collision = {names.SF: cp.sf_crit.printed(DPS)["value"], names.N: "c",
+                 LAMBDA_RE: cp.lambda_crit.printed(DPS)["value"], LAMBDA_IM: "0"}
     return run.write_csv("root_loci", [collision, *rows], COLUMNS, LOCAL)
 
 
 def plot(out):
     """Three panels from the CSV written by :func:`compute`."""
     rows = read_csv(out / "root_loci.csv")
-    crit = next(r for r in rows if r["n"] == "c")
-    sc, lc = float(crit["sf"]), float(crit["lambda_re"])
+    crit = next(r for r in rows if r[names.N] == "c")
+    sc, lc = float(crit[names.SF]), float(crit[LAMBDA_RE])
     fig, (ax_c, ax_re, ax_im) = pl.pyplot().subplots(1, 3, figsize=(13, 4))
     for n, colour in (("1", "C0"), ("2", "C1"), ("3", "C2")):
-        sel = [r for r in rows if r["n"] == n]
-        sf = [float(r["sf"]) for r in sel]
-        re, im = [float(r["lambda_re"]) for r in sel], [float(r["lambda_im"]) for r in sel]
+        sel = [r for r in rows if r[names.N] == n]
+        sf = [float(r[names.SF]) for r in sel]
+        re, im = [float(r[LAMBDA_RE]) for r in sel], [float(r[LAMBDA_IM]) for r in sel]
         if n != "3":
             ax_c.plot(re, im, ".-", color=colour, ms=3, label=rf"$\lambda_{n}$")
         ax_re.semilogy(sf, re, ".-", color=colour, ms=3, label=rf"Re $\lambda_{n}$")

@@ -129,7 +129,7 @@ class FigureRun:
         """The provenance record of a CSV with ``columns``."""
         return {"figure": self.module, "slump": slump.__version__, "command": self.command(),
                 "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                "mode": "quick" if self.quick else "full", "variant": self.variant,
+                "mode": "quick" if self.quick else "full", names.VARIANT: self.variant,
                 "columns": describe(columns, local)}
 
     def write_csv(self, name, rows, columns=None, local=()):

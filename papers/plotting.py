@@ -15,6 +15,8 @@ import textwrap
 import time
 from pathlib import Path
 
+from slump.series.quantities import names
+
 from . import figdata
 
 #: what the caption says about each variant.
@@ -29,8 +31,9 @@ QUICK_MARK = "QUICK RUN (--quick: coarse sampling), not the published figure"
 COLOURS = {"entrainment": "tab:blue", "bypass": "tab:green", "detrainment": "m",
            "rest": "m"}
 #: mathtext labels of the vocabulary's quantities.
-LABELS = {"t": r"$t^*$", "S": r"$S^*$", "q": r"$q^*$", "h": r"$h^*$", "gamma_b": r"$\gamma^*$",
-          "u_s": r"$\tilde u^*$ (surface velocity)", "sf": r"$S_f^*$"}
+LABELS = {names.T: r"$t^*$", names.S: r"$S^*$", names.Q: r"$q^*$", names.H: r"$h^*$",
+          names.GAMMA_B: r"$\gamma^*$", names.U_S: r"$\tilde u^*$ (surface velocity)",
+          names.SF: r"$S_f^*$"}
 
 
 def pyplot():
@@ -75,7 +78,7 @@ def finish(fig, out, stem, text, panels=()):
     letter ``panels`` (a), (b), ..., save ``stem``.png and ``stem``.pdf; returns the paths."""
     record = figdata.provenance(Path(out) / f"{stem}.csv")
     letters(panels)
-    caption(fig, text, record["variant"], record["mode"] == "quick")
+    caption(fig, text, record[names.VARIANT], record["mode"] == "quick")
     return save(fig, out, stem)
 
 

@@ -9,6 +9,8 @@ and the statements of §5.2.  A complex entry "a ± bi" is stored as (a, b); for
 the + sign belongs to λ_1.  Units: mm, deg, deg/s, s, mm²/s.
 """
 
+from slump.series.quantities import names
+
 SF = ("1.4", "2.2", "3.0", "3.8", "4.6")
 
 TABLE1 = {
@@ -24,7 +26,9 @@ TABLE1 = {
             "C1": ("0.5221", "1.7721"), "C3": "-0.0431"},
 }
 
-TABLE2_COLUMNS = ("te", "qe", "td", "Sd", "qd", "phi", "psi", "ta", "Sa")
+#: the columns of Table 2, by their names in the vocabulary (the avalanche's attributes).
+TABLE2_COLUMNS = (names.TE, names.QE, names.TD, names.SD, names.QD, names.PHI, names.PSI,
+                  names.TA, names.SA)
 
 TABLE2 = {
     "1.4": dict(zip(TABLE2_COLUMNS, ("1.016", "0.095", None, None, None, None, None, "inf", "0"))),
@@ -62,11 +66,11 @@ TABLE3_CHI = "1"
 #: ``colour``: the paper's Fig. 11 colour of each grain diameter.
 TABLE4 = {
     "case3a": {"L": "118", "W": "22", "D": "2.5", "Omega": "3.0", "theta_c": "26.2",
-               "qe": "1525", "theta_f": "33.9", "colour": "m"},
+               names.QE: "1525", "theta_f": "33.9", "colour": "m"},
     "case3b": {"L": "118", "W": "22", "D": "4", "Omega": "3.0", "theta_c": "27.9",
-               "qe": "2670", "theta_f": "39.3", "colour": "tab:blue"},
+               names.QE: "2670", "theta_f": "39.3", "colour": "tab:blue"},
     "case3c": {"L": "118", "W": "22", "D": "6", "Omega": "3.0", "theta_c": "29.9",
-               "qe": "4280", "theta_f": "45.2", "colour": "tab:green"},
+               names.QE: "4280", "theta_f": "45.2", "colour": "tab:green"},
 }
 TABLE4_SF = "2.70"
 TABLE4_CHI = "0.95"

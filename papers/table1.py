@@ -10,6 +10,7 @@ variant.
 
 import slump
 from slump.eigen.estimate import Estimate
+from slump.series.quantities import names
 
 from .compare import entry, table_commands
 from .printed import SF, TABLE1
@@ -19,8 +20,8 @@ def computed(sf, dps):
     """λ_1..λ_3 and C_1..C_3 (Estimates) for one S_f* (λ_1 = α + iβ first when complex)."""
     values = {}
     for mode in slump.roots(sf, 3, dps=dps).modes:
-        values[f"lambda{mode.n}"] = mode.lam
-        values[f"C{mode.n}"] = mode.C
+        values[f"{names.LAMBDA}{mode.n}"] = mode.lam
+        values[f"{names.C}{mode.n}"] = mode.C
     return values
 
 

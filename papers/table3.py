@@ -18,6 +18,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import slump
+from slump.series.quantities import names
 
 from . import drums
 from .printed import TABLE3
@@ -25,7 +26,7 @@ from .printed import TABLE3
 #: output name of a scene -> key of the printed row.
 COLUMNS = {"entrainment_duration": "te_tf", "peak_rate": "rate_e",
            "arrest_correlation": "Theta_a", "avalanche_duration": "ta_tf"}
-HEADER = ("case", "quantity", "unit", "ours", "paper", "difference", "ratio")
+HEADER = ("case", "quantity", "unit", "ours", "paper", names.DIFFERENCE, "ratio")
 
 
 def rows_for(case, result, printed):

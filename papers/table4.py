@@ -13,6 +13,7 @@ Runtime: under a second (closed forms only: no root finding, no integration).
 
 
 import slump
+from slump.series.quantities import names
 
 from .printed import TABLE4
 from .table3 import ratio_summary, rows_for, table_main
@@ -24,7 +25,7 @@ def compute():
     rows = []
     for case, row in TABLE4.items():
         result = slump.scene(case, VARIANTS.get(case))
-        rows += rows_for(case, result, {"peak_discharge": row["qe"]})
+        rows += rows_for(case, result, {"peak_discharge": row[names.QE]})
     return rows
 
 

@@ -24,6 +24,7 @@ from fractions import Fraction
 
 import slump
 from slump.eigen.estimate import Estimate, closed_form
+from slump.series.quantities import names
 
 from . import drums
 from .compare import entry, table_commands
@@ -58,7 +59,7 @@ def failure_angle(case, g, qe=None):
     ctx, row = drums.context(DPS), TABLE4[case]
     qe_star = _estimate(slump.avalanche(TABLE4_SF, dps=DPS).qe)
     q1 = _estimate(drums.scales(row, TABLE4_CHI, 1, g, DPS).Q)
-    Se = _decimal(ctx, qe or row["qe"]) / (qe_star * q1)
+    Se = _decimal(ctx, qe or row[names.QE]) / (qe_star * q1)
     tan_c = ctx.tan(ctx.mpf(row["theta_c"]) * ctx.pi / 180)
     slope = Se * ctx.mpf(TABLE4_SF) + tan_c
     angle = slope.map(ctx.atan, lambda x: 1 / (1 + x * x))
