@@ -5,11 +5,14 @@ columns, JSON keys, CSV headers, netCDF variables) are parsed; no string literal
 code (docstrings aside) may be a name of the vocabulary (a quantity, its ``_error``, its
 ``_re``/``_im`` parts) or a name of an earlier format (``S_err``, ``gamma``, ``S_f``…).  A
 writer that spells ``"S_error"`` instead of ``names.error_of(names.S)`` fails here, and so
-does one that brings back an old spelling.  The attributes of the result types are the
-vocabulary's names (checked on instances).
+does one that brings back an old spelling.  The paper's figure and table modules, which
+write the figure CSVs and the table CSVs, are held to the same rule with the one-letter
+names too (``"t"``, ``"S"``: a figure module has no other use for such strings).  The
+attributes of the result types are the vocabulary's names (checked on instances).
 """
 
 import ast
+import re
 from pathlib import Path
 
 import numpy as np
@@ -28,15 +31,21 @@ WRITERS = [
     "series/physical/scenes/io.py", "series/quantities/records.py",
     "series/quantities/frames.py", "series/proof/avalanche.py",
 ]
+#: the paper's figure and table modules: they write the figure CSVs (through figdata) and
+#: the table CSVs (through compare and table3), and label the vocabulary's columns.
+PAPERS_WRITERS = sorted(
+    str(p.relative_to(ROOT)) for pattern in ("fig*.py", "table*.py")
+    for p in (ROOT / "papers").glob(pattern)) + [
+    "papers/figdata.py", "papers/plotting.py", "papers/compare.py", "papers/printed.py"]
 
 
-def _vocabulary():
+def _vocabulary(one_letter=False):
     spelled = set()
     for name in names.QUANTITIES:
         spelled |= {name, names.error_of(name), *names.parts_of(name)}
-    # one-letter names are too common as plain strings ("t" of a format, "n" of a range...)
-    # to scan for; they are covered by the attribute checks below
-    return {s for s in spelled | set(names.OLD_NAMES) if len(s) > 1}
+    # in series/ one-letter names are too common as plain strings ("t" of a format, "n" of
+    # a range...) to scan for; they are covered by the attribute checks below
+    return {s for s in spelled | set(names.OLD_NAMES) if one_letter or len(s) > 1}
 
 
 def _docstrings(tree):
@@ -50,22 +59,50 @@ def _docstrings(tree):
     return out
 
 
+def _spelled(source, vocabulary):
+    """(line, name) of every string literal of ``source`` (docstrings aside) that is a name
+    of ``vocabulary``."""
+    tree = ast.parse(source)
+    skip = _docstrings(tree)
+    return sorted({(node.lineno, node.value) for node in ast.walk(tree)
+                   if isinstance(node, ast.Constant) and isinstance(node.value, str)
+                   and id(node) not in skip and node.value in vocabulary})
+
+
 @pytest.mark.parametrize("path", WRITERS)
 def test_writers_spell_no_output_name(path):
-    tree = ast.parse((ROOT / path).read_text(encoding="utf-8"))
-    skip, vocabulary = _docstrings(tree), _vocabulary()
-    found = sorted({(node.lineno, node.value) for node in ast.walk(tree)
-                    if isinstance(node, ast.Constant) and isinstance(node.value, str)
-                    and id(node) not in skip and node.value in vocabulary})
+    found = _spelled((ROOT / path).read_text(encoding="utf-8"), _vocabulary())
     assert not found, f"{path} spells output names outside the names module: {found}"
 
 
-def test_the_scan_finds_a_spelled_name(tmp_path):
-    """The scan is not vacuous: a writer that spells "S_error" or "gamma" is caught."""
-    vocabulary = _vocabulary()
-    tree = ast.parse('COLUMNS = ("t", "S_error", "gamma")\n')
-    found = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)} & vocabulary
-    assert found == {"S_error", "gamma"}
+@pytest.mark.parametrize("path", PAPERS_WRITERS)
+def test_figure_and_table_writers_spell_no_output_name(path):
+    found = _spelled((ROOT / path).read_text(encoding="utf-8"), _vocabulary(one_letter=True))
+    assert not found, f"{path} spells output names outside the names module: {found}"
+
+
+def test_the_scan_finds_a_spelled_name():
+    """The scan is not vacuous: a writer that spells "S_error" or "gamma" is caught, a
+    figure module that spells "t" or "S" too; docstrings and local names are not."""
+    source = ('"""Columns t, S and S_error."""\n'
+              'COLUMNS = ("t", "S_error", "gamma", "valid")\n'
+              'ROW = {"sf": 1.5, "S": 0.2, names.Q: 0.1}\n')
+    assert _spelled(source, _vocabulary()) == [(2, "S_error"), (2, "gamma"), (3, "sf")]
+    assert _spelled(source, _vocabulary(one_letter=True)) == [
+        (2, "S_error"), (2, "gamma"), (2, "t"), (3, "S"), (3, "sf")]
+
+
+def test_the_papers_scan_covers_the_figures_and_tables():
+    """Every figure module and table module is scanned, and a figure module as it was
+    written before it took its names from the vocabulary is caught."""
+    scanned = set(PAPERS_WRITERS)
+    for module in ("fig3", "fig5", "fig6", "fig_root_loci", "table1", "table3", "figdata"):
+        assert f"papers/{module}.py" in scanned
+    fig3 = (ROOT / "papers/fig3.py").read_text(encoding="utf-8")
+    before = re.sub(r"\bnames\.T\b", '"t"', fig3.replace("names.SF", '"sf"'))
+    assert before != fig3
+    found = {name for _, name in _spelled(before, _vocabulary(one_letter=True))}
+    assert {"sf", "t"} <= found
 
 
 def test_result_attributes_are_the_vocabulary():
