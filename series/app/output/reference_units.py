@@ -22,8 +22,6 @@ T_S, Y_MM = f"{names.T}_s", f"{names.Y}_mm"
 SERIES_HEADER = (T_S, names.STAGE) + tuple(
     f"{name}{err}_{suffix}" for _, name, _, suffix in SERIES_UNITS for err in _ERRORS)
 PROFILE_HEADER = (T_S, Y_MM, f"{names.U}_mm_s", f"{names.error_of(names.U)}_mm_s")
-#: the unit of a dimensionless number in the sidecar (SI: "1").
-DIMENSIONLESS = "1"
 COLUMN_UNITS = {
     "series": {T_S: "s", names.STAGE: "", **{f"{name}{err}_{suffix}": unit
                                              for _, name, unit, suffix in SERIES_UNITS
@@ -47,7 +45,7 @@ def _profile_rows(dp):
 
 
 def _given(value, unit):
-    return None if value is None else {"value": float(value), "unit": unit or DIMENSIONLESS}
+    return None if value is None else {"value": float(value), "unit": unit or names.DIMENSIONLESS}
 
 
 def parameters_record(ss):
@@ -73,7 +71,7 @@ def scales_record(ss):
     for k, q in named.items():
         value = float(q.value)
         bound = float(q.error + abs(q.value - value)) * (1 + 2.0**-50)  # covers the rounding
-        out[k] = {"value": value, "error": bound, "unit": q.unit or DIMENSIONLESS}
+        out[k] = {"value": value, "error": bound, "unit": q.unit or names.DIMENSIONLESS}
     return out
 
 
