@@ -21,18 +21,21 @@ def test_import_contracts_are_kept():
                             no_logo=True) == 0
 
 
-def test_contracts_cover_every_series_part():
-    """Every sub-package of series is a layer of the series contract (exhaustive), so a
-    new part cannot escape the order."""
+@pytest.mark.parametrize("container", ["slump", "slump.series", "slump.series.model"])
+def test_contracts_cover_every_part(container):
+    """The package, series and series.model each have an exhaustive layers contract naming
+    every sub-package and module they hold (the entry point ``__main__`` aside), so a new
+    part cannot escape the order: import-linter refuses an undeclared one."""
     import tomllib
 
     config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
-    series = next(c for c in config["contracts"] if c.get("containers") == ["slump.series"])
-    named = {m.strip() for layer in series["layers"] for m in layer.split("|")}
-    parts = {p.name for p in (ROOT / "series").iterdir()
-             if p.is_dir() and (p / "__init__.py").exists()}
-    parts |= {p.stem for p in (ROOT / "series").glob("*.py") if p.stem != "__init__"}
-    assert parts == named and series.get("exhaustive") is True
+    contract = next(c for c in config["contracts"] if c.get("containers") == [container])
+    named = {m.strip() for layer in contract["layers"] for m in layer.split("|")}
+    folder = ROOT.joinpath(*container.split(".")[1:])
+    parts = {p.name for p in folder.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    parts |= {p.stem for p in folder.glob("*.py") if p.stem != "__init__"}
+    assert contract.get("exhaustive") is True
+    assert parts == named | set(contract.get("exhaustive_ignores", ()))
 
 
 def test_library_never_imports_the_package_face():
