@@ -5,13 +5,7 @@ box (Krawczyk, Arb) holding exactly one double root: S_c, λ_c and h_e*(S_c) the
 proven radii (the Puiseux coefficients stay estimates); not with ``--rtol``."""
 
 from slump.series.app import api
-from slump.series.app.cli.common import (
-    RTOL_DIGITS_ONLY,
-    add_certify,
-    add_precision,
-    print_result,
-    progress,
-)
+from slump.series.app.cli import common
 from slump.series.quantities import names, records
 
 NAME = "critical"
@@ -19,8 +13,8 @@ HELP = "critical damping: the double root (λ_c, S_f,crit*) and its Puiseux expa
 
 
 def add_arguments(parser):
-    add_precision(parser, rtol_note=RTOL_DIGITS_ONLY)
-    add_certify(parser, "prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one "
+    common.add_precision(parser, rtol_note=common.RTOL_DIGITS_ONLY)
+    common.add_certify(parser, "prove (Krawczyk test in Arb) a box about (λ_c, S_c) holding one "
                         "double root: S_c, λ_c, h_e*(S_c) with proven radii (--dps only)")
 
 
@@ -40,9 +34,9 @@ def run(args):
 
     if args.certify:
         check_certify(args.rtol, flags=True)
-    with progress(args, total=1, desc="slump critical") as bar:
+    with common.progress(args, total=1, desc="slump critical") as bar:
         cp = api.critical(dps=args.dps, rtol=args.rtol, certify=args.certify)
         bar.update()
     # the critical point is always computed in mpmath, whatever backend an rtol suggests
     block = records.accuracy_block(cp.accuracy, certified=args.certify, backend="mpmath")
-    return print_result(args, NAME, block, result_record, cp)
+    return common.print_result(args, NAME, block, result_record, cp)
